@@ -1,0 +1,122 @@
+// Kinematics of the Stewart platform (paper eqs 1–6, MODEL.md "Kinematics").
+// The geometric functions are templates on the scalar so that the same code
+// serves double and Eigen's AutoDiff (exact Jacobians for linearisation and
+// the filter).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "stewart/model/platform_model.h"
+#include "stewart/model/types.h"
+
+namespace stewart {
+
+/// R_WP = Rz(θz)·Ry(θy)·Rx(θx): maps P into W (paper eq 1 with erratum 1).
+template <typename T>
+Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(theta(0)), sa = sin(theta(0));
+  const T cb = cos(theta(1)), sb = sin(theta(1));
+  const T cg = cos(theta(2)), sg = sin(theta(2));
+  Mat<T, 3, 3> R;
+  R << cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa,  //
+      sg * cb, sg * sb * sa + cg * ca, sg * sb * ca - cg * sa,   //
+      -sb, cb * sa, cb * ca;
+  return R;
+}
+
+/// E(θ) with ω = E(θ) θ̇, ω in W: columns Rz·Ry·e_x, Rz·e_y, e_z (MODEL.md,
+/// erratum 2: ω ≠ θ̇ away from θ = 0).
+template <typename T>
+Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
+  using std::cos;
+  using std::sin;
+  const T cb = cos(theta(1)), sb = sin(theta(1));
+  const T cg = cos(theta(2)), sg = sin(theta(2));
+  Mat<T, 3, 3> E;
+  E << cg * cb, -sg, T(0),  //
+      sg * cb, cg, T(0),    //
+      -sb, T(0), T(1);
+  return E;
+}
+
+/// θ̇ = E(θ)⁻¹ ω in closed form (singular at θy = ±90°, where cos θy = 0).
+template <typename T>
+Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
+  using std::cos;
+  using std::sin;
+  const T cb = cos(theta(1)), sb = sin(theta(1));
+  const T cg = cos(theta(2)), sg = sin(theta(2));
+  Vec<T, 3> theta_dot;
+  theta_dot(0) = (cg * w_WP_W(0) + sg * w_WP_W(1)) / cb;
+  theta_dot(1) = -sg * w_WP_W(0) + cg * w_WP_W(1);
+  theta_dot(2) = w_WP_W(2) + sb * theta_dot(0);
+  return theta_dot;
+}
+
+/// Everything the legs define at one pose q (paper eqs 3–6).
+template <typename T>
+struct LegGeometry {
+  Mat<T, 3, 3> R_WP;                       // rotation P → W
+  std::array<Vec<T, 3>, kLegs> p_PoPi_W;   // R p_i: platform origin → joint i, in W
+  std::array<Vec<T, 3>, kLegs> S;          // leg vectors P_i − L_i, in W
+  Vec<T, kLegs> length;                    // l_i = |S_i|, m
+  std::array<Vec<T, 3>, kLegs> s;          // unit vectors base → platform
+  Mat<T, 6, kLegs> B;                      // Plücker matrix [s_i; (R p_i) × s_i] (eq 6)
+};
+
+/// Leg vectors, lengths, unit vectors and B(q) at pose q = [t; θ].
+template <typename T>
+LegGeometry<T> CalcLegGeometry(const PlatformModel& model, const Vec<T, 6>& q) {
+  LegGeometry<T> g;
+  const Vec<T, 3> t = q.template head<3>();
+  g.R_WP = CalcRotation<T>(q.template tail<3>());
+  for (int i = 0; i < kLegs; ++i) {
+    g.p_PoPi_W[i] = g.R_WP * model.p_PP(i).template cast<T>();
+    g.S[i] = t + g.p_PoPi_W[i] - model.p_WB(i).template cast<T>();
+    g.length(i) = g.S[i].norm();
+    g.s[i] = g.S[i] / g.length(i);
+    g.B.col(i).template head<3>() = g.s[i];
+    g.B.col(i).template tail<3>() = g.p_PoPi_W[i].cross(g.s[i]);
+  }
+  return g;
+}
+
+/// Inverse kinematics: the six leg lengths l(q) (m) at pose q (paper eq 17).
+Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q);
+
+/// B(q) (6×6): leg forces u (N) → wrench [force; moment about the platform
+/// origin] on the platform, in W (paper eq 6).
+Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q);
+
+/// J_l_q = ∂l/∂q (6×6) = Bᵀ · diag(I₃, E(θ)): row i is [s_iᵀ, M_iᵀ E(θ)]
+/// (MODEL.md erratum 7). Bᵀ alone maps the twist [ṫ; ω] to l̇.
+Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q);
+
+/// Options of the forward-kinematics Newton solver.
+struct ForwardKinematicsOptions {
+  int max_iterations = 50;
+  double tolerance = 1e-13;  // m, max |l(q) − l_meas| at which to stop
+};
+
+/// Result of forward kinematics: an expected numerical outcome, not an exception.
+struct ForwardKinematicsResult {
+  Vector6d q = Vector6d::Zero();  // pose found (the last iterate when not converged)
+  int iterations = 0;
+  double residual = 0;  // m, max |l(q) − l_meas| at q
+  bool converged = false;
+  std::string message;  // why it did not converge; empty when it did
+};
+
+/// Forward kinematics: the pose whose leg lengths are `lengths` (m), by
+/// Newton's method with backtracking on l(q) − l_meas = 0, started from `q0`.
+ForwardKinematicsResult SolveForwardKinematics(const PlatformModel& model, const Vector6d& lengths,
+                                               const Vector6d& q0,
+                                               const ForwardKinematicsOptions& options = {});
+
+}  // namespace stewart

@@ -1,0 +1,165 @@
+#include "stewart/model/kinematics.h"
+
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "eigen_matrix_compare.h"
+
+namespace stewart {
+namespace {
+
+using test::MatrixNear;
+
+// Rotation products of unit-norm factors: rounding only, a few ulps per entry.
+constexpr double kRoundoff = 1e-14;
+
+Vector6d RandomPose(std::mt19937& gen, double dt = 0.2, double dth = 0.3) {
+  std::uniform_real_distribution<double> ut(-dt, dt), uth(-dth, dth);
+  const PlatformModel model;
+  Vector6d q = model.home();
+  for (int k = 0; k < 3; ++k) q(k) += ut(gen);
+  for (int k = 3; k < 6; ++k) q(k) += uth(gen);
+  return q;
+}
+
+TEST(Rotation, OrthonormalWithUnitDeterminantAndEqualsZYXProduct) {
+  std::mt19937 gen(1);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int n = 0; n < 100; ++n) {
+    const Vector3d th(u(gen), u(gen), u(gen));
+    const Matrix3d R = CalcRotation<double>(th);
+    EXPECT_TRUE(MatrixNear(R * R.transpose(), Matrix3d::Identity(), kRoundoff));
+    EXPECT_NEAR(R.determinant(), 1.0, kRoundoff);
+    const Matrix3d expected = (Eigen::AngleAxisd(th(2), Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(th(1), Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(th(0), Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    EXPECT_TRUE(MatrixNear(R, expected, kRoundoff));
+  }
+}
+
+TEST(AngularVelocityMap, MatchesFiniteDifferenceOfRotation) {
+  std::mt19937 gen(2);
+  std::uniform_real_distribution<double> u(-1.2, 1.2), ur(-2.0, 2.0);
+  // Central difference with h = 1e-5: truncation ~h²·|R'''| ≈ 1e-10, rounding
+  // ~eps/h ≈ 1e-11; 1e-8 leaves a margin for angle rates up to 2 rad/s.
+  constexpr double h = 1e-5, kTol = 1e-8;
+  for (int n = 0; n < 100; ++n) {
+    const Vector3d th(u(gen), u(gen), u(gen));
+    const Vector3d th_dot(ur(gen), ur(gen), ur(gen));
+    const Matrix3d R = CalcRotation<double>(th);
+    const Matrix3d R_dot =
+        (CalcRotation<double>(th + h * th_dot) - CalcRotation<double>(th - h * th_dot)) / (2 * h);
+    const Matrix3d W = R_dot * R.transpose();
+    const Vector3d w_fd(W(2, 1), W(0, 2), W(1, 0));
+    EXPECT_TRUE(MatrixNear(W + W.transpose(), Matrix3d::Zero(), kTol));  // skew
+    const Vector3d w = CalcAngularVelocityMap<double>(th) * th_dot;
+    EXPECT_TRUE(MatrixNear(w, w_fd, kTol));
+    // The closed-form inverse inverts E.
+    EXPECT_TRUE(MatrixNear(CalcAngleRates<double>(th, w), th_dot, 1e-12));
+  }
+}
+
+TEST(InputMatrix, TransposeMapsTwistToLegLengthRate) {
+  const PlatformModel model;
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr double h = 1e-6, kTol = 1e-8;  // central difference: O(h²) + eps/h
+  for (int n = 0; n < 100; ++n) {
+    const Vector6d q = RandomPose(gen);
+    const Vector3d v(u(gen), u(gen), u(gen)), w(u(gen), u(gen), u(gen));
+    const Matrix3d R = CalcRotation<double>(q.tail<3>());
+    // Move the pose along the twist independently of E(θ): t + v h, exp([w] h) R.
+    auto lengths_at = [&](double s) {
+      const Matrix3d Rs = Eigen::AngleAxisd(w.norm() * s, w.normalized()).toRotationMatrix() * R;
+      Vector6d l;
+      for (int i = 0; i < kLegs; ++i) {
+        l(i) = (q.head<3>() + v * s + Rs * model.p_PP(i) - model.p_WB(i)).norm();
+      }
+      return l;
+    };
+    const Vector6d l_dot_fd = (lengths_at(h) - lengths_at(-h)) / (2 * h);
+    Vector6d twist;
+    twist << v, w;
+    EXPECT_TRUE(MatrixNear(CalcInputMatrix(model, q).transpose() * twist, l_dot_fd, kTol));
+    // And the pose Jacobian J_l_q against differences in q directly.
+    const Matrix6d J = CalcLegLengthJacobian(model, q);
+    for (int k = 0; k < 6; ++k) {
+      const Vector6d dq = Vector6d::Unit(k) * h;
+      const Vector6d col = (CalcLegLengths(model, q + dq) - CalcLegLengths(model, q - dq)) / (2 * h);
+      EXPECT_TRUE(MatrixNear(J.col(k), col, kTol));
+    }
+  }
+}
+
+TEST(ForwardKinematics, InvertsInverseKinematicsOnRandomPoses) {
+  const PlatformModel model;
+  std::mt19937 gen(4);
+  constexpr double kTol = 1e-10;  // the bound; Newton reaches ~1e-15 in lengths
+  for (int n = 0; n < 200; ++n) {
+    const Vector6d q = RandomPose(gen);
+    const ForwardKinematicsResult fk =
+        SolveForwardKinematics(model, CalcLegLengths(model, q), model.home());
+    ASSERT_TRUE(fk.converged) << fk.message;
+    EXPECT_LT(fk.iterations, 20);
+    EXPECT_LE(fk.residual, 1e-13);
+    EXPECT_TRUE(MatrixNear(fk.q, q, kTol));
+  }
+}
+
+TEST(ForwardKinematics, ReportsNonConvergenceForUnreachableLengths) {
+  const PlatformModel model;
+  Vector6d lengths = CalcLegLengths(model, model.home());
+  lengths(0) = 0.05;  // leg 1 far shorter than its neighbours allow
+  lengths(3) = 3.0;
+  const ForwardKinematicsResult fk = SolveForwardKinematics(model, lengths, model.home());
+  EXPECT_FALSE(fk.converged);
+  EXPECT_GT(fk.residual, 1e-3);
+  EXPECT_FALSE(fk.message.empty());
+}
+
+TEST(PlatformModel, DefaultsAreTheReferencePlatform) {
+  const PlatformModel model;
+  EXPECT_DOUBLE_EQ(model.mass(), 1.5);
+  EXPECT_DOUBLE_EQ(model.I_P()(2, 2), 0.56);
+  EXPECT_DOUBLE_EQ(model.home()(2), 1.0);
+  // Base joint 1 at −10° on the 0.6 m circle.
+  EXPECT_NEAR(model.p_WB(0).x(), 0.6 * std::cos(-10 * M_PI / 180), 1e-15);
+  EXPECT_NEAR(model.p_WB(0).y(), 0.6 * std::sin(-10 * M_PI / 180), 1e-15);
+  EXPECT_NEAR(model.p_PP(5).y(), 0.4 * std::sin(290 * M_PI / 180), 1e-15);
+}
+
+void ExpectRejected(const PlatformParameters& p, const std::string& field) {
+  try {
+    PlatformModel model(p);
+    ADD_FAILURE() << "accepted invalid " << field;
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.field().rfind(field, 0), 0u) << e.what();
+  }
+}
+
+TEST(PlatformModel, ValidationNamesTheField) {
+  PlatformParameters p;
+  p.mass = 0;
+  ExpectRejected(p, "platform.mass");
+  p = {};
+  p.inertia = {0.28, -0.1, 0.56};
+  ExpectRejected(p, "platform.inertia[1]");
+  p = {};
+  p.inertia = {0.1, 0.1, 0.56};  // violates the triangle inequality
+  ExpectRejected(p, "platform.inertia");
+  p = {};
+  p.base_angles_deg = {0, 0, 110, 130, 230, 250};
+  ExpectRejected(p, "platform.base_angles_deg");
+  p = {};
+  p.home = {0, 0, 0, 0, 0, 0};  // platform in the base plane: B singular
+  ExpectRejected(p, "platform.home");
+  p = {};
+  p.inertia = {0.28, 0.28, 0.56};  // the thin plate: equality holds and is accepted
+  EXPECT_NO_THROW(PlatformModel{p});
+}
+
+}  // namespace
+}  // namespace stewart
