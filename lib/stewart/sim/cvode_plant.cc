@@ -1,0 +1,373 @@
+// The only translation unit that sees SUNDIALS: every handle is owned by a
+// unique_ptr with a deleter, and CVODE talks to the plant through one RHS
+// callback and one error handler, both fed the Impl through user_data.
+#include "stewart/sim/cvode_plant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "stewart/model/dynamics.h"
+
+namespace stewart {
+
+void PlantOptions::Validate() const {
+  auto require_positive = [](const char* field, double value) {
+    if (!(std::isfinite(value) && value > 0)) {
+      throw InvalidParameter(field, "expected a finite value > 0, got " + std::to_string(value));
+    }
+  };
+  require_positive("plant.rtol", rtol);
+  require_positive("plant.atol", atol);
+  if (max_steps <= 0) {
+    throw InvalidParameter("plant.max_steps", "expected > 0, got " + std::to_string(max_steps));
+  }
+}
+
+namespace {
+
+// RHS return codes understood by CVODE: > 0 asks it to retry with a smaller
+// step, < 0 stops the integration.
+constexpr int kRhsOk = 0;
+constexpr int kRhsRecoverable = 1;
+constexpr int kRhsUnrecoverable = -1;
+
+// CVODE refuses an interval shorter than 2 ulps of t (CV_TOO_CLOSE) and its
+// first step would underflow just above that; a piece this short (≲1e-14 s at
+// t ~ 1 s) is taken as one Euler step, whose O(h²) error is far below rounding.
+constexpr double kMinPieceUlps = 64;
+
+struct ContextDeleter {
+  void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
+};
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix a) const { SUNMatDestroy(a); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver ls) const { SUNLinSolFree(ls); }
+};
+struct NonlinearSolverDeleter {
+  void operator()(SUNNonlinearSolver nls) const { SUNNonlinSolFree(nls); }
+};
+struct CvodeDeleter {
+  void operator()(void* mem) const { CVodeFree(&mem); }
+};
+
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using NonlinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
+
+// CVODE's name for a flag; the string it returns is malloc'ed. Called only on
+// failure, never on the hot path.
+std::string FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string result = name != nullptr ? name : "UNKNOWN";
+  std::free(name);
+  return result;
+}
+
+void RequireFiniteState(const Vector12d& chi, double t) {
+  if (!chi.allFinite()) throw InvalidParameter("plant.chi0", "state must be finite");
+  if (!std::isfinite(t)) throw InvalidParameter("plant.t0", "time must be finite");
+}
+
+}  // namespace
+
+struct CvodePlant::Impl {
+  Impl(const PlatformModel& model_in, const PlantOptions& options_in, const Vector12d& chi0,
+       double t0)
+      : model(model_in), options(options_in), state(chi0), time(t0) {
+    options.Validate();
+    RequireFiniteState(chi0, t0);
+    SUNContext raw_ctx = nullptr;
+    // MPI-enabled build: the first argument is a communicator; none is used.
+    if (SUNContext_Create(nullptr, &raw_ctx) != 0) Fail("SUNContext_Create");
+    ctx.reset(raw_ctx);
+    y.reset(N_VNew_Serial(state::kPlantSize, ctx.get()));
+    if (!y) Fail("N_VNew_Serial");
+    y_data = N_VGetArrayPointer(y.get());
+    YMap() = chi0;
+
+    const bool bdf = options.method == PlantOptions::Method::kBdf;
+    cvode.reset(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
+    if (!cvode) Fail("CVodeCreate");
+    // Before anything else can fail: CVODE's messages go to the status, not stderr.
+    Check(CVodeSetErrHandlerFn(cvode.get(), &Impl::ErrorHandler, this), "CVodeSetErrHandlerFn");
+    Check(CVodeInit(cvode.get(), &Impl::Rhs, t0, y.get()), "CVodeInit");
+    Check(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
+    Check(CVodeSStolerances(cvode.get(), options.rtol, options.atol), "CVodeSStolerances");
+    Check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
+    if (bdf) {
+      // Newton on a dense 12×12 system with CVODE's difference-quotient
+      // Jacobian: 12 extra χ̇ evaluations per Jacobian, cheap at this size.
+      matrix.reset(SUNDenseMatrix(state::kPlantSize, state::kPlantSize, ctx.get()));
+      if (!matrix) Fail("SUNDenseMatrix");
+      linear_solver.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
+      if (!linear_solver) Fail("SUNLinSol_Dense");
+      Check(CVodeSetLinearSolver(cvode.get(), linear_solver.get(), matrix.get()),
+            "CVodeSetLinearSolver");
+    } else {
+      // Plain fixed-point (no Anderson acceleration): Adams needs no Jacobian.
+      nonlinear_solver.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
+      if (!nonlinear_solver) Fail("SUNNonlinSol_FixedPoint");
+      Check(CVodeSetNonlinearSolver(cvode.get(), nonlinear_solver.get()),
+            "CVodeSetNonlinearSolver");
+    }
+  }
+
+  // Setup failures are not numerical events of a run: they throw.
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error("CvodePlant: " + what + " failed" +
+                             (message.empty() ? "" : ": " + message));
+  }
+  void Check(int flag, const char* what) const {
+    if (flag < 0) Fail(std::string(what) + " (" + FlagName(flag) + ")");
+  }
+
+  Eigen::Map<Vector12d> YMap() { return Eigen::Map<Vector12d>(y_data); }
+
+  static int Rhs(sunrealtype t, N_Vector y_in, N_Vector ydot, void* user_data) {
+    return static_cast<Impl*>(user_data)->EvalRhs(t, N_VGetArrayPointer(y_in),
+                                                  N_VGetArrayPointer(ydot));
+  }
+
+  // χ̇ at (t, y) with the load frozen at the last instant of the current piece
+  // (see Advance). Never lets an exception cross into CVODE's C code.
+  int EvalRhs(double t, const double* y_in, double* ydot) {
+    const Eigen::Map<const Vector12d> chi(y_in);
+    // A non-finite trial state comes from a step too large (e.g. near the
+    // θy = ±90° singularity of E(θ)): let CVODE retry with a smaller one.
+    if (!chi.allFinite()) return kRhsRecoverable;
+    const double t_load = std::min(t, piece_last);
+    Vector3d f, r;
+    try {
+      f = load->force(t_load);
+      r = load->point(t_load);
+    } catch (...) {
+      pending_exception = std::current_exception();
+      return kRhsUnrecoverable;
+    }
+    // No step size will make a non-finite input finite: stop.
+    if (!u_finite || !f.allFinite() || !r.allFinite()) {
+      non_finite_input = true;
+      return kRhsUnrecoverable;
+    }
+    Eigen::Map<Vector12d> chi_dot(ydot);
+    chi_dot = CalcStateDerivative(model, Vector12d(chi), u, f, r);
+    return chi_dot.allFinite() ? kRhsOk : kRhsRecoverable;
+  }
+
+  // Keeps CVODE's error message for the status. Warnings (error_code > 0,
+  // e.g. "t + h = t") are dropped: if they matter, a failure follows.
+  static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
+                           void* user_data) {
+    if (error_code >= 0) return;
+    auto* impl = static_cast<Impl*>(user_data);
+    impl->message.assign(module != nullptr ? module : "CVODE");
+    impl->message.append(" ").append(function != nullptr ? function : "?").append(": ");
+    impl->message.append(msg != nullptr ? msg : "");
+  }
+
+  IntegratorCounters ReadCounters() const {
+    IntegratorCounters c;
+    void* mem = cvode.get();
+    long value = 0;
+    CVodeGetNumSteps(mem, &c.steps);
+    CVodeGetNumRhsEvals(mem, &c.rhs_evals);
+    CVodeGetNumErrTestFails(mem, &c.error_test_fails);
+    CVodeGetNumNonlinSolvIters(mem, &c.nonlinear_iterations);
+    CVodeGetNumNonlinSolvConvFails(mem, &c.nonlinear_conv_fails);
+    CVodeGetNumLinSolvSetups(mem, &c.linear_solver_setups);
+    if (options.method == PlantOptions::Method::kBdf) {
+      CVodeGetNumJacEvals(mem, &c.jacobian_evals);
+      if (CVodeGetNumLinRhsEvals(mem, &value) >= 0) c.rhs_evals += value;
+    }
+    return c;
+  }
+
+  void AccumulateCounters() {
+    const IntegratorCounters c = ReadCounters();
+    totals.steps += c.steps;
+    totals.rhs_evals += c.rhs_evals;
+    totals.linear_solver_setups += c.linear_solver_setups;
+    totals.error_test_fails += c.error_test_fails;
+    totals.nonlinear_iterations += c.nonlinear_iterations;
+    totals.nonlinear_conv_fails += c.nonlinear_conv_fails;
+    totals.jacobian_evals += c.jacobian_evals;
+  }
+
+  PlantStatus Failure(int flag, std::string flag_name, double t_reached) {
+    PlantStatus status;
+    status.ok = false;
+    status.flag = flag;
+    status.flag_name = std::move(flag_name);
+    status.time = t_reached;
+    status.message = message;
+    if (non_finite_input) {
+      status.message += " [plant: non-finite u, f or r]";
+    }
+    return status;
+  }
+
+  // Integrates the piece [a, b) (a == time) under the current u and load.
+  PlantStatus IntegratePiece(double a, double b) {
+    message.clear();
+    non_finite_input = false;
+    piece_last = std::nextafter(b, a);
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    if (b - a <= kMinPieceUlps * kEps * std::max(std::abs(a), std::abs(b))) {
+      Vector12d chi_dot;
+      if (EvalRhs(a, state.data(), chi_dot.data()) != kRhsOk) {
+        if (pending_exception) std::rethrow_exception(std::exchange(pending_exception, nullptr));
+        message = "plant: right-hand side failed on a sub-ulp piece";
+        return Failure(CV_RHSFUNC_FAIL, FlagName(CV_RHSFUNC_FAIL), a);
+      }
+      const Vector12d next = state + (b - a) * chi_dot;
+      if (!next.allFinite()) return Failure(0, "NON_FINITE_STATE", a);
+      state = next;
+      time = b;
+      return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", b, {}};
+    }
+
+    YMap() = state;
+    // CVodeReInit zeroes CVODE's counters: bank them first.
+    AccumulateCounters();
+    int flag = CVodeReInit(cvode.get(), a, y.get());
+    ++totals.reinits;
+    // The stop time outlives ReInit and there is no way to clear it: set it
+    // for every piece so CVODE never steps (or evaluates χ̇) beyond b.
+    if (flag >= 0) flag = CVodeSetStopTime(cvode.get(), b);
+    sunrealtype t_reached = a;
+    if (flag >= 0) flag = CVode(cvode.get(), b, y.get(), &t_reached, CV_NORMAL);
+    if (pending_exception) std::rethrow_exception(std::exchange(pending_exception, nullptr));
+
+    const bool finite = YMap().allFinite();
+    if (flag < 0) {
+      // CVODE returns the last state it reached; keep it if it is usable.
+      if (finite) {
+        state = YMap();
+        time = t_reached;
+      }
+      return Failure(flag, FlagName(flag), t_reached);
+    }
+    if (!finite) {
+      message = "plant: CVODE returned a non-finite state";
+      return Failure(0, "NON_FINITE_STATE", t_reached);
+    }
+    state = YMap();
+    time = b;  // exactly b: CVODE stops at tstop, never at a rounded time
+    return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", b, {}};
+  }
+
+  // Declaration order is destruction order reversed: CVODE memory goes first,
+  // the context it was created in goes last.
+  const PlatformModel model;
+  PlantOptions options;
+  Vector12d state;
+  double time;
+  IntegratorCounters totals;
+
+  // Inputs of the current Advance call, read by the RHS. `load` points to the
+  // caller's object only for the duration of the call.
+  Vector6d u = Vector6d::Zero();
+  bool u_finite = true;
+  const ExternalLoad* load = nullptr;
+  double piece_last = 0;  // nextafter(b, a): the last instant of the piece
+  bool non_finite_input = false;
+  std::exception_ptr pending_exception;
+  std::string message;
+
+  ContextPtr ctx;
+  VectorPtr y;
+  double* y_data = nullptr;
+  MatrixPtr matrix;
+  LinearSolverPtr linear_solver;
+  NonlinearSolverPtr nonlinear_solver;
+  CvodePtr cvode;
+};
+
+CvodePlant::CvodePlant(const PlatformModel& model, const PlantOptions& options,
+                       const Vector12d& chi0, double t0)
+    : impl_(std::make_unique<Impl>(model, options, chi0, t0)) {}
+
+CvodePlant::~CvodePlant() = default;
+CvodePlant::CvodePlant(CvodePlant&&) noexcept = default;
+CvodePlant& CvodePlant::operator=(CvodePlant&&) noexcept = default;
+
+PlantStatus CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad& load) {
+  Impl& impl = *impl_;
+  if (!(std::isfinite(t1) && t1 >= impl.time)) {
+    throw std::invalid_argument("CvodePlant::Advance: t1 = " + std::to_string(t1) +
+                                " must be finite and >= time() = " + std::to_string(impl.time));
+  }
+  if (!load.force || !load.point) {
+    throw std::invalid_argument("CvodePlant::Advance: load.force and load.point must be set");
+  }
+  if (t1 == impl.time) return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", t1, {}};
+
+  impl.u = u;
+  impl.u_finite = u.allFinite();
+  impl.load = &load;
+  // Never leave a dangling pointer to the caller's load, whatever happens.
+  struct LoadReset {
+    Impl& impl;
+    ~LoadReset() { impl.load = nullptr; }
+  } load_reset{impl};
+
+  // Pieces [a, b) between the discontinuities strictly inside (time, t1).
+  const std::vector<double>& jumps = load.discontinuities;
+  auto next_jump = std::upper_bound(jumps.begin(), jumps.end(), impl.time);
+  double a = impl.time;
+  while (true) {
+    while (next_jump != jumps.end() && *next_jump <= a) ++next_jump;  // repeated entries
+    const double b = (next_jump != jumps.end() && *next_jump < t1) ? *next_jump : t1;
+    PlantStatus status = impl.IntegratePiece(a, b);
+    if (!status.ok || b == t1) return status;
+    a = b;
+  }
+}
+
+void CvodePlant::Reset(const Vector12d& chi, double t) {
+  RequireFiniteState(chi, t);
+  impl_->state = chi;
+  impl_->time = t;
+}
+
+const Vector12d& CvodePlant::state() const { return impl_->state; }
+double CvodePlant::time() const { return impl_->time; }
+const PlantOptions& CvodePlant::options() const { return impl_->options; }
+const PlatformModel& CvodePlant::model() const { return impl_->model; }
+
+IntegratorCounters CvodePlant::counters() const {
+  IntegratorCounters c = impl_->ReadCounters();  // since the last ReInit
+  const IntegratorCounters& t = impl_->totals;
+  c.steps += t.steps;
+  c.rhs_evals += t.rhs_evals;
+  c.linear_solver_setups += t.linear_solver_setups;
+  c.error_test_fails += t.error_test_fails;
+  c.nonlinear_iterations += t.nonlinear_iterations;
+  c.nonlinear_conv_fails += t.nonlinear_conv_fails;
+  c.jacobian_evals += t.jacobian_evals;
+  c.reinits = t.reinits;
+  return c;
+}
+
+}  // namespace stewart

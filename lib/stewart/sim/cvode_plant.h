@@ -1,0 +1,121 @@
+// The simulated plant: the platform's rigid-body dynamics (model/dynamics.h)
+// integrated by SUNDIALS CVODE under a zero-order-hold input. SUNDIALS stays
+// behind a pImpl: only cvode_plant.cc includes its headers, so users of the
+// plant depend on Eigen alone.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "stewart/model/platform_model.h"
+#include "stewart/model/types.h"
+#include "stewart/sim/external_load.h"
+
+namespace stewart {
+
+/// Integrator settings of the plant.
+struct PlantOptions {
+  /// kBdf: variable-order BDF with Newton iterations on a dense direct linear
+  /// solver (CVODE's finite-difference Jacobian); robust if the dynamics turn
+  /// stiff. kAdams: Adams–Moulton with fixed-point iterations, no Jacobian;
+  /// cheaper per step on this non-stiff system.
+  enum class Method { kBdf, kAdams };
+  Method method = Method::kBdf;
+  double rtol = 1e-8;       // relative tolerance, dimensionless
+  double atol = 1e-10;      // absolute tolerance, in the units of each state component
+  int max_steps = 100000;   // max internal steps within one integration piece
+
+  /// Throws InvalidParameter naming the field ("plant.rtol", "plant.atol",
+  /// "plant.max_steps") when a tolerance is not finite and positive or
+  /// max_steps is not positive.
+  void Validate() const;
+};
+
+/// Outcome of CvodePlant::Advance. A failure is an expected numerical event
+/// (too much work, step too small, non-finite state), reported here and never
+/// printed.
+struct PlantStatus {
+  bool ok = true;
+  /// CVODE's return flag (negative on a CVODE failure); 0 on success and for
+  /// the plant's own failures (see flag_name).
+  int flag = 0;
+  /// CVODE's flag name ("CV_SUCCESS", "CV_TOO_MUCH_WORK", ...), or
+  /// "NON_FINITE_STATE" when the integrated state stopped being finite.
+  std::string flag_name = "CV_SUCCESS";
+  /// Time reached (s): t1 on success, the last time reached on failure.
+  double time = 0;
+  /// CVODE's error message on failure; empty on success.
+  std::string message;
+};
+
+/// Integrator statistics summed over every (re)initialisation of CVODE.
+struct IntegratorCounters {
+  long steps = 0;                 // internal steps taken
+  long rhs_evals = 0;             // χ̇ evaluations, including those of the finite-difference Jacobian
+  long linear_solver_setups = 0;  // BDF only
+  long error_test_fails = 0;
+  long nonlinear_iterations = 0;
+  long nonlinear_conv_fails = 0;
+  long jacobian_evals = 0;        // BDF only
+  long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
+};
+
+/// The platform plant χ̇ = CalcStateDerivative(model, χ, u, f(t), r(t)) with
+/// χ = [t; θ; ṫ; ω] (see state:: in types.h), integrated by CVODE.
+///
+/// Each Advance holds u constant over the interval (zero-order hold) and
+/// restarts CVODE there, because u in general jumps between samples; it also
+/// restarts at every discontinuity of the load inside the interval, so that
+/// CVODE never steps across a jump of the right-hand side.
+///
+/// Non-copyable (it owns the CVODE memory); movable. A moved-from plant may
+/// only be destroyed or assigned to.
+class CvodePlant {
+ public:
+  /// Builds the integrator for `model` (copied) starting at state `chi0` at
+  /// time `t0` (s). Throws InvalidParameter if `options` is invalid
+  /// (PlantOptions::Validate) or `chi0`/`t0` is not finite, and
+  /// std::runtime_error if SUNDIALS cannot allocate its objects.
+  CvodePlant(const PlatformModel& model, const PlantOptions& options, const Vector12d& chi0,
+             double t0);
+  ~CvodePlant();
+  CvodePlant(CvodePlant&&) noexcept;
+  CvodePlant& operator=(CvodePlant&&) noexcept;
+  CvodePlant(const CvodePlant&) = delete;
+  CvodePlant& operator=(const CvodePlant&) = delete;
+
+  /// Advances the state from time() to `t1` (s) under the leg forces `u` (N),
+  /// held constant, and the external `load`. CVODE is re-initialised at
+  /// time() and at each load.discontinuities entry d with time() < d < t1,
+  /// which splits the interval into pieces [a, b). Within a piece the load is
+  /// evaluated at min(t, nextafter(b, a)): a jump at the piece end b belongs
+  /// to the next piece (the load is right-continuous), so the piece ending at
+  /// b never sees it. A piece too short for CVODE to resolve (a few ulps of
+  /// t) is taken as one explicit Euler step.
+  ///
+  /// `load` is used only during the call (no copy is kept). On success the
+  /// state is χ(t1) and time() == t1. On failure the state and time are those
+  /// CVODE last reached (kept only while finite) and the status says why.
+  /// Throws std::invalid_argument if t1 < time() or `load` has an empty
+  /// function; rethrows an exception thrown by load.force/load.point.
+  PlantStatus Advance(double t1, const Vector6d& u, const ExternalLoad& load);
+
+  /// Restarts from state `chi` at time `t` (s); counters keep accumulating.
+  /// Throws InvalidParameter if `chi` or `t` is not finite.
+  void Reset(const Vector12d& chi, double t);
+
+  /// Current state χ = [t (m, W); θ (rad); ṫ (m/s, W); ω (rad/s, W)].
+  const Vector12d& state() const;
+  /// Current time (s).
+  double time() const;
+  /// Integrator statistics summed over all Advance calls since construction.
+  IntegratorCounters counters() const;
+  const PlantOptions& options() const;
+  const PlatformModel& model() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stewart
