@@ -1,0 +1,53 @@
+#include "stewart/control/controller.h"
+
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "stewart/model/kinematics.h"
+
+namespace stewart {
+
+void ControllerOptions::Validate() const { ValidatePoles(poles); }
+
+namespace {
+
+// Validate before the members are built, so that bad options are reported
+// as such and not as a failure of the design.
+const ControllerOptions& Validated(const ControllerOptions& options) {
+  options.Validate();
+  return options;
+}
+
+}  // namespace
+
+LinearController::LinearController(const PlatformModel& model, const ControllerOptions& options)
+    : model_(model),
+      options_(Validated(options)),
+      operating_point_(CalcOperatingPoint(model_)) {
+  const PlantJacobians jac = LinearizeAtOperatingPoint(model_);
+  design_ = PlacePoles(jac.A, jac.D, options_.poles);
+}
+
+Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const {
+  const Vector12d delta_chi = x_hat.head<state::kPlantSize>() - operating_point_.chi0;
+  Vector6d feedforward = Vector6d::Zero();
+  if (options_.feedforward) {
+    const Vector3d f = x_hat.segment<3>(state::kForce);
+    const Vector3d r = x_hat.segment<3>(state::kPoint);
+    Vector6d wrench;
+    wrench << f, r.cross(f);
+    const Eigen::FullPivLU<Matrix6d> lu(
+        CalcInputMatrix(model_, x_hat.segment<6>(state::kPose)));
+    if (!lu.isInvertible()) {
+      throw std::runtime_error(
+          "LinearController::Compute: B(q) is singular at the estimated pose; "
+          "the feedforward leg forces are undefined");
+    }
+    feedforward = -lu.solve(wrench);
+  }
+  if (u_ff != nullptr) *u_ff = feedforward;
+  return operating_point_.u0 + design_.K * delta_chi + feedforward;
+}
+
+}  // namespace stewart

@@ -1,0 +1,62 @@
+// The linear state-feedback controller with load feedforward: the pole
+// placement of paper eqs 22–28 about the hover point (MODEL.md "Controller").
+#pragma once
+
+#include <array>
+
+#include "stewart/control/linearization.h"
+#include "stewart/control/pole_placement.h"
+#include "stewart/model/platform_model.h"
+#include "stewart/model/types.h"
+
+namespace stewart {
+
+/// User-facing controller settings.
+struct ControllerOptions {
+  /// Closed-loop poles (λ₁, λ₂) of every axis (1/s): each axis obeys
+  /// q̈ − (λ₁+λ₂) q̇ + λ₁λ₂ q = wrench/inertia. The paper uses (−2, −3).
+  std::array<double, 2> poles{-2.0, -3.0};
+  /// Cancel the estimated external wrench with −B(q̂)⁻¹ [f̂; r̂ × f̂].
+  bool feedforward = true;
+
+  /// Throws InvalidParameter("controller.poles", …) unless both poles are
+  /// finite and strictly negative.
+  void Validate() const;
+};
+
+/// u = u₀ + K (x̂₁₂ − χ_ref) + u_ff, held constant over each sample by the
+/// caller (zero-order hold). K places the poles of the plant linearised at
+/// home, at rest, under hover forces, with no load (paper eqs 22–28).
+class LinearController {
+ public:
+  /// Validates `options`, linearises the plant at the operating point and
+  /// places the poles. Throws InvalidParameter for bad options and
+  /// std::runtime_error if the linearised plant is not controllable with all
+  /// controllability indices 2 (see PlacePoles).
+  LinearController(const PlatformModel& model, const ControllerOptions& options);
+
+  /// Leg forces u (6, N) for the filter estimate x̂ = [q; q̇; f; r] (18):
+  /// u₀ + K (x̂₁₂ − χ_ref) + u_ff, with u_ff = −B(q̂)⁻¹ [f̂; r̂ × f̂] (B at the
+  /// estimated pose, solved by LU) when feedforward is on, else 0. Writes
+  /// u_ff to *u_ff when non-null. Throws std::runtime_error if feedforward is
+  /// on and B(q̂) is singular (an estimate at a singular pose).
+  Vector6d Compute(const Vector18d& x_hat, Vector6d* u_ff = nullptr) const;
+
+  /// State-feedback gain (6×12).
+  const Mat<double, 6, 12>& K() const { return design_.K; }
+  /// Hover forces at home (6, N).
+  const Vector6d& u0() const { return operating_point_.u0; }
+  /// Reference state [q₀; 0] (12).
+  const Vector12d& chi_ref() const { return operating_point_.chi0; }
+  /// The full pole-placement design (canonical form, closed-loop eigenvalues).
+  const PolePlacement& design() const { return design_; }
+  const ControllerOptions& options() const { return options_; }
+
+ private:
+  PlatformModel model_;  // owned copy, so the controller never refers to a dead model
+  ControllerOptions options_;
+  OperatingPoint operating_point_;
+  PolePlacement design_;
+};
+
+}  // namespace stewart
