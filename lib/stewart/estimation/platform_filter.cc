@@ -1,0 +1,158 @@
+#include "stewart/estimation/platform_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace stewart {
+namespace {
+
+std::string Str(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// The six groups of NoiseStd with their field names and state offsets, so
+// that validation and the diagonal matrices cannot disagree on the layout.
+struct Group {
+  const char* name;
+  double NoiseStd::*member;
+  int offset;
+};
+constexpr Group kGroups[] = {
+    {"position", &NoiseStd::position, state::kPosition},
+    {"angle", &NoiseStd::angle, state::kAngle},
+    {"velocity", &NoiseStd::velocity, state::kVelocity},
+    {"angular_velocity", &NoiseStd::angular_velocity, state::kAngularVelocity},
+    {"force", &NoiseStd::force, state::kForce},
+    {"point", &NoiseStd::point, state::kPoint},
+};
+
+Matrix18d DiagonalFromStd(const NoiseStd& std_dev) {
+  Vector18d variance;
+  for (const Group& g : kGroups) variance.segment<3>(g.offset).setConstant(std::pow(std_dev.*g.member, 2));
+  return variance.asDiagonal();
+}
+
+double FilterSensorStd(double sigma) { return std::max(sigma, kMinFilterSensorStd); }
+
+}  // namespace
+
+void EstimatorOptions::Validate() const {
+  for (const Group& g : kGroups) {
+    const double v = process_std.*g.member;
+    if (!std::isfinite(v) || v < 0) {
+      throw InvalidParameter(std::string("estimator.process_std.") + g.name,
+                             "must be finite and >= 0, got " + Str(v));
+    }
+  }
+  for (const Group& g : kGroups) {
+    const double v = initial_std.*g.member;
+    const bool sentinel = g.member == &NoiseStd::point && v < 0;
+    if (!std::isfinite(v) || (!(v > 0) && !sentinel)) {
+      throw InvalidParameter(std::string("estimator.initial_std.") + g.name,
+                             std::string("must be finite and > 0") +
+                                 (g.member == &NoiseStd::point
+                                      ? " (or negative for the point's measurement std)"
+                                      : "") +
+                                 ", got " + Str(v));
+    }
+  }
+  if (prediction_substeps < 1) {
+    throw InvalidParameter("estimator.prediction_substeps",
+                           "must be >= 1, got " + std::to_string(prediction_substeps));
+  }
+}
+
+void SensorOptions::Validate() const {
+  if (!std::isfinite(leg_length_std) || leg_length_std < 0) {
+    throw InvalidParameter("sensors.leg_length_std",
+                           "must be finite and >= 0, got " + Str(leg_length_std));
+  }
+  if (!std::isfinite(point_std) || point_std < 0) {
+    throw InvalidParameter("sensors.point_std", "must be finite and >= 0, got " + Str(point_std));
+  }
+}
+
+PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps)
+    : model_(model), substeps_(prediction_substeps) {
+  if (prediction_substeps < 1) {
+    throw InvalidParameter("estimator.prediction_substeps",
+                           "must be >= 1, got " + std::to_string(prediction_substeps));
+  }
+}
+
+Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, double dt,
+                                       Matrix18d* Phi) const {
+  if (!std::isfinite(dt) || !(dt > 0)) {
+    throw std::invalid_argument("PlatformFilterModel::Predict: dt must be finite and > 0, got " +
+                                Str(dt));
+  }
+  const double h = dt / substeps_;
+  Vector18d x_end = x;
+  Vector18d k1;
+  if (Phi != nullptr) {
+    // One differentiated evaluation gives both A and the first RK4 stage.
+    Matrix18d A;
+    CalcAugmentedStateDerivativeAndJacobian(model_, x, u, &k1, &A);
+    // Horner form of I + M + M²/2 + M³/6, M = AΔt: two 18×18 products.
+    const Matrix18d M = A * dt;
+    const Matrix18d I = Matrix18d::Identity();
+    *Phi = I + M * (I + M * (I + M / 3.0) / 2.0);
+  } else {
+    k1 = CalcAugmentedStateDerivative(model_, x, u);
+  }
+  for (int n = 0; n < substeps_; ++n) {
+    if (n > 0) k1 = CalcAugmentedStateDerivative(model_, x_end, u);
+    const Vector18d k2 = CalcAugmentedStateDerivative(model_, x_end + 0.5 * h * k1, u);
+    const Vector18d k3 = CalcAugmentedStateDerivative(model_, x_end + 0.5 * h * k2, u);
+    const Vector18d k4 = CalcAugmentedStateDerivative(model_, x_end + h * k3, u);
+    x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return x_end;
+}
+
+Vector9d PlatformFilterModel::Measure(const Vector18d& x, Matrix9x18d* H) const {
+  if (H != nullptr) *H = CalcMeasurementJacobian(model_, x);
+  return CalcMeasurement(model_, x);
+}
+
+Matrix18d CalcProcessNoiseCovariance(const EstimatorOptions& estimator) {
+  return DiagonalFromStd(estimator.process_std);
+}
+
+Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorOptions& sensors) {
+  NoiseStd initial = estimator.initial_std;
+  if (initial.point < 0) initial.point = FilterSensorStd(sensors.point_std);
+  return DiagonalFromStd(initial);
+}
+
+Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors) {
+  Vector9d variance;
+  variance.segment<kLegs>(measurement::kLegLengths)
+      .setConstant(std::pow(FilterSensorStd(sensors.leg_length_std), 2));
+  variance.segment<3>(measurement::kPoint).setConstant(std::pow(FilterSensorStd(sensors.point_std), 2));
+  return variance.asDiagonal();
+}
+
+PlatformEkf MakePlatformEkf(const PlatformModel& model, const EstimatorOptions& estimator,
+                            const SensorOptions& sensors, const Vector9d& first_measurement) {
+  estimator.Validate();
+  sensors.Validate();
+  if (!first_measurement.allFinite()) {
+    throw InvalidParameter("first_measurement", "must be finite");
+  }
+  Vector18d x0 = Vector18d::Zero();
+  x0.segment<6>(state::kPose) = model.home();
+  x0.segment<3>(state::kPoint) = first_measurement.segment<3>(measurement::kPoint);
+  return PlatformEkf(PlatformFilterModel(model, estimator.prediction_substeps), x0,
+                     CalcInitialCovariance(estimator, sensors),
+                     CalcProcessNoiseCovariance(estimator),
+                     CalcMeasurementNoiseCovariance(sensors));
+}
+
+}  // namespace stewart

@@ -1,0 +1,123 @@
+// The extended Kalman filter of the platform (MODEL.md "Extended Kalman
+// filter", paper eqs 29–37): the 18-state model x = [t; θ; ṫ; ω; f; r] with
+// ḟ = ṙ = 0, measured through y = [l₁ … l₆; r], its tuning, and the factory
+// that starts the filter from the first measurement.
+#pragma once
+
+#include "stewart/estimation/kalman_filter.h"
+#include "stewart/model/augmented_model.h"
+#include "stewart/model/platform_model.h"
+#include "stewart/model/types.h"
+
+namespace stewart {
+
+using Matrix9d = Mat<double, 9, 9>;
+
+/// Standard deviations for the six groups of the filter state, in the
+/// state's units: position t (m), angle θ (rad), linear velocity ṫ (m/s),
+/// angular velocity ω (rad/s), external force f (N), force point r (m).
+struct NoiseStd {
+  double position;
+  double angle;
+  double velocity;
+  double angular_velocity;
+  double force;
+  double point;
+};
+
+/// Tuning of the filter (MODEL.md "Extended Kalman filter", tuning table).
+struct EstimatorOptions {
+  /// Per-step process-noise std σ: Q = diag(σ²) is added once per prediction
+  /// step (a per-step covariance, not a density, so it depends on Δt).
+  NoiseStd process_std{1e-7, 1e-7, 1e-6, 1e-6, 7e-5, 1e-2};
+  /// Initial std: P₀ = diag(σ²). A negative `point` means "the point's
+  /// measurement std" (the initial r̂ is the first measured point, so its
+  /// error is that of one measurement).
+  NoiseStd initial_std{1e-4, 1e-4, 1e-3, 1e-3, 1.0, -1.0};
+  /// Classical RK4 steps per prediction interval Δt (≥ 1). One suffices at
+  /// Δt = 1 ms, far below the dynamics' time constants.
+  int prediction_substeps = 1;
+
+  /// Throws InvalidParameter naming the field ("estimator.process_std.force",
+  /// "estimator.initial_std.angle", "estimator.prediction_substeps", …) for a
+  /// non-finite or negative process std (zero is allowed), a non-finite or
+  /// non-positive initial std (except a negative initial_std.point, the
+  /// sentinel above), or prediction_substeps < 1.
+  void Validate() const;
+};
+
+/// Sensor noise: the truth adds N(0, σ²) to each measured channel, the
+/// filter's R = diag(σ_l² ×6, σ_r² ×3) uses the same σ floored at
+/// kMinFilterSensorStd.
+struct SensorOptions {
+  double leg_length_std = 1e-5;  // σ_l, m, each of the six leg lengths
+  double point_std = 1e-3;       // σ_r, m, each coordinate of the force point
+
+  /// Throws InvalidParameter ("sensors.leg_length_std", "sensors.point_std")
+  /// for a negative or non-finite std. Zero is allowed (a noiseless truth).
+  void Validate() const;
+};
+
+/// Floor (m) on the sensor std the filter assumes: a noiseless sensor (σ = 0)
+/// would make R singular, and S = HP⁻Hᵀ + R with it whenever P⁻ is nearly
+/// singular in the measured directions. 1e-9 m is far below any realistic
+/// sensor yet keeps R's condition number ≤ (1e-3/1e-9)² = 1e12 for the defaults.
+inline constexpr double kMinFilterSensorStd = 1e-9;
+
+/// The 18-state platform model in the form ExtendedKalmanFilter needs.
+/// Holds a copy of the PlatformModel, so it is self-contained and copyable.
+class PlatformFilterModel {
+ public:
+  static constexpr int kStates = state::kFilterSize;      // 18
+  static constexpr int kMeasurements = measurement::kSize;  // 9
+  using Input = Vector6d;  // leg forces u (N), held over the prediction step
+
+  /// Throws InvalidParameter("estimator.prediction_substeps") if
+  /// prediction_substeps < 1.
+  explicit PlatformFilterModel(const PlatformModel& model, int prediction_substeps = 1);
+
+  /// x⁻ = x + ∫₀^Δt ẋ dt (18) with ẋ = CalcAugmentedStateDerivative(x, u) and
+  /// u held, by `prediction_substeps` classical RK4 steps of Δt/n.
+  /// If Phi is not null it receives the state-transition matrix (18×18)
+  ///   Φ = I + AΔt + (AΔt)²/2 + (AΔt)³/6 ≈ exp(AΔt),  A = ∂ẋ/∂x at (x, u),
+  /// the linearisation at the previous posterior. The truncation error is
+  /// ‖AΔt‖⁴/24 ≈ 4e-10 relative for ‖AΔt‖ ~ 1e-2 (Δt = 1 ms), far below the
+  /// error of freezing A over the step, O(Δt²‖Ȧ‖). dt in s; throws
+  /// std::invalid_argument unless dt is finite and > 0.
+  Vector18d Predict(const Vector18d& x, const Vector6d& u, double dt, Matrix18d* Phi) const;
+
+  /// y = h(x) (9, m) = CalcMeasurement; if H is not null it receives
+  /// ∂h/∂x (9×18) = CalcMeasurementJacobian.
+  Vector9d Measure(const Vector18d& x, Matrix9x18d* H) const;
+
+  const PlatformModel& platform() const { return model_; }
+  int prediction_substeps() const { return substeps_; }
+
+ private:
+  PlatformModel model_;
+  int substeps_;
+};
+
+using PlatformEkf = ExtendedKalmanFilter<PlatformFilterModel>;
+
+/// Q = diag(σ²) (18×18) from estimator.process_std. Does not validate.
+Matrix18d CalcProcessNoiseCovariance(const EstimatorOptions& estimator);
+
+/// P₀ = diag(σ²) (18×18) from estimator.initial_std; the point block uses
+/// max(sensors.point_std, kMinFilterSensorStd) when initial_std.point < 0.
+/// Does not validate.
+Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorOptions& sensors);
+
+/// R = diag(σ_l² ×6, σ_r² ×3) (9×9) with each σ floored at kMinFilterSensorStd.
+/// Does not validate.
+Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors);
+
+/// The filter at sample 0, before its first update: x̂₀ = [home pose; 0; 0;
+/// f̂ = 0; r̂ = y₀'s force point], P₀, Q, R as above. The caller then calls
+/// Update(first_measurement). Validates both options (InvalidParameter, see
+/// their Validate) and throws InvalidParameter("first_measurement") if y₀
+/// is not finite.
+PlatformEkf MakePlatformEkf(const PlatformModel& model, const EstimatorOptions& estimator,
+                            const SensorOptions& sensors, const Vector9d& first_measurement);
+
+}  // namespace stewart
