@@ -1,0 +1,98 @@
+#include "stewart/experiment/metrics.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace stewart {
+
+std::vector<std::pair<std::string, double>> Metrics::Named() const {
+  return {{"peak_z", peak_z},
+          {"peak_theta_y", peak_theta_y},
+          {"peak_angle", peak_angle},
+          {"rms_position_error", rms_position_error},
+          {"rms_angle_error", rms_angle_error},
+          {"force_settle_time", force_settle_time},
+          {"rms_force_error", rms_force_error},
+          {"rms_angular_velocity_error", rms_angular_velocity_error},
+          {"mean_nees", mean_nees},
+          {"steady_angle_error", steady_angle_error}};
+}
+
+MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold)
+    : home_(home), steady_from_(steady_from), settle_hold_(settle_hold) {}
+
+void MetricsAccumulator::OnSample(const Sample& s) {
+  using namespace state;
+  const Vector3d dt = s.chi.segment<3>(kPosition) - home_.head<3>();
+  const Vector3d dth = s.chi.segment<3>(kAngle) - home_.tail<3>();
+  ++n_;
+  m_.peak_z = std::max(m_.peak_z, std::abs(dt.z()));
+  if (std::abs(dth.y()) > std::abs(m_.peak_theta_y)) m_.peak_theta_y = dth.y();
+  m_.peak_angle = std::max(m_.peak_angle, dth.cwiseAbs().maxCoeff());
+  sum_pos2_ += dt.squaredNorm();
+  sum_ang2_ += dth.squaredNorm();
+  sum_w2_ += (s.x_hat.segment<3>(kAngularVelocity) - s.chi.segment<3>(kAngularVelocity)).squaredNorm();
+  if (s.t >= steady_from_ - 1e-9) {
+    ++n_steady_;
+    sum_steady2_ += dth.squaredNorm();
+  }
+
+  const bool force_on = s.f.squaredNorm() > 0;
+  if (force_on && !force_seen_) {
+    force_seen_ = true;
+    onset_time_ = s.t;
+  }
+  if (!force_seen_) {
+    // NEES of the 12 motion states, before the first onset (MODEL.md).
+    const Vector12d e = s.x_hat.head<12>() - s.chi;
+    const Eigen::LLT<Matrix12d> llt(s.P.topLeftCorner<12, 12>());
+    if (llt.info() == Eigen::Success) {
+      sum_nees_ += e.dot(llt.solve(e));
+      ++n_nees_;
+    }
+  }
+  if (force_on) {
+    const double err = (s.x_hat.segment<3>(kForce) - s.f).norm();
+    ++n_force_;
+    sum_force2_ += err * err;
+  }
+  // Settling: the first sample from which |f̂ − f| < 0.1 |f| holds for the next
+  // settle_hold seconds, measured against the force at its first onset.
+  if (force_seen_ && !settled_) {
+    const double err = (s.x_hat.segment<3>(kForce) - s.f).norm();
+    const bool within = force_on && err < 0.1 * s.f.norm();
+    if (!within) {
+      candidate_ = -1;
+    } else {
+      if (candidate_ < 0) candidate_ = s.t;
+      if (s.t - candidate_ >= settle_hold_ - 1e-9) {
+        settled_ = true;
+        m_.force_settle_time = candidate_ - onset_time_;
+      }
+    }
+  }
+}
+
+Metrics MetricsAccumulator::Result() const {
+  Metrics m = m_;
+  auto rms = [](double sum, long n) { return n > 0 ? std::sqrt(sum / n) : 0.0; };
+  m.rms_position_error = rms(sum_pos2_, n_);
+  m.rms_angle_error = rms(sum_ang2_, n_);
+  m.rms_angular_velocity_error = rms(sum_w2_, n_);
+  m.rms_force_error = rms(sum_force2_, n_force_);
+  if (n_nees_ > 0) m.mean_nees = sum_nees_ / n_nees_;
+  if (n_steady_ > 0) m.steady_angle_error = rms(sum_steady2_, n_steady_);
+  return m;
+}
+
+Metrics ComputeMetrics(const ScenarioConfig& config, ClosedLoopResult* result) {
+  config.Validate();
+  const PlatformModel model(config.platform);
+  MetricsAccumulator acc(model.home(), config.steady_from);
+  const ClosedLoopResult r = RunClosedLoop(config, &acc);
+  if (result != nullptr) *result = r;
+  return acc.Result();
+}
+
+}  // namespace stewart

@@ -1,0 +1,57 @@
+// The metrics of a run (MODEL.md "Metrics"; names as in the HDF5 `metrics`
+// group), accumulated sample by sample so that memory stays flat.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "stewart/sim/closed_loop.h"
+
+namespace stewart {
+
+struct Metrics {
+  double peak_z = 0;                      // m, max |z − z₀|
+  double peak_theta_y = 0;                // rad, the θy of largest magnitude, signed
+  double peak_angle = 0;                  // rad, max over samples and axes of |θ − θ₀|
+  double rms_position_error = 0;          // m, RMS of |t − t₀|
+  double rms_angle_error = 0;             // rad, RMS of |θ − θ₀|
+  double force_settle_time = std::numeric_limits<double>::quiet_NaN();  // s after onset; NaN: never
+  double rms_force_error = 0;             // N, RMS of |f̂ − f| while the force is on
+  double rms_angular_velocity_error = 0;  // rad/s, RMS of |ω̂ − ω|
+  double mean_nees = std::numeric_limits<double>::quiet_NaN();  // before the first onset
+  double steady_angle_error = std::numeric_limits<double>::quiet_NaN();  // rad, t ≥ steady_from
+
+  /// (name, value) in the order of the HDF5 layout.
+  std::vector<std::pair<std::string, double>> Named() const;
+};
+
+/// Accumulates Metrics from the samples of one run.
+class MetricsAccumulator : public SampleSink {
+ public:
+  /// `home`: the home pose q₀; `steady_from` (s): start of the window of
+  /// steady_angle_error; `settle_hold` (s): how long |f̂ − f| < 0.1|f| must
+  /// hold for the force to count as settled (0.2 s in MODEL.md).
+  MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold = 0.2);
+
+  void OnSample(const Sample& s) override;
+  /// The metrics of the samples seen so far.
+  Metrics Result() const;
+
+ private:
+  Vector6d home_;
+  double steady_from_, settle_hold_;
+  Metrics m_;
+  long n_ = 0, n_force_ = 0, n_nees_ = 0, n_steady_ = 0;
+  double sum_pos2_ = 0, sum_ang2_ = 0, sum_force2_ = 0, sum_w2_ = 0, sum_nees_ = 0, sum_steady2_ = 0;
+  bool force_seen_ = false;
+  double onset_time_ = 0;
+  double candidate_ = -1;  // start of the current run of settled samples; < 0: none
+  bool settled_ = false;
+};
+
+/// Metrics of a whole run of `config`: runs it (no trace kept).
+Metrics ComputeMetrics(const ScenarioConfig& config, ClosedLoopResult* result = nullptr);
+
+}  // namespace stewart

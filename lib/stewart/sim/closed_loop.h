@@ -1,0 +1,63 @@
+// The closed loop of MODEL.md, one sample at a time: measure y_k at t_k;
+// predict the filter from t_{k−1} (skipped at k = 0); update with y_k; compute
+// u_k = u₀ + K(x̂₁₂ − χ_ref) + u_ff; hold u_k while CVODE advances the plant
+// to t_{k+1}. Samples are streamed to a sink, so memory does not grow with
+// the duration.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "stewart/sim/scenario.h"
+
+namespace stewart {
+
+/// One sample of a run: the truth, the measurement, the estimate and the input.
+struct Sample {
+  long index = 0;
+  double t = 0;            // s
+  Vector12d chi;           // true [q; q̇] at t_k
+  Vector9d y;              // measurement at t_k
+  Vector18d x_hat;         // filter estimate after the update at t_k
+  Matrix18d P;             // filter covariance after the update
+  double nis = 0;          // normalised innovation squared of the update
+  Vector6d u;              // leg forces applied over [t_k, t_k+1), N
+  Vector6d u_ff;           // their feedforward part, N
+  Vector3d f;              // true external force over [t_k, t_k+1) (zero while off), N
+  Vector3d r;              // true force point at t_k, m
+};
+
+/// Receives every sample as the run goes.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void OnSample(const Sample& sample) = 0;
+};
+
+/// How a run ended: completed, or stopped by a numerical failure at `time`.
+struct RunStatus {
+  bool ok = true;
+  double time = 0;          // s, simulated time reached
+  std::string quantity;     // what failed, e.g. "plant", "filter"
+  std::string message;      // empty when ok
+};
+
+/// Outcome of RunClosedLoop.
+struct ClosedLoopResult {
+  RunStatus status;
+  long samples = 0;                 // samples delivered to the sink
+  IntegratorCounters counters;      // of the plant's integrator
+};
+
+/// Runs `config` (validated first: throws InvalidParameter) from home at rest
+/// over samples k = 0 … round(duration / sample_period), delivering each to
+/// `sink` (may be null). Numerical failures are returned in the status. When
+/// `cancel` is non-null and becomes true, the run stops at the next sample
+/// with status quantity "interrupted".
+ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
+                               const std::atomic<bool>* cancel = nullptr);
+
+/// Number of samples RunClosedLoop delivers for `config` (N + 1 for t_0 … t_N).
+long CountSamples(const ScenarioConfig& config);
+
+}  // namespace stewart

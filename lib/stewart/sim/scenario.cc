@@ -1,0 +1,123 @@
+#include "stewart/sim/scenario.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace stewart {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Switching times within this fraction of a sample of a boundary snap to it,
+// so that on = 2.0 with dt = 1e-3 switches at k = 2000 despite rounding.
+constexpr double kSnap = 1e-6;
+
+long FirstSampleAtOrAfter(double time, double dt) {
+  if (std::isinf(time)) return std::numeric_limits<long>::max();
+  return static_cast<long>(std::ceil(time / dt - kSnap));
+}
+
+std::string Str(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void RequirePositive(const char* field, double v) {
+  if (!std::isfinite(v) || !(v > 0)) {
+    throw InvalidParameter(field, "must be a positive finite number, got " + Str(v));
+  }
+}
+
+}  // namespace
+
+Vector3d ForcePointPath::At(double t) const {
+  if (kind == Kind::kFixed) return position;
+  const double phi = phase + 2 * kPi * t / period;
+  return Vector3d(radius * std::cos(phi), radius * std::sin(phi), 0.0);
+}
+
+long ForceProfile::OnSample(double dt) const { return FirstSampleAtOrAfter(on, dt); }
+long ForceProfile::OffSample(double dt) const { return FirstSampleAtOrAfter(off, dt); }
+
+ExternalLoad ForceProfile::MakeLoad(double dt) const {
+  const long k_on = OnSample(dt), k_off = OffSample(dt);
+  // The same products k·dt as the closed loop's sample times, so that the
+  // switch falls exactly on a sample boundary.
+  const double t_on = static_cast<double>(k_on) * dt;
+  const double t_off = k_off == std::numeric_limits<long>::max()
+                           ? std::numeric_limits<double>::infinity()
+                           : static_cast<double>(k_off) * dt;
+  ExternalLoad load;
+  const Vector3d f = vector;
+  load.force = [f, t_on, t_off](double t) -> Vector3d {
+    return (t >= t_on && t < t_off) ? f : Vector3d::Zero();
+  };
+  const ForcePointPath path = point;
+  load.point = [path](double t) -> Vector3d { return path.At(t); };
+  load.discontinuities.push_back(t_on);
+  if (std::isfinite(t_off)) load.discontinuities.push_back(t_off);
+  return load;
+}
+
+void ScenarioConfig::Validate() const {
+  platform.Validate();
+  plant.Validate();
+  controller.Validate();
+  estimator.Validate();
+  sensors.Validate();
+  RequirePositive("duration", duration);
+  RequirePositive("sample_period", sample_period);
+  if (sample_period > duration) {
+    throw InvalidParameter("sample_period", "must not exceed the duration " + Str(duration) +
+                                                ", got " + Str(sample_period));
+  }
+  if (!std::isfinite(steady_from) || steady_from < 0) {
+    throw InvalidParameter("metrics.steady_from", "must be finite and >= 0, got " + Str(steady_from));
+  }
+  if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
+  if (!std::isfinite(force.on) || force.on < 0) {
+    throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));
+  }
+  if (std::isnan(force.off) || !(force.on < force.off)) {
+    throw InvalidParameter("force.off", "must be later than force.on = " + Str(force.on) +
+                                            ", got " + Str(force.off));
+  }
+  if (force.point.kind == ForcePointPath::Kind::kFixed) {
+    if (!force.point.position.allFinite()) {
+      throw InvalidParameter("force.point.position", "must be finite");
+    }
+  } else {
+    RequirePositive("force.point.radius", force.point.radius);
+    RequirePositive("force.point.period", force.point.period);
+    if (!std::isfinite(force.point.phase)) {
+      throw InvalidParameter("force.point.phase", "must be finite");
+    }
+  }
+}
+
+std::vector<std::string> PaperScenarioNames() {
+  return {"step-without-feedforward", "step-with-feedforward", "circle", "circle-noisy"};
+}
+
+ScenarioConfig PaperScenario(const std::string& name) {
+  ScenarioConfig c;  // the defaults are the reference platform and the step force
+  if (name == "step-without-feedforward") {
+    c.controller.feedforward = false;
+  } else if (name == "step-with-feedforward") {
+    c.controller.feedforward = true;
+  } else if (name == "circle" || name == "circle-noisy") {
+    c.duration = 10.0;
+    c.force.on = 1.0;
+    c.force.off = std::numeric_limits<double>::infinity();
+    c.force.point.kind = ForcePointPath::Kind::kCircle;
+    c.force.point.radius = 0.4;
+    c.force.point.period = 2.0;
+    if (name == "circle-noisy") c.sensors.point_std = 0.05;  // truth and filter
+  } else {
+    throw std::invalid_argument("unknown paper scenario '" + name + "'");
+  }
+  return c;
+}
+
+}  // namespace stewart

@@ -1,0 +1,75 @@
+// A closed-loop experiment, fully specified: platform, plant, controller,
+// estimator, sensors, external force and timing (MODEL.md "Scenarios" and
+// "Sampling, plant and noise"). Plain structs with defaults and Validate().
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "stewart/control/controller.h"
+#include "stewart/estimation/platform_filter.h"
+#include "stewart/model/platform_model.h"
+#include "stewart/sim/cvode_plant.h"
+#include "stewart/sim/external_load.h"
+
+namespace stewart {
+
+/// The point of application r(t) of the external force.
+struct ForcePointPath {
+  enum class Kind { kFixed, kCircle };
+  Kind kind = Kind::kFixed;
+  Vector3d position{0.1, 0.0, 0.0};  // m, W axes from the platform origin (kFixed)
+  double radius = 0.4;               // m (kCircle): r(t) = radius (cos φ, sin φ, 0)
+  double period = 2.0;               // s per turn, counter-clockwise seen from +z (kCircle)
+  double phase = 0.0;                // rad, φ(0) (kCircle); φ(t) = phase + 2π t / period
+
+  /// r(t) (m, W axes); continuous in t.
+  Vector3d At(double t) const;
+};
+
+/// The external force: a constant vector switched on and off by sample index
+/// (it acts over [t_k, t_k+1) when on ≤ t_k < off), applied at a point path.
+struct ForceProfile {
+  Vector3d vector{1.0, -0.5, 7.0};  // N, in W (the paper's force)
+  double on = 2.0;                  // s
+  double off = 4.0;                 // s; +infinity for "until the end"
+  ForcePointPath point;
+
+  /// First sample index k with t_k = k·dt ≥ on (and likewise for off).
+  long OnSample(double dt) const;
+  long OffSample(double dt) const;
+  /// The load the plant integrates: the force is on over
+  /// [OnSample·dt, OffSample·dt), jumps listed as discontinuities.
+  ExternalLoad MakeLoad(double dt) const;
+};
+
+/// Everything one closed-loop run needs.
+struct ScenarioConfig {
+  PlatformParameters platform;
+  PlantOptions plant;
+  ControllerOptions controller;
+  EstimatorOptions estimator;
+  SensorOptions sensors;
+  ForceProfile force;
+  double duration = 8.0;         // s
+  double sample_period = 1e-3;   // s
+  std::uint64_t seed = 1;        // measurement-noise generator
+  double steady_from = 4.0;      // s, start of the window of steady_angle_error
+
+  /// Throws InvalidParameter naming the field of the first invalid value
+  /// (non-positive duration or sample period, on ≥ off, non-finite force, a
+  /// circle with non-positive radius or period, and each sub-struct's own).
+  void Validate() const;
+};
+
+/// The paper's experiments (MODEL.md "Scenarios"): "step-without-feedforward"
+/// (Fig. 6), "step-with-feedforward" (Figs. 7–9), "circle" (Figs. 10–12) and
+/// "circle-noisy" (Figs. 13–15). Throws std::invalid_argument for another name.
+ScenarioConfig PaperScenario(const std::string& name);
+
+/// The names PaperScenario accepts, in the paper's order.
+std::vector<std::string> PaperScenarioNames();
+
+}  // namespace stewart

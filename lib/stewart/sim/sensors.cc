@@ -1,0 +1,22 @@
+#include "stewart/sim/sensors.h"
+
+#include "stewart/model/kinematics.h"
+
+namespace stewart {
+
+SensorSimulator::SensorSimulator(const PlatformModel& model, const SensorOptions& options,
+                                 std::uint64_t seed)
+    : model_(model), options_(options), generator_(seed) {
+  options_.Validate();
+}
+
+Vector9d SensorSimulator::Measure(const Vector12d& chi, const Vector3d& r) {
+  Vector9d y;
+  y.segment<6>(measurement::kLegLengths) = CalcLegLengths(model_, chi.head<6>());
+  y.segment<3>(measurement::kPoint) = r;
+  for (int i = 0; i < 6; ++i) y(i) += options_.leg_length_std * normal_(generator_);
+  for (int i = 6; i < 9; ++i) y(i) += options_.point_std * normal_(generator_);
+  return y;
+}
+
+}  // namespace stewart

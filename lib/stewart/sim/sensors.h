@@ -1,0 +1,32 @@
+// The sensors of the plant (MODEL.md "Sampling, plant and noise"): six leg
+// encoders and the force point, each with zero-mean Gaussian noise of its own
+// standard deviation, from one seeded generator.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "stewart/estimation/platform_filter.h"
+#include "stewart/model/platform_model.h"
+
+namespace stewart {
+
+/// Noisy measurements y = [l₁ … l₆; r] (9) of the true state.
+class SensorSimulator {
+ public:
+  /// Same seed ⇒ the same noise sequence, bit for bit. Nine standard-normal
+  /// draws are taken per sample whatever the σ, so runs that differ only in
+  /// a σ see the same noise, scaled.
+  SensorSimulator(const PlatformModel& model, const SensorOptions& options, std::uint64_t seed);
+
+  /// y at the true plant state χ (12) with the true force point r (m, W).
+  Vector9d Measure(const Vector12d& chi, const Vector3d& r);
+
+ private:
+  PlatformModel model_;
+  SensorOptions options_;
+  std::mt19937_64 generator_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace stewart
