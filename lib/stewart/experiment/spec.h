@@ -1,0 +1,76 @@
+// An experiment as read from a YAML spec (the experiment-file contract of the
+// README): one or more runs, each a fully resolved ScenarioConfig, optionally
+// expanded over a sweep grid. Plain structs; yaml-cpp appears only in
+// spec_yaml.cc.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "stewart/sim/scenario.h"
+
+namespace stewart {
+
+/// Bad input in a spec file or a --set override: one line naming the file,
+/// the line and column (1-based; 0 when unknown) and the dotted key.
+class SpecError : public std::runtime_error {
+ public:
+  SpecError(std::string file, int line, int column, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_, column_;
+  std::string key_;
+};
+
+/// One run of an experiment: a group in the trace file.
+struct RunSpec {
+  std::string name;       // HDF5 group name; "<run>/<index>" for a sweep point
+  ScenarioConfig config;  // validated
+  int output_every = 1;   // keep every Nth sample in the trace
+  std::string resolved_yaml;  // the fully resolved spec of this run, as YAML text
+  // Sweep bookkeeping (empty / −1 when the run is not a sweep point).
+  std::string base_run;   // the run this point was expanded from
+  int sweep_index = -1;   // index of the point in the grid (row of /summary)
+  std::vector<std::pair<std::string, std::string>> swept_values;  // dotted key → YAML value
+};
+
+/// A whole experiment file, after `runs:` overrides, `--set` overrides and
+/// sweep expansion.
+struct ExperimentSpec {
+  std::string name;    // `name:` of the spec (default output results/<name>.h5)
+  std::string source;  // the file it came from
+  std::vector<RunSpec> runs;
+  bool is_sweep = false;
+  std::vector<std::string> sweep_keys;  // the swept dotted keys, in grid order
+};
+
+/// Reads, overrides (`KEY=VALUE`, value parsed as YAML, key a dotted path:
+/// `sensors.point_std=0.05`, `runs.0.controller.feedforward=false`,
+/// `runs.with-feedforward.force.on=1`), expands and validates a spec file.
+/// Throws SpecError on any bad input.
+ExperimentSpec LoadExperimentSpec(const std::string& path,
+                                  const std::vector<std::string>& overrides = {});
+
+/// The same from YAML text; `source` names it in error messages.
+ExperimentSpec ParseExperimentSpec(const std::string& yaml_text, const std::string& source,
+                                   const std::vector<std::string>& overrides = {});
+
+/// One documented key of the spec: for the README table and `--help`.
+struct SpecKeyDoc {
+  std::string key;            // dotted path
+  std::string default_value;  // as YAML
+  std::string unit;
+  std::string meaning;
+};
+
+/// Every key of the spec with its default, unit and meaning, in file order.
+std::vector<SpecKeyDoc> DocumentSpecKeys();
+
+}  // namespace stewart

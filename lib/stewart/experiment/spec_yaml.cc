@@ -1,0 +1,1250 @@
+// The YAML experiment spec (spec.h): reading, `runs:` merging, `--set`
+// overrides, sweep expansion, validation with file:line:column errors, the
+// resolved YAML of every run and the key documentation. The only file of the
+// project that includes yaml-cpp.
+//
+// Design. Every layer of a spec (the top-level keys, each run's overrides,
+// each `--set`, each sweep value) is flattened into leaves: dotted key →
+// (YAML value, where it came from). Merging layers is then replacing leaves,
+// which gives "maps merge recursively, scalars and sequences replace" for
+// free, and every final value still knows its file, line and column, so a
+// Validate() failure far from the parser points at the line that set it.
+// The one exception to plain replacing: a layer that changes
+// force.point.path drops the point keys of the earlier layers, so that
+// `{path: circle}` over a fixed point does not inherit `position`.
+// Defaults are never written into a layer: a resolved run starts from a
+// default-constructed ScenarioConfig, and its resolved YAML is that config
+// serialised back, so no default number is duplicated here.
+#include "stewart/experiment/spec.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "stewart/model/platform_model.h"
+
+namespace stewart {
+namespace {
+
+// ---------------------------------------------------------------------------
+// Errors and locations.
+
+std::string OneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return text;
+}
+
+std::string FormatSpecError(const std::string& file, int line, int column, const std::string& key,
+                            const std::string& message) {
+  std::string s = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+  if (!key.empty()) s += key + ": ";
+  return OneLine(s + message);
+}
+
+/// Where a layer came from: a spec file, or one `--set` argument.
+struct Source {
+  std::string file;          // file name, or "--set"
+  bool is_override = false;  // a --set argument: line 0, columns within `argument`
+  int column_offset = 0;     // 0-based column of the YAML value within `argument`
+  std::string argument;      // the whole KEY=VALUE (overrides only)
+};
+using SourcePtr = std::shared_ptr<const Source>;
+
+struct Location {
+  std::string file;
+  int line = 0;        // 1-based, 0 when unknown
+  int column = 0;      // 1-based, 0 when unknown
+  std::string suffix;  // appended to messages, e.g. " (in --set 'a=b')"
+};
+
+Location LocationOf(const YAML::Node& node, const Source& source) {
+  Location loc;
+  loc.file = source.file;
+  const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+  if (source.is_override) {
+    loc.line = 0;
+    loc.column = source.column_offset + (mark.is_null() ? 0 : mark.column) + 1;
+    loc.suffix = " (in --set '" + source.argument + "')";
+  } else if (!mark.is_null()) {
+    loc.line = mark.line + 1;
+    loc.column = mark.column + 1;
+  }
+  return loc;
+}
+
+[[noreturn]] void Fail(const Location& loc, const std::string& key, const std::string& message) {
+  throw SpecError(loc.file, loc.line, loc.column, key, message + loc.suffix);
+}
+
+/// A short description of a node for "expected X, got Y" messages.
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Scalar:
+      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\"" : "'" + node.Scalar() + "'";
+    default:
+      return "nothing (null)";
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Numbers: YAML 1.2 core-schema syntax, parsed without locale.
+
+std::string FormatReal(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
+  std::string s(buf, res.ptr);
+  const auto e = s.find('e');
+  if (e != std::string::npos) {
+    std::string mantissa = s.substr(0, e);
+    if (mantissa.find('.') == std::string::npos) mantissa += ".0";
+    return mantissa + "e" + std::to_string(std::stoi(s.substr(e + 1)));
+  }
+  if (s.find('.') == std::string::npos) s += ".0";
+  return s;
+}
+
+bool ParseRealText(const std::string& text, double* out) {
+  static const std::regex kFloat(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
+  static const std::regex kInf(R"([-+]?\.(inf|Inf|INF))");
+  static const std::regex kNan(R"(\.(nan|NaN|NAN))");
+  if (std::regex_match(text, kInf)) {
+    *out = text[0] == '-' ? -std::numeric_limits<double>::infinity()
+                          : std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (std::regex_match(text, kNan)) {
+    *out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (!std::regex_match(text, kFloat)) return false;
+  const char* first = text.data() + (text[0] == '+' ? 1 : 0);
+  const char* last = text.data() + text.size();
+  const auto res = std::from_chars(first, last, *out);
+  // Out of range (1e999) is reported as such rather than silently clamped.
+  return res.ec == std::errc() && res.ptr == last;
+}
+
+bool ParseIntegerText(const std::string& text, long long* out) {
+  static const std::regex kInt(R"([-+]?[0-9]+)");
+  if (!std::regex_match(text, kInt)) return false;
+  const char* first = text.data() + (text[0] == '+' ? 1 : 0);
+  const char* last = text.data() + text.size();
+  const auto res = std::from_chars(first, last, *out);
+  return res.ec == std::errc() && res.ptr == last;
+}
+
+// ---------------------------------------------------------------------------
+// The key table: every leaf key of the spec, in file order.
+
+/// A run being resolved: the config plus the keys that are not part of it.
+struct Resolved {
+  std::string name = "experiment";
+  ScenarioConfig config;
+  int output_every = 1;
+};
+
+enum class Kind { kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice };
+enum class PointPath { kAny, kFixed, kCircle };
+
+struct KeySpec {
+  std::string key;
+  Kind kind = Kind::kReal;
+  std::string unit;
+  std::string meaning;
+  int size = 1;                               // kReal, kRealOrNull: 1; kReals: N
+  double* (*reals)(Resolved&) = nullptr;      // kReal, kRealOrNull, kReals
+  double null_value = 0;                      // kRealOrNull: the value null stands for
+  bool reject_negative = false;               // kRealOrNull: a negative number is an error
+  std::string* (*text)(Resolved&) = nullptr;  // kText
+  bool* (*flag)(Resolved&) = nullptr;         // kBool
+  std::uint64_t* (*unsigned_value)(Resolved&) = nullptr;  // kUnsigned
+  int* (*integer)(Resolved&) = nullptr;                   // kInt
+  std::vector<std::string> choices;                       // kChoice, by enum value
+  int (*get_choice)(const Resolved&) = nullptr;
+  void (*set_choice)(Resolved&, int) = nullptr;
+  PointPath applies = PointPath::kAny;  // force.point keys of one path only
+};
+
+KeySpec Key(std::string key, Kind kind, std::string unit, std::string meaning) {
+  KeySpec k;
+  k.key = std::move(key);
+  k.kind = kind;
+  k.unit = std::move(unit);
+  k.meaning = std::move(meaning);
+  return k;
+}
+KeySpec Real(std::string key, std::string unit, std::string meaning, double* (*get)(Resolved&)) {
+  KeySpec k = Key(std::move(key), Kind::kReal, std::move(unit), std::move(meaning));
+  k.reals = get;
+  return k;
+}
+KeySpec Reals(std::string key, int size, std::string unit, std::string meaning,
+              double* (*get)(Resolved&)) {
+  KeySpec k = Key(std::move(key), Kind::kReals, std::move(unit), std::move(meaning));
+  k.reals = get;
+  k.size = size;
+  return k;
+}
+KeySpec Int(std::string key, std::string unit, std::string meaning, int* (*get)(Resolved&)) {
+  KeySpec k = Key(std::move(key), Kind::kInt, std::move(unit), std::move(meaning));
+  k.integer = get;
+  return k;
+}
+
+std::vector<KeySpec> MakeKeyTable() {
+  std::vector<KeySpec> t;
+  {
+    KeySpec k = Key("name", Kind::kText, "",
+                    "experiment name: the output results/<name>.h5 and, without runs:, the run's "
+                    "name (non-empty, no '/')");
+    k.text = [](Resolved& r) { return &r.name; };
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Key("seed", Kind::kUnsigned, "",
+                    "seed of the measurement-noise generator (non-negative integer)");
+    k.unsigned_value = [](Resolved& r) { return &r.config.seed; };
+    t.push_back(k);
+  }
+  t.push_back(
+      Real("duration", "s", "simulated time", [](Resolved& r) { return &r.config.duration; }));
+  t.push_back(Real("sample_period", "s",
+                   "sample period of sensors, estimator and controller (zero-order hold)",
+                   [](Resolved& r) { return &r.config.sample_period; }));
+  t.push_back(Real("platform.base_radius", "m", "radius of the circle of base joints (plane z = 0)",
+                   [](Resolved& r) { return &r.config.platform.base_radius; }));
+  t.push_back(Real("platform.platform_radius", "m", "radius of the circle of platform joints",
+                   [](Resolved& r) { return &r.config.platform.platform_radius; }));
+  t.push_back(Reals("platform.base_angles_deg", 6, "deg", "angles of the six base joints",
+                    [](Resolved& r) { return r.config.platform.base_angles_deg.data(); }));
+  t.push_back(Reals("platform.platform_angles_deg", 6, "deg", "angles of the six platform joints",
+                    [](Resolved& r) { return r.config.platform.platform_angles_deg.data(); }));
+  t.push_back(Reals("platform.home", 6, "m, rad",
+                    "home pose [x, y, z, θx, θy, θz]: initial pose and reference of the controller",
+                    [](Resolved& r) { return r.config.platform.home.data(); }));
+  t.push_back(Real("platform.mass", "kg", "mass of the platform",
+                   [](Resolved& r) { return &r.config.platform.mass; }));
+  t.push_back(Reals("platform.inertia", 3, "kg·m²",
+                    "principal moments of inertia about the centre of mass, platform axes",
+                    [](Resolved& r) { return r.config.platform.inertia.data(); }));
+  t.push_back(Real("platform.gravity", "m/s²", "gravitational acceleration, along −z",
+                   [](Resolved& r) { return &r.config.platform.gravity; }));
+  {
+    KeySpec k = Key("plant.method", Kind::kChoice, "",
+                    "CVODE method: bdf (BDF, Newton, dense Jacobian) or adams (Adams–Moulton, "
+                    "fixed point)");
+    k.choices = {"bdf", "adams"};  // in the order of PlantOptions::Method
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.plant.method); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.plant.method = static_cast<PlantOptions::Method>(v);
+    };
+    t.push_back(k);
+  }
+  t.push_back(Real("plant.rtol", "", "CVODE relative tolerance",
+                   [](Resolved& r) { return &r.config.plant.rtol; }));
+  t.push_back(Real("plant.atol", "state units", "CVODE absolute tolerance",
+                   [](Resolved& r) { return &r.config.plant.atol; }));
+  t.push_back(Int("plant.max_steps", "", "maximum CVODE steps within one integration piece",
+                  [](Resolved& r) { return &r.config.plant.max_steps; }));
+  t.push_back(Reals("controller.poles", 2, "1/s",
+                    "closed-loop poles (λ₁, λ₂) of every axis, both negative",
+                    [](Resolved& r) { return r.config.controller.poles.data(); }));
+  {
+    KeySpec k = Key("controller.feedforward", Kind::kBool, "",
+                    "cancel the estimated external wrench (true or false)");
+    k.flag = [](Resolved& r) { return &r.config.controller.feedforward; };
+    t.push_back(k);
+  }
+  t.push_back(Real("estimator.process_std.position", "m",
+                   "per-step process-noise std of the position",
+                   [](Resolved& r) { return &r.config.estimator.process_std.position; }));
+  t.push_back(Real("estimator.process_std.angle", "rad", "per-step process-noise std of the angles",
+                   [](Resolved& r) { return &r.config.estimator.process_std.angle; }));
+  t.push_back(Real("estimator.process_std.velocity", "m/s",
+                   "per-step process-noise std of the linear velocity",
+                   [](Resolved& r) { return &r.config.estimator.process_std.velocity; }));
+  t.push_back(Real("estimator.process_std.angular_velocity", "rad/s",
+                   "per-step process-noise std of the angular velocity",
+                   [](Resolved& r) { return &r.config.estimator.process_std.angular_velocity; }));
+  t.push_back(Real("estimator.process_std.force", "N",
+                   "per-step process-noise std of the external force",
+                   [](Resolved& r) { return &r.config.estimator.process_std.force; }));
+  t.push_back(Real("estimator.process_std.point", "m",
+                   "per-step process-noise std of the force point",
+                   [](Resolved& r) { return &r.config.estimator.process_std.point; }));
+  t.push_back(Real("estimator.initial_std.position", "m", "initial std of the position estimate",
+                   [](Resolved& r) { return &r.config.estimator.initial_std.position; }));
+  t.push_back(Real("estimator.initial_std.angle", "rad", "initial std of the angle estimate",
+                   [](Resolved& r) { return &r.config.estimator.initial_std.angle; }));
+  t.push_back(Real("estimator.initial_std.velocity", "m/s",
+                   "initial std of the linear-velocity estimate",
+                   [](Resolved& r) { return &r.config.estimator.initial_std.velocity; }));
+  t.push_back(Real("estimator.initial_std.angular_velocity", "rad/s",
+                   "initial std of the angular-velocity estimate",
+                   [](Resolved& r) { return &r.config.estimator.initial_std.angular_velocity; }));
+  t.push_back(Real("estimator.initial_std.force", "N", "initial std of the force estimate",
+                   [](Resolved& r) { return &r.config.estimator.initial_std.force; }));
+  {
+    KeySpec k = Key("estimator.initial_std.point", Kind::kRealOrNull, "m",
+                    "initial std of the force-point estimate; null: the sensors' point_std");
+    k.reals = [](Resolved& r) { return &r.config.estimator.initial_std.point; };
+    k.null_value = EstimatorOptions{}.initial_std.point;  // the struct's sentinel
+    k.reject_negative = true;
+    t.push_back(k);
+  }
+  t.push_back(Int("estimator.prediction_substeps", "", "RK4 steps per prediction interval",
+                  [](Resolved& r) { return &r.config.estimator.prediction_substeps; }));
+  t.push_back(Real("sensors.leg_length_std", "m", "noise std of each measured leg length",
+                   [](Resolved& r) { return &r.config.sensors.leg_length_std; }));
+  t.push_back(Real("sensors.point_std", "m",
+                   "noise std of each coordinate of the measured force point",
+                   [](Resolved& r) { return &r.config.sensors.point_std; }));
+  t.push_back(Reals("force.vector", 3, "N", "external force, base-frame axes",
+                    [](Resolved& r) { return r.config.force.vector.data(); }));
+  t.push_back(Real("force.on", "s", "time the force switches on",
+                   [](Resolved& r) { return &r.config.force.on; }));
+  {
+    KeySpec k = Key("force.off", Kind::kRealOrNull, "s",
+                    "time the force switches off; null or .inf: never");
+    k.reals = [](Resolved& r) { return &r.config.force.off; };
+    k.null_value = std::numeric_limits<double>::infinity();
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Key("force.point.path", Kind::kChoice, "",
+                    "path of the point of application: fixed (position) or circle (radius, "
+                    "period, phase)");
+    k.choices = {"fixed", "circle"};  // in the order of ForcePointPath::Kind
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.force.point.kind); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.force.point.kind = static_cast<ForcePointPath::Kind>(v);
+    };
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Reals("force.point.position", 3, "m",
+                      "(fixed) point of application from the platform origin, base-frame axes",
+                      [](Resolved& r) { return r.config.force.point.position.data(); });
+    k.applies = PointPath::kFixed;
+    t.push_back(k);
+  }
+  {
+    KeySpec k =
+        Real("force.point.radius", "m", "(circle) radius of r(t) = radius (cos φ, sin φ, 0)",
+             [](Resolved& r) { return &r.config.force.point.radius; });
+    k.applies = PointPath::kCircle;
+    t.push_back(k);
+  }
+  {
+    KeySpec k =
+        Real("force.point.period", "s", "(circle) time of one counter-clockwise turn, seen from +z",
+             [](Resolved& r) { return &r.config.force.point.period; });
+    k.applies = PointPath::kCircle;
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Real("force.point.phase", "rad", "(circle) angle φ at t = 0",
+                     [](Resolved& r) { return &r.config.force.point.phase; });
+    k.applies = PointPath::kCircle;
+    t.push_back(k);
+  }
+  t.push_back(Real("metrics.steady_from", "s", "start of the window of steady_angle_error",
+                   [](Resolved& r) { return &r.config.steady_from; }));
+  t.push_back(Int("output.every", "", "keep every Nth sample in the trace (positive integer)",
+                  [](Resolved& r) { return &r.output_every; }));
+  return t;
+}
+
+const std::vector<KeySpec>& KeyTable() {
+  static const std::vector<KeySpec> table = MakeKeyTable();
+  return table;
+}
+
+const KeySpec* FindLeaf(const std::string& key) {
+  for (const KeySpec& k : KeyTable()) {
+    if (k.key == key) return &k;
+  }
+  return nullptr;
+}
+
+/// The keys that name maps of leaves ("platform", "estimator.process_std", …).
+const std::set<std::string>& MapKeys() {
+  static const std::set<std::string> maps = [] {
+    std::set<std::string> s;
+    for (const KeySpec& k : KeyTable()) {
+      for (auto dot = k.key.find('.'); dot != std::string::npos; dot = k.key.find('.', dot + 1)) {
+        s.insert(k.key.substr(0, dot));
+      }
+    }
+    return s;
+  }();
+  return maps;
+}
+
+bool IsMapKey(const std::string& key) { return key.empty() || MapKeys().count(key) > 0; }
+
+const char kPointPathKey[] = "force.point.path";
+const char kPointPrefix[] = "force.point.";
+
+// ---------------------------------------------------------------------------
+// "Did you mean": the known key nearest by edit distance.
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string Suggest(const std::string& key, bool with_structure) {
+  std::vector<std::string> candidates;
+  for (const KeySpec& k : KeyTable()) candidates.push_back(k.key);
+  candidates.insert(candidates.end(), MapKeys().begin(), MapKeys().end());
+  if (with_structure) {
+    candidates.push_back("runs");
+    candidates.push_back("sweep");
+  }
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : candidates) {
+    const std::size_t d = EditDistance(key, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+[[noreturn]] void FailUnknownKey(const Location& loc, const std::string& key, bool with_structure) {
+  Fail(loc, key, "unknown key; did you mean '" + Suggest(key, with_structure) + "'?");
+}
+
+// ---------------------------------------------------------------------------
+// Layers of leaves.
+
+// yaml-cpp nodes are references: assigning one Node to another writes
+// through to the node it refers to (and so into the parsed document). Nodes
+// are therefore only ever copy-constructed here, never assigned: layers are
+// maps updated by erase + emplace (Put), and what must be remembered about a
+// node beyond its value is kept as a Location.
+struct Leaf {
+  YAML::Node value;
+  YAML::Node locator;  // the node errors point at: the value, or its key when the value is empty
+  SourcePtr source;
+};
+using Layer = std::map<std::string, Leaf>;
+
+void Put(Layer& layer, const std::string& key, const Leaf& leaf) {
+  layer.erase(key);
+  layer.emplace(key, leaf);
+}
+
+Location LocationOf(const Leaf& leaf) { return LocationOf(leaf.locator, *leaf.source); }
+
+std::string Join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+/// Throws on a non-scalar or repeated key of a map (yaml-cpp keeps duplicates).
+void CheckMapKeys(const YAML::Node& map, const std::string& prefix, const Source& source) {
+  std::map<std::string, YAML::Node> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      Fail(LocationOf(it->first, source), prefix.empty() ? "(key)" : prefix,
+           "keys must be plain names, got " + Describe(it->first));
+    }
+    const std::string& name = it->first.Scalar();
+    const auto found = seen.find(name);
+    if (found != seen.end()) {
+      const Location first = LocationOf(found->second, source);
+      Fail(LocationOf(it->first, source), Join(prefix, name),
+           "duplicate key (first given at line " + std::to_string(first.line) + ")");
+    }
+    seen.emplace(name, it->first);
+  }
+}
+
+void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r);
+
+/// Flattens `node`, the value of the known key `key` ("" for a whole
+/// document), into leaves. `key_node` is the node of its key, if any.
+void Flatten(const YAML::Node& node, const YAML::Node* key_node, const std::string& key,
+             const SourcePtr& source, Layer& out) {
+  if (const KeySpec* spec = FindLeaf(key)) {
+    // An empty value (`off:`) has no mark of its own: point at its key.
+    const Leaf leaf{node, node.IsNull() && key_node ? *key_node : node, source};
+    Resolved scratch;  // type-check now, even if a later layer replaces the value
+    DecodeLeaf(*spec, leaf, scratch);
+    Put(out, key, leaf);
+    return;
+  }
+  if (node.IsNull()) return;  // `platform:` with every child commented out
+  if (!node.IsMap()) {
+    Fail(LocationOf(node, *source), key, "expected a map of keys, got " + Describe(node));
+  }
+  CheckMapKeys(node, key, *source);
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string child = Join(key, it->first.Scalar());
+    if (!FindLeaf(child) && !IsMapKey(child)) {
+      FailUnknownKey(LocationOf(it->first, *source), child, key.empty());
+    }
+    Flatten(it->second, &it->first, child, source, out);
+  }
+}
+
+std::string PathOf(const Layer& layer) {
+  const auto it = layer.find(kPointPathKey);
+  return it == layer.end() ? "" : it->second.value.Scalar();
+}
+
+/// `target` ← `layer`: leaves replace leaves, except that a layer changing
+/// force.point.path drops the earlier point keys of the other path.
+void Merge(Layer& target, const Layer& layer) {
+  const std::string new_path = PathOf(layer);
+  if (!new_path.empty()) {
+    std::string old_path = PathOf(target);
+    if (old_path.empty()) {  // the default path
+      const KeySpec& path_spec = *FindLeaf(kPointPathKey);
+      old_path = path_spec.choices[path_spec.get_choice(Resolved{})];
+    }
+    if (new_path != old_path) {
+      for (auto it = target.begin(); it != target.end();) {
+        it = it->first.rfind(kPointPrefix, 0) == 0 ? target.erase(it) : std::next(it);
+      }
+    }
+  }
+  for (const auto& [key, leaf] : layer) Put(target, key, leaf);
+}
+
+// ---------------------------------------------------------------------------
+// Leaves → Resolved.
+
+double DecodeReal(const YAML::Node& node, const std::string& key, const Location& loc) {
+  double v = 0;
+  if (!node.IsScalar() || node.Tag() == "!" || !ParseRealText(node.Scalar(), &v)) {
+    Fail(loc, key, "expected a number, got " + Describe(node));
+  }
+  return v;
+}
+
+long long DecodeInteger(const YAML::Node& node, const std::string& key, const Location& loc) {
+  long long v = 0;
+  if (!node.IsScalar() || node.Tag() == "!" || !ParseIntegerText(node.Scalar(), &v)) {
+    Fail(loc, key, "expected an integer, got " + Describe(node));
+  }
+  return v;
+}
+
+void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
+  const YAML::Node& node = leaf.value;
+  const Location loc = LocationOf(leaf);
+  switch (spec.kind) {
+    case Kind::kText:
+      if (!node.IsScalar()) Fail(loc, spec.key, "expected a string, got " + Describe(node));
+      *spec.text(r) = node.Scalar();
+      return;
+    case Kind::kBool: {
+      static const std::set<std::string> kTrue{"true", "True", "TRUE"};
+      static const std::set<std::string> kFalse{"false", "False", "FALSE"};
+      if (!node.IsScalar() || node.Tag() == "!" ||
+          (!kTrue.count(node.Scalar()) && !kFalse.count(node.Scalar()))) {
+        Fail(loc, spec.key, "expected true or false, got " + Describe(node));
+      }
+      *spec.flag(r) = kTrue.count(node.Scalar()) > 0;
+      return;
+    }
+    case Kind::kReal:
+      *spec.reals(r) = DecodeReal(node, spec.key, loc);
+      return;
+    case Kind::kRealOrNull:
+      if (node.IsNull()) {
+        *spec.reals(r) = spec.null_value;
+        return;
+      }
+      *spec.reals(r) = DecodeReal(node, spec.key, loc);
+      if (spec.reject_negative && *spec.reals(r) < 0) {
+        Fail(loc, spec.key, "must be > 0 (or null for the default), got " + node.Scalar());
+      }
+      return;
+    case Kind::kReals: {
+      const std::string expected = "a sequence of " + std::to_string(spec.size) + " numbers";
+      if (!node.IsSequence())
+        Fail(loc, spec.key, "expected " + expected + ", got " + Describe(node));
+      if (static_cast<int>(node.size()) != spec.size) {
+        Fail(loc, spec.key,
+             "expected " + expected + ", got " + std::to_string(node.size()) + " element" +
+                 (node.size() == 1 ? "" : "s"));
+      }
+      double* out = spec.reals(r);
+      for (int i = 0; i < spec.size; ++i) {
+        const YAML::Node element = node[i];
+        out[i] = DecodeReal(element, spec.key + "[" + std::to_string(i) + "]",
+                            LocationOf(element, *leaf.source));
+      }
+      return;
+    }
+    case Kind::kUnsigned: {
+      const std::string text = node.IsScalar() ? node.Scalar() : "";
+      const auto digits = text.find_first_not_of('+');
+      std::uint64_t v = 0;
+      if (!text.empty() && text[0] == '-') {
+        DecodeInteger(node, spec.key, loc);  // "expected an integer" for "-1.5"
+        Fail(loc, spec.key, "must be a non-negative integer, got " + text);
+      }
+      if (!node.IsScalar() || node.Tag() == "!" || digits > 1 || text.empty() ||
+          text.find_first_not_of("0123456789", digits) != std::string::npos ||
+          std::from_chars(text.data() + digits, text.data() + text.size(), v).ec != std::errc()) {
+        Fail(loc, spec.key, "expected a non-negative integer, got " + Describe(node));
+      }
+      *spec.unsigned_value(r) = v;
+      return;
+    }
+    case Kind::kInt: {
+      const long long v = DecodeInteger(node, spec.key, loc);
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+        Fail(loc, spec.key, "integer out of range: " + node.Scalar());
+      }
+      *spec.integer(r) = static_cast<int>(v);
+      return;
+    }
+    case Kind::kChoice: {
+      for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+        if (node.IsScalar() && node.Tag() != "!" && node.Scalar() == spec.choices[i]) {
+          spec.set_choice(r, static_cast<int>(i));
+          return;
+        }
+      }
+      std::string allowed;
+      for (const std::string& c : spec.choices) allowed += (allowed.empty() ? "" : ", ") + c;
+      Fail(loc, spec.key, "unknown value " + Describe(node) + "; expected one of: " + allowed);
+    }
+  }
+}
+
+/// Decodes merged leaves over a default config (no validation).
+Resolved Decode(const Layer& leaves) {
+  Resolved r;
+  const KeySpec& path_spec = *FindLeaf(kPointPathKey);
+  if (const auto it = leaves.find(kPointPathKey); it != leaves.end()) {
+    DecodeLeaf(path_spec, it->second, r);
+  }
+  const PointPath path = r.config.force.point.kind == ForcePointPath::Kind::kFixed
+                             ? PointPath::kFixed
+                             : PointPath::kCircle;
+  for (const KeySpec& spec : KeyTable()) {
+    const auto it = leaves.find(spec.key);
+    if (it == leaves.end()) continue;
+    if (spec.applies != PointPath::kAny && spec.applies != path) {
+      const std::string needed = spec.applies == PointPath::kFixed ? "fixed" : "circle";
+      Fail(LocationOf(it->second), spec.key,
+           "applies only to force.point.path: " + needed + ", but the path is " +
+               path_spec.choices[path_spec.get_choice(r)]);
+    }
+    DecodeLeaf(spec, it->second, r);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// Resolved → YAML.
+
+YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
+  switch (spec.kind) {
+    case Kind::kText:
+      return YAML::Node(*spec.text(r));
+    case Kind::kBool:
+      return YAML::Node(*spec.flag(r) ? "true" : "false");
+    case Kind::kReal:
+      return YAML::Node(FormatReal(*spec.reals(r)));
+    case Kind::kRealOrNull: {
+      // The initial point std's sentinel (< 0) is written null; force.off
+      // = ∞ is written .inf.
+      const double v = *spec.reals(r);
+      if (spec.reject_negative && v < 0) return YAML::Node(YAML::NodeType::Null);
+      return YAML::Node(FormatReal(v));
+    }
+    case Kind::kReals: {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      for (int i = 0; i < spec.size; ++i) seq.push_back(FormatReal(spec.reals(r)[i]));
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      return seq;
+    }
+    case Kind::kUnsigned:
+      return YAML::Node(std::to_string(*spec.unsigned_value(r)));
+    case Kind::kInt:
+      return YAML::Node(std::to_string(*spec.integer(r)));
+    case Kind::kChoice:
+      return YAML::Node(spec.choices[spec.get_choice(r)]);
+  }
+  return YAML::Node(YAML::NodeType::Null);
+}
+
+/// The value of every key (all keys, or only those of the config's point
+/// path), as YAML nodes, in file order.
+std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool all_keys) {
+  const PointPath path = r.config.force.point.kind == ForcePointPath::Kind::kFixed
+                             ? PointPath::kFixed
+                             : PointPath::kCircle;
+  std::vector<std::pair<const KeySpec*, YAML::Node>> out;
+  for (const KeySpec& spec : KeyTable()) {
+    if (!all_keys && spec.applies != PointPath::kAny && spec.applies != path) continue;
+    out.emplace_back(&spec, SerializeValue(spec, r));
+  }
+  return out;
+}
+
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
+    parts.push_back(key.substr(start, dot - start));
+  }
+  parts.push_back(key.substr(start));
+  return parts;
+}
+
+/// Block maps, flow sequences: one line per leaf.
+std::string EmitResolved(const Resolved& r) {
+  YAML::Emitter em;
+  em << YAML::LowerNull << YAML::BeginMap;
+  std::vector<std::string> open;
+  for (const auto& [spec, node] : Serialize(r, false)) {
+    std::vector<std::string> parts = SplitKey(spec->key);
+    const std::string leaf = parts.back();
+    parts.pop_back();
+    std::size_t common = 0;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
+    for (; open.size() > common; open.pop_back()) em << YAML::EndMap;
+    for (std::size_t i = common; i < parts.size(); ++i) {
+      em << YAML::Key << parts[i] << YAML::Value << YAML::BeginMap;
+      open.push_back(parts[i]);
+    }
+    em << YAML::Key << leaf << YAML::Value << node;
+  }
+  for (; !open.empty(); open.pop_back()) em << YAML::EndMap;
+  em << YAML::EndMap;
+  return std::string(em.c_str()) + "\n";
+}
+
+std::string EmitFlow(const YAML::Node& node) {
+  YAML::Emitter em;
+  em << YAML::LowerNull << YAML::Flow << node;
+  return em.c_str();
+}
+
+// ---------------------------------------------------------------------------
+// The document: top-level layer, runs, sweep axes.
+
+struct RunLayer {
+  std::string name;
+  Location name_location;  // of the name's value
+  Location location;       // of the run's map
+  Layer layer;
+};
+
+struct SweepAxis {
+  std::string key;
+  Location key_location;  // of the key, or of the value for a --set without a key node
+  YAML::Node values;
+  SourcePtr source;  // of the values
+};
+
+struct Document {
+  SourcePtr source;
+  Location location;  // of the document's map (0:0 for an empty spec)
+  Layer top;
+  bool has_runs = false;
+  Location runs_location;  // of the runs: sequence
+  std::vector<RunLayer> runs;
+  std::vector<SweepAxis> sweep;
+};
+
+void CheckRunName(const std::string& name, const Location& loc, const std::string& key) {
+  if (name.empty()) Fail(loc, key, "must not be empty");
+  if (name.find('/') != std::string::npos)
+    Fail(loc, key, "must not contain '/', got '" + name + "'");
+}
+
+/// The axes of a `sweep:` map (replacing any earlier ones).
+std::vector<SweepAxis> ReadSweep(const YAML::Node& node, const Location& where,
+                                 const SourcePtr& source) {
+  std::vector<SweepAxis> axes;
+  if (node.IsNull()) return axes;
+  if (!node.IsMap()) {
+    Fail(where, "sweep", "expected a map of dotted keys to lists of values, got " + Describe(node));
+  }
+  CheckMapKeys(node, "sweep", *source);
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    axes.push_back({it->first.Scalar(), LocationOf(it->first, *source), it->second, source});
+  }
+  return axes;
+}
+
+RunLayer ReadRun(const YAML::Node& node, int index, const SourcePtr& source) {
+  const std::string where = "runs[" + std::to_string(index) + "]";
+  if (!node.IsMap()) {
+    Fail(LocationOf(node, *source), where, "expected a map with a name, got " + Describe(node));
+  }
+  CheckMapKeys(node, where, *source);
+  RunLayer run;
+  run.location = LocationOf(node, *source);
+  bool has_name = false;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key == "name") {
+      run.name_location = LocationOf(it->second.IsNull() ? it->first : it->second, *source);
+      if (!it->second.IsScalar()) {
+        Fail(run.name_location, where + ".name", "expected a string, got " + Describe(it->second));
+      }
+      run.name = it->second.Scalar();
+      has_name = true;
+      CheckRunName(run.name, run.name_location, where + ".name");
+    } else if (key == "runs" || key == "sweep") {
+      Fail(LocationOf(it->first, *source), where + "." + key, "not allowed inside a run");
+    } else if (!FindLeaf(key) && !IsMapKey(key)) {
+      FailUnknownKey(LocationOf(it->first, *source), key, false);
+    } else {
+      Layer flat;
+      Flatten(it->second, &it->first, key, source, flat);
+      Merge(run.layer, flat);
+    }
+  }
+  if (!has_name) Fail(run.location, where + ".name", "every run needs a name");
+  return run;
+}
+
+Document ReadDocument(const std::string& text, const std::string& file) {
+  Document doc;
+  doc.source = std::make_shared<Source>(Source{file, false, 0, ""});
+  doc.location = Location{file, 0, 0, ""};
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw SpecError(file, e.mark.is_null() ? 0 : e.mark.line + 1,
+                    e.mark.is_null() ? 0 : e.mark.column + 1, "", "malformed YAML: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    Fail(LocationOf(documents[1], *doc.source), "",
+         "expected one YAML document, got " + std::to_string(documents.size()));
+  }
+  if (documents.empty() || documents[0].IsNull()) return doc;  // an empty spec: all defaults
+  const YAML::Node& root = documents[0];
+  doc.location = LocationOf(root, *doc.source);
+  if (!root.IsMap()) Fail(doc.location, "", "expected a map of keys, got " + Describe(root));
+  CheckMapKeys(root, "", *doc.source);
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key == "runs") {
+      doc.runs_location = LocationOf(it->second.IsNull() ? it->first : it->second, *doc.source);
+      if (it->second.IsNull()) continue;
+      if (!it->second.IsSequence()) {
+        Fail(doc.runs_location, "runs", "expected a sequence of runs, got " + Describe(it->second));
+      }
+      doc.has_runs = true;
+      for (std::size_t i = 0; i < it->second.size(); ++i) {
+        doc.runs.push_back(ReadRun(it->second[i], static_cast<int>(i), doc.source));
+      }
+    } else if (key == "sweep") {
+      doc.sweep = ReadSweep(it->second,
+                            LocationOf(it->second.IsNull() ? it->first : it->second, *doc.source),
+                            doc.source);
+    } else if (!FindLeaf(key) && !IsMapKey(key)) {
+      FailUnknownKey(LocationOf(it->first, *doc.source), key, true);
+    } else {
+      Layer flat;
+      Flatten(it->second, &it->first, key, doc.source, flat);
+      Merge(doc.top, flat);
+    }
+  }
+  return doc;
+}
+
+// ---------------------------------------------------------------------------
+// --set KEY=VALUE: edits the document before runs are merged, so a top-level
+// KEY reaches every run that does not override it.
+
+void ApplyOverride(const std::string& argument, Document& doc) {
+  auto fail_at = [&argument](int column, const std::string& key, const std::string& message) {
+    throw SpecError("--set", 0, column, key, message + " (in --set '" + argument + "')");
+  };
+  const std::size_t eq = argument.find('=');
+  if (eq == std::string::npos) fail_at(0, "", "malformed override: expected KEY=VALUE");
+  const std::string key = argument.substr(0, eq);
+  if (key.empty()) fail_at(1, "", "malformed override: empty KEY before '='");
+  const auto source =
+      std::make_shared<Source>(Source{"--set", true, static_cast<int>(eq + 1), argument});
+  const int value_column = static_cast<int>(eq + 2);
+  std::vector<YAML::Node> parsed;
+  try {
+    parsed.push_back(YAML::Load(argument.substr(eq + 1)));
+  } catch (const YAML::Exception& e) {
+    fail_at(value_column + (e.mark.is_null() ? 0 : e.mark.column), key,
+            "malformed YAML value: " + e.msg);
+  }
+  const YAML::Node& value = parsed[0];
+  const Location value_location = LocationOf(value, *source);
+
+  if (key == "sweep") {
+    doc.sweep = ReadSweep(value, value_location, source);
+    return;
+  }
+  if (key.rfind("sweep.", 0) == 0) {
+    // Replace the axis in place (or append it); the vector is rebuilt, since
+    // assigning an axis would write through its YAML node.
+    const SweepAxis axis{key.substr(6), value_location, value, source};
+    std::vector<SweepAxis> axes;
+    bool replaced = false;
+    for (const SweepAxis& a : doc.sweep) {
+      if (a.key == axis.key) {
+        axes.push_back(axis);
+        replaced = true;
+      } else {
+        axes.push_back(a);
+      }
+    }
+    if (!replaced) axes.push_back(axis);
+    doc.sweep.swap(axes);
+    return;
+  }
+  if (key == "runs" || key.rfind("runs.", 0) == 0) {
+    const std::string rest = key.size() > 5 ? key.substr(5) : "";
+    // A run by name (the longest name followed by '.'), else by index.
+    RunLayer* run = nullptr;
+    std::string path;
+    for (RunLayer& r : doc.runs) {
+      if (rest.rfind(r.name + ".", 0) == 0 && (!run || r.name.size() > run->name.size())) {
+        run = &r;
+        path = rest.substr(r.name.size() + 1);
+      }
+    }
+    const std::string selector = run ? run->name : rest.substr(0, rest.find('.'));
+    if (!run && !selector.empty() &&
+        selector.find_first_not_of("0123456789") == std::string::npos) {
+      const std::size_t index = std::stoul(selector);
+      if (index >= doc.runs.size()) {
+        fail_at(1, key,
+                "run index " + selector + " out of range: " +
+                    (doc.runs.empty() ? std::string("the spec has no runs:")
+                                      : "the spec has " + std::to_string(doc.runs.size()) + " run" +
+                                            (doc.runs.size() == 1 ? "" : "s")));
+      }
+      run = &doc.runs[index];
+      path = rest.size() > selector.size() ? rest.substr(selector.size() + 1) : "";
+    }
+    if (!run) {
+      if (selector.empty()) fail_at(1, key, "expected runs.<index or name>.<key>");
+      std::string names;
+      for (const RunLayer& r : doc.runs) names += (names.empty() ? "'" : ", '") + r.name + "'";
+      fail_at(1, key,
+              "no run named '" + selector + "'" +
+                  (doc.runs.empty() ? std::string("; the spec has no runs:")
+                                    : "; the runs are " + names));
+    }
+    if (path.empty()) fail_at(1, key, "expected runs.<index or name>.<key>");
+    if (path == "name") {
+      if (!value.IsScalar())
+        fail_at(value_column, key, "expected a string, got " + Describe(value));
+      CheckRunName(value.Scalar(), value_location, key);
+      run->name = value.Scalar();
+      run->name_location = value_location;
+      return;
+    }
+    if (!FindLeaf(path) && !IsMapKey(path)) {
+      fail_at(1, key,
+              "unknown key; did you mean 'runs." + selector + "." + Suggest(path, false) + "'?");
+    }
+    Layer flat;
+    Flatten(value, nullptr, path, source, flat);
+    Merge(run->layer, flat);
+    return;
+  }
+  if (!FindLeaf(key) && !IsMapKey(key)) {
+    fail_at(1, key, "unknown key; did you mean '" + Suggest(key, true) + "'?");
+  }
+  Layer flat;
+  Flatten(value, nullptr, key, source, flat);
+  Merge(doc.top, flat);
+}
+
+// ---------------------------------------------------------------------------
+// Validation: InvalidParameter::field() → the line that set it.
+
+/// When a field's own key was not given, the key whose value most likely
+/// caused the failure.
+const std::map<std::string, std::string>& RelatedKeys() {
+  static const std::map<std::string, std::string> related{
+      {"force.off", "force.on"},
+      {"sample_period", "duration"},
+  };
+  return related;
+}
+
+Location LocateField(const std::string& field, const Layer& leaves, const Location& fallback) {
+  std::string key = field;
+  int index = -1;
+  if (const auto open = key.find('['); open != std::string::npos && key.back() == ']') {
+    index = std::atoi(key.substr(open + 1).c_str());
+    key = key.substr(0, open);
+  }
+  if (const auto it = leaves.find(key); it != leaves.end()) {
+    const Leaf& leaf = it->second;
+    if (index >= 0 && leaf.value.IsSequence() && index < static_cast<int>(leaf.value.size())) {
+      return LocationOf(leaf.value[index], *leaf.source);
+    }
+    return LocationOf(leaf);
+  }
+  if (const auto rel = RelatedKeys().find(key); rel != RelatedKeys().end()) {
+    if (const auto it = leaves.find(rel->second); it != leaves.end()) return LocationOf(it->second);
+  }
+  // A key inside the field ("platform" for a non-finite pose), else a key
+  // beside it (a degenerate platform.home from the joint angles).
+  for (const std::string& map : {key, key.substr(0, std::min(key.size(), key.rfind('.')))}) {
+    for (const auto& [k, leaf] : leaves) {
+      if (k.rfind(map + ".", 0) == 0) return LocationOf(leaf);
+    }
+  }
+  return fallback;
+}
+
+/// Validates a resolved run; throws SpecError at the line of the bad value.
+void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallback,
+                 const std::string& context) {
+  auto fail = [&](const std::string& field, const std::string& message) {
+    Location loc = LocateField(field, leaves, fallback);
+    loc.suffix = context + loc.suffix;
+    Fail(loc, field, message);
+  };
+  try {
+    r.config.Validate();
+    const PlatformModel model(r.config.platform);  // also checks the legs at the home pose
+  } catch (const InvalidParameter& e) {
+    std::string message = e.what();
+    const std::string prefix = e.field() + ": ";
+    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+    fail(e.field(), message);
+  }
+  if (r.output_every < 1) {
+    fail("output.every", "must be a positive integer, got " + std::to_string(r.output_every));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Sweep grid.
+
+struct Axis {
+  std::string key;
+  std::vector<Layer> points;       // one layer per value
+  std::vector<std::string> texts;  // the values as YAML
+};
+
+std::vector<Axis> ExpandAxes(const std::vector<SweepAxis>& sweep, const Resolved& base) {
+  std::vector<Axis> axes;
+  for (const SweepAxis& s : sweep) {
+    const std::string dotted = "sweep." + s.key;
+    if (s.key == "name" || s.key == "runs" || s.key == "sweep") {
+      Fail(s.key_location, dotted, "'" + s.key + "' cannot be swept");
+    }
+    if (!FindLeaf(s.key) && !IsMapKey(s.key)) {
+      Fail(s.key_location, dotted, "unknown key; did you mean '" + Suggest(s.key, false) + "'?");
+    }
+    Axis axis;
+    axis.key = s.key;
+    const Location values_location =
+        s.values.IsNull() ? s.key_location : LocationOf(s.values, *s.source);
+    if (s.key == "seed" && s.values.IsMap()) {
+      CheckMapKeys(s.values, dotted, *s.source);
+      const YAML::Node count = s.values["count"];
+      if (s.values.size() != 1 || !count.IsDefined()) {
+        Fail(values_location, dotted, "expected a list of seeds or {count: N}");
+      }
+      const Location count_location = LocationOf(count, *s.source);
+      const long long n = DecodeInteger(count, dotted + ".count", count_location);
+      if (n < 1)
+        Fail(count_location, dotted + ".count",
+             "must be a positive integer, got " + count.Scalar());
+      for (long long i = 0; i < n; ++i) {
+        const std::string seed = std::to_string(base.config.seed + static_cast<std::uint64_t>(i));
+        Layer point;
+        Put(point, "seed", Leaf{YAML::Node(seed), count, s.source});
+        axis.points.push_back(point);
+        axis.texts.push_back(seed);
+      }
+    } else {
+      if (!s.values.IsSequence() || s.values.size() == 0) {
+        Fail(values_location, dotted,
+             "expected a non-empty sequence of values" +
+                 std::string(s.key == "seed" ? " or {count: N}" : "") + ", got " +
+                 (s.values.IsSequence() ? "an empty sequence" : Describe(s.values)));
+      }
+      for (std::size_t i = 0; i < s.values.size(); ++i) {
+        Layer point;
+        Flatten(s.values[i], nullptr, s.key, s.source, point);
+        axis.points.push_back(point);
+        axis.texts.push_back(EmitFlow(s.values[i]));
+      }
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+ExperimentSpec Resolve(const Document& doc) {
+  ExperimentSpec spec;
+  spec.source = doc.source->file;
+  spec.name = Decode(doc.top).name;
+  if (const auto it = doc.top.find("name"); it != doc.top.end()) {
+    CheckRunName(spec.name, LocationOf(it->second), "name");
+  }
+  // Run names must be unique (checked after --set renames).
+  for (std::size_t i = 0; i < doc.runs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (doc.runs[i].name == doc.runs[j].name) {
+        Fail(
+            doc.runs[i].name_location, "runs[" + std::to_string(i) + "].name",
+            "duplicate run name '" + doc.runs[i].name + "' (also runs[" + std::to_string(j) + "])");
+      }
+    }
+  }
+  if (doc.has_runs && doc.runs.empty())
+    Fail(doc.runs_location, "runs", "expected at least one run");
+
+  struct BaseRun {
+    std::string name;
+    Layer leaves;
+    Location location;
+  };
+  std::vector<BaseRun> bases;
+  if (doc.runs.empty()) {
+    bases.push_back({spec.name, doc.top, doc.location});
+  } else {
+    for (const RunLayer& run : doc.runs) {
+      BaseRun b{run.name, doc.top, run.location};
+      Merge(b.leaves, run.layer);
+      bases.push_back(std::move(b));
+    }
+  }
+  const bool named_runs = doc.has_runs || !doc.sweep.empty();
+  spec.is_sweep = !doc.sweep.empty();
+  for (const SweepAxis& s : doc.sweep) spec.sweep_keys.push_back(s.key);
+
+  for (const BaseRun& base : bases) {
+    const Resolved base_resolved = Decode(base.leaves);
+    if (!spec.is_sweep) {
+      ValidateRun(base_resolved, base.leaves, base.location,
+                  named_runs ? " (run '" + base.name + "')" : "");
+      RunSpec run;
+      run.name = base.name;
+      run.config = base_resolved.config;
+      run.output_every = base_resolved.output_every;
+      run.resolved_yaml = EmitResolved(base_resolved);
+      spec.runs.push_back(std::move(run));
+      continue;
+    }
+    const std::vector<Axis> axes = ExpandAxes(doc.sweep, base_resolved);
+    std::size_t total = 1;
+    for (const Axis& a : axes) total *= a.points.size();
+    for (std::size_t index = 0; index < total; ++index) {
+      // Mixed radix, last key fastest.
+      std::vector<std::size_t> digit(axes.size());
+      std::size_t rest = index;
+      for (std::size_t k = axes.size(); k-- > 0;) {
+        digit[k] = rest % axes[k].points.size();
+        rest /= axes[k].points.size();
+      }
+      RunSpec run;
+      run.name = base.name + "/" + std::to_string(index);
+      run.base_run = base.name;
+      run.sweep_index = static_cast<int>(index);
+      Layer leaves = base.leaves;
+      for (std::size_t k = 0; k < axes.size(); ++k) {
+        Merge(leaves, axes[k].points[digit[k]]);
+        run.swept_values.emplace_back(axes[k].key, axes[k].texts[digit[k]]);
+      }
+      const Resolved resolved = Decode(leaves);
+      ValidateRun(resolved, leaves, base.location, " (run '" + run.name + "')");
+      run.config = resolved.config;
+      run.output_every = resolved.output_every;
+      run.resolved_yaml = EmitResolved(resolved);
+      spec.runs.push_back(std::move(run));
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
+SpecError::SpecError(std::string file, int line, int column, std::string key,
+                     const std::string& message)
+    : std::runtime_error(FormatSpecError(file, line, column, key, message)),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      key_(std::move(key)) {}
+
+ExperimentSpec ParseExperimentSpec(const std::string& yaml_text, const std::string& source,
+                                   const std::vector<std::string>& overrides) {
+  Document doc = ReadDocument(yaml_text, source);
+  for (const std::string& argument : overrides) ApplyOverride(argument, doc);
+  return Resolve(doc);
+}
+
+ExperimentSpec LoadExperimentSpec(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SpecError(path, 0, 0, "", "cannot read the spec: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw SpecError(path, 0, 0, "", std::string("cannot read the spec: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SpecError(path, 0, 0, "", "cannot read the spec: read error");
+  return ParseExperimentSpec(text.str(), path, overrides);
+}
+
+std::vector<SpecKeyDoc> DocumentSpecKeys() {
+  std::vector<SpecKeyDoc> docs;
+  for (const auto& [spec, node] : Serialize(Resolved{}, true)) {
+    docs.push_back({spec->key, EmitFlow(node), spec->unit, spec->meaning});
+  }
+  docs.push_back({"runs", "[]", "",
+                  "optional list of runs: each a unique `name` (no '/') plus overrides of any "
+                  "key above, deep-merged over the top-level keys"});
+  docs.push_back({"sweep", "{}", "",
+                  "optional grid: dotted key → list of values (seed also {count: N}: the run's "
+                  "seed + 0..N−1); every point of every run becomes run <run>/<index>, last key "
+                  "fastest"});
+  return docs;
+}
+
+}  // namespace stewart
