@@ -22,6 +22,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
 
 add_subdirectory(lib)
+add_subdirectory(app)
 
 if(STEWART_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -13,7 +13,7 @@ target_compile_features(stewart_core PUBLIC cxx_std_17)
 file(GLOB STEWART_SIM_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/sim/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/*.cc)
-list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "spec_yaml\\.cc$")
+list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "(spec_yaml|runner|analysis_report)\\.cc$")
 if(STEWART_SIM_SOURCES)
   add_library(stewart_sim STATIC ${STEWART_SIM_SOURCES})
   target_link_libraries(stewart_sim PUBLIC stewart_core PRIVATE SUNDIALS::cvode)
@@ -21,3 +21,22 @@ else()  # a tree without sim sources yet builds the core alone
   add_library(stewart_sim INTERFACE)
   target_link_libraries(stewart_sim INTERFACE stewart_core)
 endif()
+
+# stewart_io: the HDF5 trace file. HDF5 stays private: its headers appear
+# only in io/hdf5_writer.cc. Both targets are needed (hdf5_cpp alone fails to
+# link with "H5check_version ... DSO missing").
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+add_library(stewart_io STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/io/hdf5_writer.cc)
+target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
+
+# stewart_spec: the YAML experiment spec (experiment/spec.h). yaml-cpp stays
+# private: its headers appear only in experiment/spec_yaml.cc.
+find_package(yaml-cpp 0.7 REQUIRED)
+add_library(stewart_spec STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/spec_yaml.cc)
+target_link_libraries(stewart_spec PUBLIC stewart_sim PRIVATE yaml-cpp)
+
+# stewart_experiment: runs specs into trace files (the CLI's library).
+add_library(stewart_experiment STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/runner.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/analysis_report.cc)
+target_link_libraries(stewart_experiment PUBLIC stewart_spec stewart_io)

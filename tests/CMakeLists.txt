@@ -16,3 +16,25 @@ file(GLOB STEWART_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*
 foreach(source ${STEWART_TEST_SOURCES})
   stewart_add_test(${source})
 endforeach()
+
+# The HDF5 trace writer: links stewart_io (the only target with HDF5); its
+# h5py check runs tests/io/read_trace.py with /usr/bin/python3.
+if(TARGET hdf5_writer_test)
+  target_link_libraries(hdf5_writer_test PRIVATE stewart_io GTest::gmock)
+  target_compile_definitions(hdf5_writer_test PRIVATE
+    STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
+    STEWART_PYTHON="/usr/bin/python3")
+endif()
+if(TARGET spec_yaml_test)
+  target_link_libraries(spec_yaml_test PRIVATE stewart_spec)
+endif()
+
+# End to end through the installed binary: install into the build tree first.
+set(STEWART_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)
+add_test(NAME Cli.Install
+         COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${STEWART_TEST_PREFIX})
+set_tests_properties(Cli.Install PROPERTIES FIXTURES_SETUP stewart_installed)
+add_test(NAME Cli.EndToEnd
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR}/experiments)
+set_tests_properties(Cli.EndToEnd PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 600)

@@ -6,6 +6,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
@@ -58,6 +60,18 @@ struct IntegratorCounters {
   long nonlinear_conv_fails = 0;
   long jacobian_evals = 0;        // BDF only
   long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
+
+  /// (name, value) in the order of the HDF5 `metrics` group.
+  std::vector<std::pair<std::string, long>> Named() const {
+    return {{"steps", steps},
+            {"rhs_evals", rhs_evals},
+            {"linear_solver_setups", linear_solver_setups},
+            {"error_test_fails", error_test_fails},
+            {"nonlinear_iterations", nonlinear_iterations},
+            {"nonlinear_conv_fails", nonlinear_conv_fails},
+            {"jacobian_evals", jacobian_evals},
+            {"reinits", reinits}};
+  }
 };
 
 /// The platform plant χ̇ = CalcStateDerivative(model, χ, u, f(t), r(t)) with

@@ -1,0 +1,14 @@
+find_package(CLI11 2.1 REQUIRED)
+
+set(STEWART_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/stewart/version.h)
+add_custom_target(stewart_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${STEWART_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${STEWART_VERSION_HEADER}
+  COMMENT "" VERBATIM)
+
+add_executable(stewart-run stewart_run.cc)
+add_dependencies(stewart-run stewart_version)
+target_include_directories(stewart-run PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(stewart-run PRIVATE stewart_experiment CLI11::CLI11)
+install(TARGETS stewart-run RUNTIME DESTINATION bin)

@@ -1,0 +1,1322 @@
+#include "stewart/io/hdf5_writer.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <utility>
+
+#include <H5Cpp.h>
+
+namespace stewart {
+namespace {
+
+// ---------------------------------------------------------------------------
+// Process-wide serialisation of HDF5 (not built thread-safe here).
+
+std::mutex& Hdf5Mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// One line: newlines and tabs become spaces, runs of spaces collapse.
+std::string OneLine(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const char d = (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
+    if (d == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out.push_back(d);
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+// Collects the outermost (API-level) and innermost (most specific) non-empty
+// descriptions of an error stack walked downward.
+struct ErrorEnds {
+  std::string outermost, innermost;
+};
+
+herr_t CollectEnds(unsigned /*n*/, const H5E_error2_t* error, void* data) {
+  auto* ends = static_cast<ErrorEnds*>(data);
+  if (error != nullptr && error->desc != nullptr && error->desc[0] != '\0') {
+    if (ends->outermost.empty()) ends->outermost = error->desc;
+    ends->innermost = error->desc;
+  }
+  return 0;
+}
+
+// "<outermost> (<innermost>)" of the first HDF5 failure since the last
+// ResetHdf5Error(). HDF5 hands the error stack to CaptureHdf5Error, installed
+// in place of its printing handler, as each failing API call returns: the
+// stack must be read there, because the next API call (e.g. closing a
+// property list while an exception unwinds) clears it. Guarded by
+// Hdf5Mutex().
+std::string g_first_hdf5_error;
+
+herr_t CaptureHdf5Error(hid_t stack, void* /*client_data*/) {
+  if (g_first_hdf5_error.empty()) {
+    ErrorEnds ends;
+    H5Ewalk2(stack, H5E_WALK_DOWNWARD, &CollectEnds, &ends);
+    if (ends.outermost.empty()) {
+      g_first_hdf5_error = "unknown HDF5 error";
+    } else {
+      // The innermost message of a failed system call lists buffers, offsets
+      // and times; keep its head and the system's reason.
+      std::string inner = ends.innermost;
+      const std::string marker = "error message = '";
+      const std::size_t at = inner.find(marker);
+      if (at != std::string::npos) {
+        const std::size_t end = inner.find('\'', at + marker.size());
+        inner = inner.substr(0, inner.find(':')) + ": " +
+                inner.substr(at + marker.size(), end == std::string::npos ? std::string::npos
+                                                                           : end - at - marker.size());
+      }
+      g_first_hdf5_error =
+          OneLine(ends.outermost == inner ? inner : ends.outermost + " (" + inner + ")");
+    }
+  }
+  return 0;
+}
+
+// Call with Hdf5Mutex() held: HDF5 errors are captured, never printed.
+void SilenceHdf5() {
+  static bool silenced = false;
+  if (!silenced) {
+    H5Eset_auto2(H5E_DEFAULT, &CaptureHdf5Error, nullptr);
+    silenced = true;
+  }
+}
+
+void ResetHdf5Error() { g_first_hdf5_error.clear(); }
+
+std::string Hdf5Error(const std::string& fallback) {
+  return g_first_hdf5_error.empty() ? OneLine(fallback) : g_first_hdf5_error;
+}
+
+// Runs `body` with the HDF5 mutex held, converting H5::Exception to
+// OutputError("<what>: <HDF5 message>"). Every HDF5 object that
+// `body` creates is destroyed before the lock is released.
+template <typename F>
+auto Guarded(const std::string& what, F&& body) -> decltype(body()) {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  SilenceHdf5();
+  ResetHdf5Error();
+  try {
+    return body();
+  } catch (const H5::Exception& e) {
+    throw OutputError(OneLine(what) + ": " + Hdf5Error(e.getDetailMsg()));
+  }
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+// ---------------------------------------------------------------------------
+// Names and paths.
+
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string part;
+  for (char c : path) {
+    if (c == '/') {
+      if (!part.empty()) parts.push_back(part);
+      part.clear();
+    } else {
+      part.push_back(c);
+    }
+  }
+  if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
+// "a/b" or "/a/b" → "/a/b"; throws std::invalid_argument on an empty path,
+// an empty component ("a//b", "a/") or a "." / ".." component.
+std::string NormalizeObjectPath(const std::string& path, const char* what) {
+  const std::string body = (!path.empty() && path.front() == '/') ? path.substr(1) : path;
+  if (body.empty()) throw std::invalid_argument(std::string(what) + " is empty");
+  std::string normalized;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t slash = body.find('/', start);
+    const std::string part = body.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (part.empty() || part == "." || part == "..") {
+      throw std::invalid_argument(std::string(what) + " " + Quote(path) +
+                                  " has an empty, '.' or '..' component");
+    }
+    normalized += "/" + part;
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return normalized;
+}
+
+// Absolute form of a reader path (no validation: HDF5 reports bad names).
+std::string Absolute(const std::string& path) {
+  if (path.empty()) return "/";
+  return path.front() == '/' ? path : "/" + path;
+}
+
+// True if every component of `path` exists, each but the last being a group.
+// Call with Hdf5Mutex() held.
+bool ObjectExists(const H5::H5Location& root, const std::string& path) {
+  std::string prefix;
+  const std::vector<std::string> parts = SplitPath(path);
+  if (parts.empty()) return true;  // the root
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!root.nameExists(prefix)) return false;
+    if (i + 1 < parts.size() && root.childObjType(prefix) != H5O_TYPE_GROUP) return false;
+  }
+  return true;
+}
+
+// Throws OutputError if `path` exists, or if a prefix of it is not a group
+// (so intermediate groups cannot be created). Call with Hdf5Mutex() held.
+void RequireFreePath(const H5::H5Location& root, const std::string& path,
+                     const std::string& what, const std::string& file) {
+  std::string prefix;
+  const std::vector<std::string> parts = SplitPath(path);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!root.nameExists(prefix)) return;
+    if (i + 1 == parts.size()) {
+      throw OutputError(what + ": " + file + " already holds " + Quote(path));
+    }
+    if (root.childObjType(prefix) != H5O_TYPE_GROUP) {
+      throw OutputError(what + ": " + Quote(prefix) + " of " + file + " is not a group");
+    }
+  }
+}
+
+H5::LinkCreatPropList IntermediateGroups() {
+  H5::LinkCreatPropList lcpl;
+  lcpl.setCreateIntermediateGroup(true);
+  lcpl.setCharEncoding(H5T_CSET_UTF8);
+  return lcpl;
+}
+
+H5::StrType VariableString() {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+
+void SetStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
+  if (object.attrExists(name)) object.removeAttr(name);
+  const H5::StrType type = VariableString();
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+template <typename T>
+void SetScalarAttribute(H5::H5Object& object, const std::string& name, const H5::PredType& file_type,
+                        const H5::PredType& memory_type, T value) {
+  if (object.attrExists(name)) object.removeAttr(name);
+  H5::Attribute attribute = object.createAttribute(name, file_type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(memory_type, &value);
+}
+
+// ---------------------------------------------------------------------------
+// Files and folders.
+
+std::string FolderOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string BasenameOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string ErrnoText(int error) { return std::strerror(error); }
+
+// ---------------------------------------------------------------------------
+// Registry of live temporary files, for RemoveAllTemporaries() from a signal
+// handler: fixed storage, lock-free atomics, unlink() only.
+
+constexpr int kMaxTemporaries = 64;
+constexpr std::size_t kMaxTemporaryPath = 4096;
+enum SlotState : int { kSlotFree = 0, kSlotFilling = 1, kSlotLive = 2 };
+
+struct TemporarySlot {
+  std::atomic<int> state;
+  char path[kMaxTemporaryPath];
+};
+static_assert(std::atomic<int>::is_always_lock_free, "signal safety needs lock-free atomics");
+
+TemporarySlot g_temporaries[kMaxTemporaries];  // zero-initialised: all free
+
+// Returns the slot, or −1 when the path is too long or all slots are taken
+// (then the file is still removed by Abort/the destructor, not on a signal).
+int RegisterTemporary(const std::string& path) {
+  if (path.size() + 1 > kMaxTemporaryPath) return -1;
+  for (int i = 0; i < kMaxTemporaries; ++i) {
+    int expected = kSlotFree;
+    if (g_temporaries[i].state.compare_exchange_strong(expected, kSlotFilling)) {
+      std::memcpy(g_temporaries[i].path, path.c_str(), path.size() + 1);
+      g_temporaries[i].state.store(kSlotLive);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void UnregisterTemporary(int slot) {
+  if (slot >= 0) g_temporaries[slot].state.store(kSlotFree);
+}
+
+std::atomic<long> g_temporary_counter{0};
+
+// ---------------------------------------------------------------------------
+// The trace layout of a run.
+
+constexpr hsize_t kChunkRows = 1024;  // rows per chunk and per buffered flush
+constexpr int kDeflateLevel = 4;
+constexpr std::size_t kCompactBytes = 16384;  // datasets up to this size are compact
+
+struct ColumnSpec {
+  const char* name;
+  int width;     // columns; 1 with rank1 → an N dataset
+  bool rank1;
+  const char* units;
+};
+
+const ColumnSpec kColumns[] = {
+    {"t", 1, true, "s"},
+    {"q", 6, false, "m, m, m, rad, rad, rad"},
+    {"qdot", 6, false, "m/s, m/s, m/s, rad/s, rad/s, rad/s"},
+    {"x_hat", 18, false,
+     "m, m, m, rad, rad, rad, m/s, m/s, m/s, rad/s, rad/s, rad/s, N, N, N, m, m, m"},
+    {"P_diag", 18, false,
+     "m^2, m^2, m^2, rad^2, rad^2, rad^2, (m/s)^2, (m/s)^2, (m/s)^2, "
+     "(rad/s)^2, (rad/s)^2, (rad/s)^2, N^2, N^2, N^2, m^2, m^2, m^2"},
+    {"y", 9, false, "m"},
+    {"u", 6, false, "N"},
+    {"u_ff", 6, false, "N"},
+    {"f", 3, false, "N"},
+    {"r", 3, false, "m"},
+    {"nis", 1, true, "1"},
+};
+constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
+
+// Units of the Metrics::Named() entries (metrics.h documents them).
+std::string MetricUnits(const std::string& name) {
+  static const std::map<std::string, std::string> kUnits = {
+      {"peak_z", "m"},
+      {"peak_theta_y", "rad"},
+      {"peak_angle", "rad"},
+      {"rms_position_error", "m"},
+      {"rms_angle_error", "rad"},
+      {"force_settle_time", "s"},
+      {"rms_force_error", "N"},
+      {"rms_angular_velocity_error", "rad/s"},
+      {"mean_nees", "1"},
+      {"steady_angle_error", "rad"},
+  };
+  const auto it = kUnits.find(name);
+  return it == kUnits.end() ? "unknown" : it->second;
+}
+
+// Closes an HDF5 object, swallowing a failure; a handle whose close failed
+// is leaked rather than destroyed, because the C++ API's destructors print
+// their close errors. Call with Hdf5Mutex() held.
+template <typename T>
+void CloseQuietly(std::unique_ptr<T>& object) {
+  if (!object) return;
+  try {
+    object->close();
+    object.reset();
+  } catch (const H5::Exception&) {
+    H5Eclear2(H5E_DEFAULT);
+    (void)object.release();
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// State shared between a TraceFile and its RunWriters.
+
+// Why the file is flushed before every close, and what "broken" means:
+// HDF5 1.10 mishandles a close whose final flush fails (a full disk, an I/O
+// error): it frees the object but keeps its id, and the library's exit
+// handler then crashes on it (fixed upstream in 1.14.1). So (1) raw data is
+// never cached (no chunk cache, no sieve buffer): a failed raw write fails
+// its own H5Dwrite, harmlessly; (2) the file is flushed (H5Fflush, whose
+// failure is harmless) before any handle of it is closed; (3) if that flush
+// fails the file is "broken": its descriptor is swapped for an anonymous
+// in-memory file, so that the remaining flushes and closes succeed, and the
+// temporary is unlinked. A broken file can only be aborted.
+struct TraceFile::Impl {
+  enum class Phase { kOpen, kCommitted, kAborted, kKept };
+
+  std::string path, temporary_path, version;
+  bool overwrite = false;
+  Phase phase = Phase::kOpen;
+  int slot = -1;
+  std::unique_ptr<H5::H5File> file;
+  std::vector<std::weak_ptr<RunWriter::State>> runs;
+  std::string broken;  // why the file can no longer be written; empty while healthy
+
+  std::string Describe() const { return "trace file " + Quote(path); }
+  // The members below must be called with Hdf5Mutex() held.
+  // Throws OutputError unless the file is open and healthy.
+  void RequireWritable(const std::string& action) const;
+  // Flushes the file; on failure marks it broken and neutralises it.
+  // Returns whether the file is healthy. Never throws.
+  bool CheckHealth() noexcept;
+  // Swaps the file's descriptor for an in-memory file and unlinks the
+  // temporary, so that HDF5 can flush and close without errors.
+  void Neutralize() noexcept;
+  // Closes every run, then the file. Never throws.
+  void CloseQuietlyAll() noexcept;
+  // Closes everything and removes the temporary file. Never throws; locks.
+  void Discard() noexcept;
+};
+
+// Like Guarded, for an operation writing `impl`'s file: on an HDF5 failure
+// the file's health is checked (and a broken file neutralised) before the
+// OutputError is thrown.
+template <typename F>
+auto GuardedWrite(TraceFile::Impl& impl, const std::string& what, F&& body) -> decltype(body()) {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  SilenceHdf5();
+  ResetHdf5Error();
+  try {
+    return body();
+  } catch (const H5::Exception& e) {
+    const std::string message = OneLine(what) + ": " + Hdf5Error(e.getDetailMsg());
+    impl.CheckHealth();
+    throw OutputError(message);
+  }
+}
+
+struct RunWriter::State {
+  struct Column {
+    const ColumnSpec* spec = nullptr;
+    std::vector<double> buffer;  // row-major, rows_buffered × width
+    std::unique_ptr<H5::DataSet> dataset;
+  };
+
+  std::shared_ptr<TraceFile::Impl> file;
+  std::string group_path;  // normalised, "/a/b"
+  std::string name;        // as given to BeginRun
+  int every = 1;
+  std::unique_ptr<H5::Group> group;
+  Column columns[kNumColumns];
+  hsize_t rows_written = 0;
+  hsize_t rows_buffered = 0;
+  bool finished = false;
+  bool closed = false;
+  std::string write_error;  // set when writing the rows failed: the run refuses more
+
+  std::string Describe() const { return "run " + Quote(name) + " of " + file->Describe(); }
+  void Append(const Sample& s);
+  // The members below must be called with Hdf5Mutex() held.
+  // Throws OutputError unless samples can still be written.
+  void RequireWritable(const std::string& action) const;
+  // Writes the buffered rows (creating the datasets on the first call).
+  // Throws H5::Exception.
+  void Flush();
+  // Flush(), turning a failure into write_error (recorded in the group's
+  // `message` when the file is still healthy) and an OutputError.
+  void FlushOrFail();
+  // Releases every handle of the run (the file must have been flushed, see
+  // TraceFile::Impl). Never throws.
+  void Close() noexcept;
+};
+
+void TraceFile::Impl::RequireWritable(const std::string& action) const {
+  switch (phase) {
+    case Phase::kOpen:
+      if (!file) throw OutputError("cannot " + action + ": " + Describe() + " is being closed");
+      if (!broken.empty()) {
+        throw OutputError("cannot " + action + ": an earlier write to " + Describe() + " failed (" +
+                          broken + ")");
+      }
+      return;
+    case Phase::kCommitted:
+      throw OutputError("cannot " + action + ": " + Describe() + " is already committed");
+    case Phase::kAborted:
+      throw OutputError("cannot " + action + ": " + Describe() + " was aborted");
+    case Phase::kKept:
+      throw OutputError("cannot " + action + ": " + Describe() + " is closed (kept at " +
+                        Quote(temporary_path) + ")");
+  }
+}
+
+bool TraceFile::Impl::CheckHealth() noexcept {
+  if (!file) return false;
+  if (!broken.empty()) return false;
+  if (H5Fflush(file->getId(), H5F_SCOPE_LOCAL) >= 0) return true;
+  broken = Hdf5Error("cannot flush");
+  Neutralize();
+  return false;
+}
+
+void TraceFile::Impl::Neutralize() noexcept {
+  void* handle = nullptr;
+  if (file && H5Fget_vfd_handle(file->getId(), H5P_DEFAULT, &handle) >= 0 && handle != nullptr) {
+    const int fd = *static_cast<int*>(handle);  // the sec2 driver's descriptor
+    const int spare = ::memfd_create("stewart-discarded-trace", MFD_CLOEXEC);
+    if (spare < 0 || ::dup2(spare, fd) < 0) {
+      (void)::ftruncate(fd, 0);  // at least give the disk space back
+    }
+    if (spare >= 0) ::close(spare);
+    (void)H5Fflush(file->getId(), H5F_SCOPE_LOCAL);  // now into memory
+  }
+  H5Eclear2(H5E_DEFAULT);
+  ::unlink(temporary_path.c_str());
+}
+
+void TraceFile::Impl::CloseQuietlyAll() noexcept {
+  CheckHealth();  // the flush before any close
+  for (auto& weak : runs) {
+    if (auto run = weak.lock()) run->Close();
+  }
+  runs.clear();
+  CloseQuietly(file);
+}
+
+void TraceFile::Impl::Discard() noexcept {
+  try {
+    std::lock_guard<std::mutex> lock(Hdf5Mutex());
+    SilenceHdf5();
+    CloseQuietlyAll();
+    phase = Phase::kAborted;
+  } catch (...) {
+    // Only std::mutex::lock could throw; the file is removed regardless.
+    phase = Phase::kAborted;
+  }
+  ::unlink(temporary_path.c_str());
+  UnregisterTemporary(slot);
+  slot = -1;
+}
+
+void RunWriter::State::RequireWritable(const std::string& action) const {
+  if (closed) {
+    throw OutputError("cannot " + action + ": " + Describe() +
+                      " is closed (the file was committed or aborted)");
+  }
+  if (!write_error.empty()) throw OutputError("cannot " + action + ": " + write_error);
+  file->RequireWritable(action + " for run " + Quote(name));
+}
+
+void RunWriter::State::FlushOrFail() {
+  try {
+    Flush();
+  } catch (const H5::Exception& e) {
+    write_error = "cannot write the samples of " + Describe() + ": " + Hdf5Error(e.getDetailMsg());
+    if (file->CheckHealth()) {
+      try {
+        SetStringAttribute(*group, "message", write_error);
+      } catch (const H5::Exception&) {
+        // The status stays "failed" with its "incomplete" message.
+      }
+    }
+    throw OutputError(write_error);
+  }
+}
+
+void RunWriter::State::Append(const Sample& s) {
+  using namespace state;
+  auto put = [](Column& c, const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) c.buffer.push_back(v(i));
+  };
+  // In the order of kColumns.
+  columns[0].buffer.push_back(s.t);
+  put(columns[1], s.chi.segment<6>(kPose));
+  put(columns[2], s.chi.segment<6>(kTwist));
+  put(columns[3], s.x_hat);
+  put(columns[4], s.P.diagonal());
+  put(columns[5], s.y);
+  put(columns[6], s.u);
+  put(columns[7], s.u_ff);
+  put(columns[8], s.f);
+  put(columns[9], s.r);
+  columns[10].buffer.push_back(s.nis);
+  ++rows_buffered;
+}
+
+void RunWriter::State::Flush() {
+  if (columns[0].dataset && rows_buffered == 0) return;
+  for (Column& c : columns) {
+    const hsize_t width = static_cast<hsize_t>(c.spec->width);
+    const int rank = c.spec->rank1 ? 1 : 2;
+    if (!c.dataset) {
+      // Chunks of kChunkRows rows, fewer when the whole run is shorter.
+      const hsize_t chunk_rows = std::max<hsize_t>(1, std::min(kChunkRows, rows_buffered));
+      const hsize_t dims[2] = {0, width};
+      const hsize_t max_dims[2] = {H5S_UNLIMITED, width};
+      const hsize_t chunk[2] = {chunk_rows, width};
+      H5::DataSpace space(rank, dims, max_dims);
+      H5::DSetCreatPropList dcpl;
+      dcpl.setChunk(rank, chunk);
+      dcpl.setShuffle();
+      dcpl.setDeflate(kDeflateLevel);
+      c.dataset = std::make_unique<H5::DataSet>(
+          group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
+      SetStringAttribute(*c.dataset, "units", c.spec->units);
+    }
+    if (rows_buffered == 0) continue;
+    const hsize_t new_dims[2] = {rows_written + rows_buffered, width};
+    c.dataset->extend(new_dims);
+    H5::DataSpace file_space = c.dataset->getSpace();
+    const hsize_t start[2] = {rows_written, 0};
+    const hsize_t count[2] = {rows_buffered, width};
+    file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+    H5::DataSpace memory_space(rank, count);
+    c.dataset->write(c.buffer.data(), H5::PredType::NATIVE_DOUBLE, memory_space, file_space);
+    c.buffer.clear();
+  }
+  rows_written += rows_buffered;
+  rows_buffered = 0;
+}
+
+void RunWriter::State::Close() noexcept {
+  for (Column& c : columns) {
+    CloseQuietly(c.dataset);
+    c.buffer.clear();
+    c.buffer.shrink_to_fit();
+  }
+  CloseQuietly(group);
+  closed = true;
+}
+
+// ---------------------------------------------------------------------------
+// TraceFile.
+
+void TraceFile::CheckWritable(const std::string& path, bool overwrite) {
+  if (path.empty()) throw OutputError("output path is empty");
+  if (BasenameOf(path).empty()) {
+    throw OutputError("output path " + Quote(path) + " names a folder, not a file");
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw OutputError("output path " + Quote(path) + " is a folder");
+    if (!S_ISREG(st.st_mode)) {
+      throw OutputError("output path " + Quote(path) + " exists and is not a regular file");
+    }
+    if (!overwrite) {
+      throw OutputError("output file " + Quote(path) +
+                        " already exists; not replacing it without overwrite");
+    }
+  } else if (errno != ENOENT) {
+    throw OutputError("cannot access output path " + Quote(path) + ": " + ErrnoText(errno));
+  }
+  const std::string folder = FolderOf(path);
+  if (::stat(folder.c_str(), &st) != 0) {
+    throw OutputError("folder " + Quote(folder) + " of output file " + Quote(path) +
+                      " does not exist (" + ErrnoText(errno) + ")");
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    throw OutputError(Quote(folder) + " (folder of output file " + Quote(path) +
+                      ") is not a folder");
+  }
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+    throw OutputError("folder " + Quote(folder) + " of output file " + Quote(path) +
+                      " is not writable (" + ErrnoText(errno) + ")");
+  }
+}
+
+TraceFile::TraceFile(const std::string& path, bool overwrite, const std::string& spec_name,
+                     const std::string& version)
+    : impl_(std::make_shared<Impl>()) {
+  CheckWritable(path, overwrite);
+  Impl& impl = *impl_;
+  impl.path = path;
+  impl.overwrite = overwrite;
+  impl.version = version;
+  const std::string folder = FolderOf(path);
+  const std::string prefix = (path.find('/') == std::string::npos) ? "" : folder + "/";
+  impl.temporary_path = prefix + "." + BasenameOf(path) + ".tmp." + std::to_string(::getpid()) +
+                        "." + std::to_string(g_temporary_counter.fetch_add(1));
+  // Registered before it exists, so that a signal never leaves it behind.
+  impl.slot = RegisterTemporary(impl.temporary_path);
+  try {
+    Guarded("cannot create temporary file " + Quote(impl.temporary_path) + " for " +
+                Quote(path),
+            [&] {
+              H5::FileAccPropList fapl;
+              // The HDF5 1.8 format: readable everywhere, and it stores large
+              // attributes (a long resolved spec) densely.
+              fapl.setLibverBounds(H5F_LIBVER_V18, H5F_LIBVER_V18);
+              // No raw-data caching (see TraceFile::Impl): no chunk cache
+              // (rows are written a whole chunk at a time anyway) and no
+              // sieve buffer.
+              fapl.setCache(0, 521, 0, 0.75);
+              fapl.setSieveBufSize(0);
+              impl.file = std::make_unique<H5::H5File>(impl.temporary_path, H5F_ACC_EXCL,
+                                                       H5::FileCreatPropList::DEFAULT, fapl);
+              H5::Group root = impl.file->openGroup("/");
+              SetStringAttribute(root, "version", version);
+              SetStringAttribute(root, "spec_name", spec_name);
+            });
+  } catch (...) {
+    impl_->Discard();
+    throw;
+  }
+}
+
+TraceFile::~TraceFile() { Abort(); }
+
+const std::string& TraceFile::path() const { return impl_->path; }
+const std::string& TraceFile::temporary_path() const { return impl_->temporary_path; }
+bool TraceFile::committed() const {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  return impl_->phase == Impl::Phase::kCommitted;
+}
+
+std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
+                                               const std::string& resolved_yaml,
+                                               std::uint64_t seed, int every) {
+  if (every < 1) {
+    throw std::invalid_argument("output_every of run " + Quote(group) + " must be at least 1, got " +
+                                std::to_string(every));
+  }
+  const std::string group_path = NormalizeObjectPath(group, "run name");
+  auto state = std::make_shared<RunWriter::State>();
+  state->file = impl_;
+  state->group_path = group_path;
+  state->name = group;
+  state->every = every;
+  for (int i = 0; i < kNumColumns; ++i) {
+    state->columns[i].spec = &kColumns[i];
+    state->columns[i].buffer.reserve(kChunkRows * static_cast<std::size_t>(kColumns[i].width));
+  }
+  GuardedWrite(*impl_, "cannot start run " + Quote(group) + " in " + impl_->Describe(), [&] {
+    impl_->RequireWritable("start run " + Quote(group));
+    RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group), impl_->Describe());
+    state->group = std::make_unique<H5::Group>(impl_->file->createGroup(group_path, IntermediateGroups()));
+    H5::Group& g = *state->group;
+    SetStringAttribute(g, "spec", resolved_yaml);
+    SetScalarAttribute<std::uint64_t>(g, "seed", H5::PredType::STD_U64LE, H5::PredType::NATIVE_UINT64,
+                                      seed);
+    SetStringAttribute(g, "version", impl_->version);
+    SetScalarAttribute<std::int64_t>(g, "output_every", H5::PredType::STD_I64LE,
+                                     H5::PredType::NATIVE_INT64, every);
+    SetStringAttribute(g, "status", "failed");
+    SetStringAttribute(g, "message", "incomplete: the run did not finish");
+    SetStringAttribute(g, "status_quantity", "incomplete");
+    SetScalarAttribute<double>(g, "status_time", H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
+                               0.0);
+    impl_->runs.erase(std::remove_if(impl_->runs.begin(), impl_->runs.end(),
+                                     [](const auto& w) { return w.expired(); }),
+                      impl_->runs.end());
+    impl_->runs.push_back(state);
+  });
+  return std::unique_ptr<RunWriter>(new RunWriter(std::move(state)));
+}
+
+void TraceFile::WriteSummary(const SummaryTable& table) {
+  const std::size_t n_strings = table.string_columns.size();
+  const std::size_t n_numbers = table.number_columns.size();
+  if (n_strings + n_numbers == 0) throw std::invalid_argument("summary table has no columns");
+  if (table.numbers.size() != table.strings.size()) {
+    throw std::invalid_argument("summary table: " + std::to_string(table.strings.size()) +
+                                " rows of strings but " + std::to_string(table.numbers.size()) +
+                                " rows of numbers");
+  }
+  std::vector<std::string> names = table.string_columns;
+  names.insert(names.end(), table.number_columns.begin(), table.number_columns.end());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty()) throw std::invalid_argument("summary table: empty column name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[i] == names[j]) {
+        throw std::invalid_argument("summary table: repeated column " + Quote(names[i]));
+      }
+    }
+  }
+  const std::size_t rows = table.rows();
+  std::vector<std::size_t> widths(n_strings, 1);  // bytes of each fixed-length string column
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (table.strings[r].size() != n_strings || table.numbers[r].size() != n_numbers) {
+      throw std::invalid_argument("summary table: row " + std::to_string(r) + " has " +
+                                  std::to_string(table.strings[r].size()) + " strings and " +
+                                  std::to_string(table.numbers[r].size()) + " numbers, expected " +
+                                  std::to_string(n_strings) + " and " + std::to_string(n_numbers));
+    }
+    for (std::size_t c = 0; c < n_strings; ++c) {
+      widths[c] = std::max(widths[c], table.strings[r][c].size());
+    }
+  }
+  std::vector<std::size_t> offsets;
+  std::size_t row_size = 0;
+  for (std::size_t c = 0; c < n_strings; ++c) {
+    offsets.push_back(row_size);
+    row_size += widths[c];
+  }
+  for (std::size_t c = 0; c < n_numbers; ++c) {
+    offsets.push_back(row_size);
+    row_size += sizeof(double);
+  }
+  std::vector<char> buffer(rows * row_size, '\0');
+  for (std::size_t r = 0; r < rows; ++r) {
+    char* row = buffer.data() + r * row_size;
+    for (std::size_t c = 0; c < n_strings; ++c) {
+      std::memcpy(row + offsets[c], table.strings[r][c].data(), table.strings[r][c].size());
+    }
+    for (std::size_t c = 0; c < n_numbers; ++c) {
+      std::memcpy(row + offsets[n_strings + c], &table.numbers[r][c], sizeof(double));
+    }
+  }
+  GuardedWrite(*impl_, "cannot write /summary of " + impl_->Describe(), [&] {
+    impl_->RequireWritable("write /summary");
+    RequireFreePath(*impl_->file, "/summary", "cannot write /summary", impl_->Describe());
+    H5::CompType type(row_size);
+    for (std::size_t c = 0; c < n_strings; ++c) {
+      H5::StrType string_type(H5::PredType::C_S1, widths[c]);
+      string_type.setStrpad(H5T_STR_NULLPAD);
+      string_type.setCset(H5T_CSET_UTF8);
+      type.insertMember(names[c], offsets[c], string_type);
+    }
+    for (std::size_t c = 0; c < n_numbers; ++c) {
+      type.insertMember(names[n_strings + c], offsets[n_strings + c], H5::PredType::NATIVE_DOUBLE);
+    }
+    const hsize_t dims[1] = {rows};
+    H5::DataSet dataset = impl_->file->createDataSet("/summary", type, H5::DataSpace(1, dims));
+    if (rows > 0) dataset.write(buffer.data(), type);
+  });
+}
+
+void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
+                            const std::string& units) {
+  const std::string object = NormalizeObjectPath(path, "dataset path");
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+  GuardedWrite(*impl_, "cannot write " + Quote(object) + " to " + impl_->Describe(), [&] {
+    impl_->RequireWritable("write " + Quote(object));
+    RequireFreePath(*impl_->file, object, "cannot write " + Quote(object), impl_->Describe());
+    const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+    H5::DSetCreatPropList dcpl;
+    // Small matrices (gains, tables) live in the object header.
+    if (static_cast<std::size_t>(m.size()) * sizeof(double) <= kCompactBytes) dcpl.setLayout(H5D_COMPACT);
+    H5::DataSet dataset = impl_->file->createDataSet(object, H5::PredType::IEEE_F64LE,
+                                                     H5::DataSpace(2, dims), dcpl,
+                                                     H5::DSetAccPropList::DEFAULT, IntermediateGroups());
+    if (m.size() > 0) dataset.write(row_major.data(), H5::PredType::NATIVE_DOUBLE);
+    SetStringAttribute(dataset, "units", units);
+  });
+}
+
+void TraceFile::WriteString(const std::string& path, const std::string& text) {
+  const std::string object = NormalizeObjectPath(path, "dataset path");
+  GuardedWrite(*impl_, "cannot write " + Quote(object) + " to " + impl_->Describe(), [&] {
+    impl_->RequireWritable("write " + Quote(object));
+    RequireFreePath(*impl_->file, object, "cannot write " + Quote(object), impl_->Describe());
+    const H5::StrType type = VariableString();
+    H5::DataSet dataset = impl_->file->createDataSet(object, type, H5::DataSpace(H5S_SCALAR),
+                                                     H5::DSetCreatPropList::DEFAULT,
+                                                     H5::DSetAccPropList::DEFAULT, IntermediateGroups());
+    dataset.write(text, type);
+  });
+}
+
+void TraceFile::CopyFrom(const std::string& source_file, const std::string& source_object,
+                         const std::string& target_object) {
+  const std::string source = NormalizeObjectPath(source_object, "source object");
+  const std::string target = NormalizeObjectPath(target_object, "target object");
+  const std::string what = "cannot copy " + Quote(source) + " of " + Quote(source_file) + " to " +
+                           Quote(target) + " of " + impl_->Describe();
+  GuardedWrite(*impl_, what, [&] {
+    impl_->RequireWritable("copy " + Quote(source));
+    RequireFreePath(*impl_->file, target, "cannot copy to " + Quote(target), impl_->Describe());
+    H5::H5File input(source_file, H5F_ACC_RDONLY);
+    if (!ObjectExists(input, source)) throw OutputError(what + ": no such object");
+    const H5::LinkCreatPropList lcpl = IntermediateGroups();
+    if (H5Ocopy(input.getId(), source.c_str(), impl_->file->getId(), target.c_str(), H5P_DEFAULT,
+                lcpl.getId()) < 0) {
+      const std::string message = OneLine(what) + ": " + Hdf5Error("H5Ocopy failed");
+      impl_->CheckHealth();
+      throw OutputError(message);
+    }
+  });
+}
+
+void TraceFile::Commit() {
+  Impl& impl = *impl_;
+  GuardedWrite(impl, "cannot finish " + impl.Describe() + " (temporary " + Quote(impl.temporary_path) + ")",
+               [&] {
+                 impl.RequireWritable("commit");
+                 for (auto& weak : impl.runs) {
+                   auto run = weak.lock();
+                   if (run && !run->closed && run->write_error.empty()) run->Flush();
+                 }
+                 if (!impl.CheckHealth()) {
+                   throw OutputError("cannot finish " + impl.Describe() + ": " + impl.broken);
+                 }
+                 for (auto& weak : impl.runs) {
+                   if (auto run = weak.lock()) run->Close();
+                 }
+                 impl.runs.clear();
+                 try {
+                   impl.file->close();  // nothing left to flush: cannot fail on a full disk
+                 } catch (const H5::Exception&) {
+                   (void)impl.file.release();  // its id is unusable: never touch it again
+                   throw;
+                 }
+                 impl.file.reset();
+               });
+  // The data must be on disk before the rename makes it visible.
+  const int fd = ::open(impl.temporary_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    const int rc = ::fsync(fd);
+    const int error = errno;
+    ::close(fd);
+    if (rc != 0 && error != EINVAL && error != EROFS) {
+      impl.Discard();
+      throw OutputError("cannot write " + impl.Describe() + ": fsync failed (" + ErrnoText(error) +
+                        ")");
+    }
+  }
+  int rc = 0;
+  if (impl.overwrite) {
+    rc = std::rename(impl.temporary_path.c_str(), impl.path.c_str());
+  } else {
+#ifdef RENAME_NOREPLACE
+    rc = ::renameat2(AT_FDCWD, impl.temporary_path.c_str(), AT_FDCWD, impl.path.c_str(),
+                     RENAME_NOREPLACE);
+    if (rc != 0 && (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP))
+#endif
+    {
+      struct stat st {};
+      if (::stat(impl.path.c_str(), &st) == 0) {
+        rc = -1;
+        errno = EEXIST;
+      } else {
+        rc = std::rename(impl.temporary_path.c_str(), impl.path.c_str());
+      }
+    }
+  }
+  if (rc != 0) {
+    const int error = errno;
+    {
+      std::lock_guard<std::mutex> lock(Hdf5Mutex());
+      impl.phase = Impl::Phase::kKept;
+    }
+    UnregisterTemporary(impl.slot);
+    impl.slot = -1;
+    const std::string reason = error == EEXIST ? "it appeared while the experiment ran"
+                                               : ErrnoText(error);
+    throw OutputError("cannot move the results into " + Quote(impl.path) + " (" + reason +
+                      "); they are kept in " + Quote(impl.temporary_path));
+  }
+  {
+    std::lock_guard<std::mutex> lock(Hdf5Mutex());
+    impl.phase = Impl::Phase::kCommitted;
+  }
+  UnregisterTemporary(impl.slot);
+  impl.slot = -1;
+}
+
+void TraceFile::Abort() noexcept {
+  bool open = false;
+  {
+    std::lock_guard<std::mutex> lock(Hdf5Mutex());
+    open = impl_->phase == Impl::Phase::kOpen;
+  }
+  if (open) impl_->Discard();
+}
+
+void TraceFile::RemoveAllTemporaries() noexcept {
+  for (TemporarySlot& slot : g_temporaries) {
+    if (slot.state.load() == kSlotLive) ::unlink(slot.path);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// RunWriter.
+
+RunWriter::RunWriter(std::shared_ptr<State> state) : state_(std::move(state)) {}
+
+RunWriter::~RunWriter() {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  SilenceHdf5();
+  if (state_->closed) return;
+  if (state_->write_error.empty() && state_->file->broken.empty()) {
+    try {
+      state_->Flush();  // best effort: the status says "incomplete" anyway
+    } catch (const H5::Exception&) {
+      H5Eclear2(H5E_DEFAULT);
+    }
+  }
+  state_->file->CheckHealth();  // the flush before any close
+  state_->Close();
+}
+
+void RunWriter::OnSample(const Sample& s) {
+  if (s.index % state_->every != 0) return;
+  if (state_->finished) {
+    throw std::logic_error("RunWriter::OnSample after Finish for " + state_->Describe());
+  }
+  GuardedWrite(*state_->file, "cannot write samples of " + state_->Describe(), [&] {
+    state_->RequireWritable("write samples");
+    state_->Append(s);
+    if (state_->rows_buffered >= kChunkRows) state_->FlushOrFail();
+  });
+}
+
+void RunWriter::Finish(const Metrics& metrics, const IntegratorCounters& counters,
+                       const RunStatus& status) {
+  if (state_->finished) {
+    throw std::logic_error("RunWriter::Finish called twice for " + state_->Describe());
+  }
+  std::string message = status.message;
+  if (!status.ok && message.empty()) {
+    std::ostringstream text;
+    text << (status.quantity.empty() ? "run" : status.quantity) << " failed at t = " << status.time
+         << " s";
+    message = text.str();
+  }
+  GuardedWrite(*state_->file, "cannot finish " + state_->Describe(), [&] {
+    state_->RequireWritable("finish");
+    state_->FlushOrFail();
+    H5::Group& g = *state_->group;
+    H5::Group metrics_group = g.createGroup("metrics");
+    H5::DSetCreatPropList compact;
+    compact.setLayout(H5D_COMPACT);
+    for (const auto& [name, value] : metrics.Named()) {
+      H5::DataSet d = metrics_group.createDataSet(name, H5::PredType::IEEE_F64LE,
+                                                  H5::DataSpace(H5S_SCALAR), compact);
+      d.write(&value, H5::PredType::NATIVE_DOUBLE);
+      SetStringAttribute(d, "units", MetricUnits(name));
+    }
+    for (const auto& [name, value] : counters.Named()) {
+      const std::int64_t v = value;
+      H5::DataSet d = metrics_group.createDataSet(name, H5::PredType::STD_I64LE,
+                                                  H5::DataSpace(H5S_SCALAR), compact);
+      d.write(&v, H5::PredType::NATIVE_INT64);
+      SetStringAttribute(d, "units", "1");
+    }
+    SetStringAttribute(g, "status", status.ok ? "ok" : "failed");
+    SetStringAttribute(g, "message", status.ok ? "" : message);
+    SetStringAttribute(g, "status_quantity", status.ok ? "" : status.quantity);
+    SetScalarAttribute<double>(g, "status_time", H5::PredType::IEEE_F64LE,
+                               H5::PredType::NATIVE_DOUBLE, status.time);
+  });
+  // The flush before closing the run's handles (see TraceFile::Impl).
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  const bool healthy = state_->file->CheckHealth();
+  state_->finished = true;
+  state_->Close();
+  if (!healthy) {
+    throw OutputError("cannot finish " + state_->Describe() + ": " + state_->file->broken);
+  }
+}
+
+long RunWriter::rows() const {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  return static_cast<long>(state_->rows_written + state_->rows_buffered);
+}
+
+const std::string& RunWriter::group() const { return state_->name; }
+
+// ---------------------------------------------------------------------------
+// TraceReader.
+
+struct TraceReader::Impl {
+  std::string path;
+  std::unique_ptr<H5::H5File> file;
+
+  std::string Describe(const std::string& object) const {
+    return Quote(Absolute(object)) + " of " + Quote(path);
+  }
+  // Calls f(H5::H5Object&) on the group or dataset at `object`.
+  template <typename F>
+  void WithObject(const std::string& object, F&& f) const {
+    const std::string abs = Absolute(object);
+    if (!ObjectExists(*file, abs)) throw OutputError("no object " + Describe(object));
+    if (abs == "/" || file->childObjType(abs) == H5O_TYPE_GROUP) {
+      H5::Group g = file->openGroup(abs);
+      f(static_cast<H5::H5Object&>(g));
+    } else if (file->childObjType(abs) == H5O_TYPE_DATASET) {
+      H5::DataSet d = file->openDataSet(abs);
+      f(static_cast<H5::H5Object&>(d));
+    } else {
+      throw OutputError(Describe(object) + " is neither a group nor a dataset");
+    }
+  }
+  H5::DataSet OpenDataSet(const std::string& object) const {
+    const std::string abs = Absolute(object);
+    if (!ObjectExists(*file, abs)) throw OutputError("no dataset " + Describe(object));
+    if (file->childObjType(abs) != H5O_TYPE_DATASET) {
+      throw OutputError(Describe(object) + " is not a dataset");
+    }
+    return file->openDataSet(abs);
+  }
+  H5::Attribute OpenAttribute(H5::H5Object& o, const std::string& object, const std::string& name) const {
+    if (!o.attrExists(name)) {
+      throw OutputError("no attribute " + Quote(name) + " on " + Describe(object));
+    }
+    return o.openAttribute(name);
+  }
+  void ListRuns(const std::string& group, std::vector<std::string>* runs) const {
+    H5::Group g = file->openGroup(group.empty() ? "/" : group);
+    const hsize_t n = g.getNumObjs();
+    for (hsize_t i = 0; i < n; ++i) {
+      const std::string name = g.getObjnameByIdx(i);
+      if (g.childObjType(name) != H5O_TYPE_GROUP) continue;
+      const std::string child = group + "/" + name;
+      H5::Group c = g.openGroup(name);
+      if (c.nameExists("t") && c.childObjType("t") == H5O_TYPE_DATASET) runs->push_back(child.substr(1));
+      ListRuns(child, runs);
+    }
+  }
+};
+
+TraceReader::TraceReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw OutputError("cannot open trace file " + Quote(path) + ": " + ErrnoText(errno));
+  }
+  Guarded("cannot open trace file " + Quote(path), [&] {
+    if (!H5::H5File::isHdf5(path)) {
+      throw OutputError("cannot open trace file " + Quote(path) + ": not an HDF5 file");
+    }
+    impl_->file = std::make_unique<H5::H5File>(path, H5F_ACC_RDONLY);
+  });
+}
+
+TraceReader::~TraceReader() {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  SilenceHdf5();
+  CloseQuietly(impl_->file);
+}
+
+std::vector<std::string> TraceReader::ListRuns() const {
+  return Guarded("cannot list the runs of " + Quote(impl_->path), [&] {
+    std::vector<std::string> runs;
+    impl_->ListRuns("", &runs);
+    return runs;
+  });
+}
+
+std::vector<std::string> TraceReader::ListChildren(const std::string& group) const {
+  return Guarded("cannot list " + impl_->Describe(group), [&] {
+    const std::string abs = Absolute(group);
+    if (!ObjectExists(*impl_->file, abs) ||
+        (abs != "/" && impl_->file->childObjType(abs) != H5O_TYPE_GROUP)) {
+      throw OutputError("no group " + impl_->Describe(group));
+    }
+    H5::Group g = impl_->file->openGroup(abs);
+    std::vector<std::string> names;
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) names.push_back(g.getObjnameByIdx(i));
+    return names;
+  });
+}
+
+bool TraceReader::Exists(const std::string& path) const {
+  return Guarded("cannot look up " + impl_->Describe(path),
+                 [&] { return ObjectExists(*impl_->file, Absolute(path)); });
+}
+
+bool TraceReader::HasAttribute(const std::string& object, const std::string& name) const {
+  return Guarded("cannot read attribute " + Quote(name) + " of " + impl_->Describe(object), [&] {
+    bool has = false;
+    impl_->WithObject(object, [&](H5::H5Object& o) { has = o.attrExists(name); });
+    return has;
+  });
+}
+
+Eigen::MatrixXd TraceReader::ReadDataset(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    const H5T_class_t type_class = d.getTypeClass();
+    if (type_class != H5T_FLOAT && type_class != H5T_INTEGER) {
+      throw OutputError(impl_->Describe(path) + " is not numeric");
+    }
+    H5::DataSpace space = d.getSpace();
+    const int rank = space.getSimpleExtentNdims();
+    if (rank > 2) throw OutputError(impl_->Describe(path) + " has rank " + std::to_string(rank));
+    hsize_t dims[2] = {1, 1};
+    if (rank > 0) space.getSimpleExtentDims(dims);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(dims[0], dims[1]);
+    if (m.size() > 0) d.read(m.data(), H5::PredType::NATIVE_DOUBLE);
+    return Eigen::MatrixXd(m);
+  });
+}
+
+std::vector<std::uint64_t> TraceReader::ReadShape(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    H5::DataSpace space = d.getSpace();
+    const int rank = space.getSimpleExtentNdims();
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    if (rank > 0) space.getSimpleExtentDims(dims.data());
+    return std::vector<std::uint64_t>(dims.begin(), dims.end());
+  });
+}
+
+std::string TraceReader::ReadUnits(const std::string& path) const {
+  return ReadStringAttribute(path, "units");
+}
+
+double TraceReader::ReadScalar(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    const H5T_class_t type_class = d.getTypeClass();
+    if ((type_class != H5T_FLOAT && type_class != H5T_INTEGER) ||
+        d.getSpace().getSimpleExtentNpoints() != 1) {
+      throw OutputError(impl_->Describe(path) + " is not a numeric scalar");
+    }
+    double value = 0;
+    d.read(&value, H5::PredType::NATIVE_DOUBLE);
+    return value;
+  });
+}
+
+std::int64_t TraceReader::ReadInteger(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    if (d.getTypeClass() != H5T_INTEGER || d.getSpace().getSimpleExtentNpoints() != 1) {
+      throw OutputError(impl_->Describe(path) + " is not an integer scalar");
+    }
+    std::int64_t value = 0;
+    d.read(&value, H5::PredType::NATIVE_INT64);
+    return value;
+  });
+}
+
+std::string TraceReader::ReadString(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    if (d.getTypeClass() != H5T_STRING || d.getSpace().getSimpleExtentNpoints() != 1) {
+      throw OutputError(impl_->Describe(path) + " is not a scalar string");
+    }
+    std::string value;
+    d.read(value, d.getStrType());
+    return value;
+  });
+}
+
+std::string TraceReader::ReadStringAttribute(const std::string& object, const std::string& name) const {
+  return Guarded("cannot read attribute " + Quote(name) + " of " + impl_->Describe(object), [&] {
+    std::string value;
+    impl_->WithObject(object, [&](H5::H5Object& o) {
+      H5::Attribute a = impl_->OpenAttribute(o, object, name);
+      if (a.getTypeClass() != H5T_STRING) {
+        throw OutputError("attribute " + Quote(name) + " of " + impl_->Describe(object) +
+                          " is not a string");
+      }
+      a.read(a.getStrType(), value);
+    });
+    return value;
+  });
+}
+
+std::uint64_t TraceReader::ReadUint64Attribute(const std::string& object, const std::string& name) const {
+  return Guarded("cannot read attribute " + Quote(name) + " of " + impl_->Describe(object), [&] {
+    std::uint64_t value = 0;
+    impl_->WithObject(object, [&](H5::H5Object& o) {
+      H5::Attribute a = impl_->OpenAttribute(o, object, name);
+      if (a.getTypeClass() != H5T_INTEGER || a.getSpace().getSimpleExtentNpoints() != 1) {
+        throw OutputError("attribute " + Quote(name) + " of " + impl_->Describe(object) +
+                          " is not an integer scalar");
+      }
+      a.read(H5::PredType::NATIVE_UINT64, &value);
+    });
+    return value;
+  });
+}
+
+double TraceReader::ReadNumberAttribute(const std::string& object, const std::string& name) const {
+  return Guarded("cannot read attribute " + Quote(name) + " of " + impl_->Describe(object), [&] {
+    double value = 0;
+    impl_->WithObject(object, [&](H5::H5Object& o) {
+      H5::Attribute a = impl_->OpenAttribute(o, object, name);
+      const H5T_class_t type_class = a.getTypeClass();
+      if ((type_class != H5T_FLOAT && type_class != H5T_INTEGER) ||
+          a.getSpace().getSimpleExtentNpoints() != 1) {
+        throw OutputError("attribute " + Quote(name) + " of " + impl_->Describe(object) +
+                          " is not a numeric scalar");
+      }
+      a.read(H5::PredType::NATIVE_DOUBLE, &value);
+    });
+    return value;
+  });
+}
+
+SummaryTable TraceReader::ReadSummary(const std::string& path) const {
+  return Guarded("cannot read " + impl_->Describe(path), [&] {
+    H5::DataSet d = impl_->OpenDataSet(path);
+    if (d.getTypeClass() != H5T_COMPOUND) throw OutputError(impl_->Describe(path) + " is not a table");
+    const H5::CompType file_type = d.getCompType();
+    const int members = file_type.getNmembers();
+    // A memory layout: fixed-length strings as stored, numbers as float64.
+    struct Member {
+      std::string name;
+      bool is_string;
+      std::size_t offset, size;
+    };
+    std::vector<Member> layout;
+    std::size_t row_size = 0;
+    for (int i = 0; i < members; ++i) {
+      const unsigned u = static_cast<unsigned>(i);
+      const H5T_class_t member_class = file_type.getMemberClass(u);
+      Member m{file_type.getMemberName(u), member_class == H5T_STRING, row_size, sizeof(double)};
+      if (m.is_string) {
+        const H5::StrType s = file_type.getMemberStrType(u);
+        if (s.isVariableStr()) {
+          throw OutputError(impl_->Describe(path) + ": variable-length string column " +
+                            Quote(m.name) + " is not supported");
+        }
+        m.size = s.getSize();
+      } else if (member_class != H5T_FLOAT && member_class != H5T_INTEGER) {
+        throw OutputError(impl_->Describe(path) + ": column " + Quote(m.name) +
+                          " is neither a string nor a number");
+      }
+      row_size += m.size;
+      layout.push_back(m);
+    }
+    H5::CompType memory_type(std::max<std::size_t>(row_size, 1));
+    for (const Member& m : layout) {
+      if (m.is_string) {
+        H5::StrType s(H5::PredType::C_S1, m.size);
+        s.setStrpad(H5T_STR_NULLPAD);
+        s.setCset(H5T_CSET_UTF8);
+        memory_type.insertMember(m.name, m.offset, s);
+      } else {
+        memory_type.insertMember(m.name, m.offset, H5::PredType::NATIVE_DOUBLE);
+      }
+    }
+    const hssize_t rows = d.getSpace().getSimpleExtentNpoints();
+    std::vector<char> buffer(static_cast<std::size_t>(rows) * row_size, '\0');
+    if (rows > 0) d.read(buffer.data(), memory_type);
+    SummaryTable table;
+    for (const Member& m : layout) {
+      (m.is_string ? table.string_columns : table.number_columns).push_back(m.name);
+    }
+    for (hssize_t r = 0; r < rows; ++r) {
+      const char* row = buffer.data() + static_cast<std::size_t>(r) * row_size;
+      std::vector<std::string> strings;
+      std::vector<double> numbers;
+      for (const Member& m : layout) {
+        if (m.is_string) {
+          const char* begin = row + m.offset;
+          strings.emplace_back(begin, strnlen(begin, m.size));
+        } else {
+          double v = 0;
+          std::memcpy(&v, row + m.offset, sizeof(double));
+          numbers.push_back(v);
+        }
+      }
+      table.strings.push_back(std::move(strings));
+      table.numbers.push_back(std::move(numbers));
+    }
+    return table;
+  });
+}
+
+}  // namespace stewart

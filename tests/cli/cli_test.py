@@ -1,0 +1,276 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the installed stewart-run binary (run by ctest).
+
+Usage: cli_test.py STEWART_RUN EXPERIMENTS_DIR
+Runs under Debian's /usr/bin/python3 (h5py, numpy).
+"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+BINARY = None
+EXPERIMENTS = None
+
+DATASETS = {  # name -> columns (None: a vector of N)
+    "t": None, "q": 6, "qdot": 6, "x_hat": 18, "P_diag": 18, "y": 9,
+    "u": 6, "u_ff": 6, "f": 3, "r": 3,
+}
+METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
+           "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",
+           "steady_angle_error"]
+
+
+def run(args, **kw):
+    return subprocess.run([BINARY] + args, capture_output=True, text=True, timeout=300, **kw)
+
+
+class Folder:
+    def __init__(self, test):
+        self._dir = tempfile.TemporaryDirectory()
+        test.addCleanup(self._dir.cleanup)
+        self.path = self._dir.name
+
+    def write(self, name, text):
+        p = os.path.join(self.path, name)
+        with open(p, "w") as f:
+            f.write(text)
+        return p
+
+    def files(self):
+        return sorted(os.listdir(self.path))
+
+
+SHORT = "name: short\nduration: 0.3\nforce: {on: 0.1, off: 0.2}\n"
+
+
+class BadInput(unittest.TestCase):
+    """Each bad input: exit code 2, one line naming the file, line and key, no output left."""
+
+    # (spec text, key expected in the message, 1-based line expected, extra args)
+    CATALOGUE = [
+        # malformed YAML: the unclosed flow sequence is noticed at the end (line 3)
+        ("name: x\nduration: [1, 2\n", None, 3, []),
+        ("name: x\nplatfrom: {mass: 1}\n", "platfrom", 2, []),              # unknown key
+        ("name: x\nplatform:\n  mas: 2\n", "platform.mas", 3, []),          # unknown nested key
+        ("name: x\nseed: 1\nseed: 2\n", "seed", 3, []),                     # duplicate key
+        ("name: x\nduration: long\n", "duration", 2, []),                   # wrong type
+        ("name: x\nplatform:\n  home: [0, 0, 1]\n", "platform.home", 3, []),  # wrong length
+        ("name: x\nplatform:\n  inertia: [0.28, 0.28]\n", "platform.inertia", 3, []),
+        ("name: x\nplatform:\n  mass: 0\n", "platform.mass", 3, []),         # non-positive mass
+        ("name: x\nplatform:\n  mass: -1.5\n", "platform.mass", 3, []),
+        ("name: x\nsample_period: 0\n", "sample_period", 2, []),
+        ("name: x\nduration: -8\n", "duration", 2, []),
+        ("name: x\nplatform:\n  inertia: [0.28, -0.28, 0.56]\n", "platform.inertia", 3, []),
+        ("name: x\nsensors:\n  point_std: -0.001\n", "sensors.point_std", 3, []),
+        ("name: x\nsensors:\n  leg_length_std: -1\n", "sensors.leg_length_std", 3, []),
+        ("name: x\nforce:\n  on: 4.0\n  off: 2.0\n", "force.off", 4, []),   # on >= off
+        ("name: x\ncontroller:\n  poles: [-2, 3]\n", "controller.poles", 3, []),  # RHP pole
+        ("name: x\ncontroller:\n  poles: [-2, -3, -4]\n", "controller.poles", 3, []),
+        ("name: x\nplatform:\n  home: [0, 0, 0, 0, 0, 0]\n", "platform.home", 3, []),  # degenerate legs
+        ("name: x\nplant:\n  method: euler\n", "plant.method", 3, []),
+        ("name: x\nforce:\n  point: {path: square}\n", "force.point.path", 3, []),
+        ("name: x\nestimator:\n  process_std: {force: -1}\n", "estimator.process_std.force", 3, []),
+        ("name: x\noutput: {every: 0}\n", "output.every", 2, []),
+        ("name: x\nseed: 1.5\n", "seed", 2, []),
+        ("name: x\nruns:\n  - {name: a}\n", "runs.b", 0, ["--set", "runs.b.seed=2"]),  # unknown run
+        ("name: x\n", "sensors.point_sd", 0, ["--set", "sensors.point_sd=0.1"]),       # unknown --set key
+        ("name: x\n", "duration", 0, ["--set", "duration=[1"]),                         # bad --set value
+    ]
+
+    def test_catalogue(self):
+        self.assertGreaterEqual(len(self.CATALOGUE), 20)
+        for i, (text, key, line, extra) in enumerate(self.CATALOGUE):
+            with self.subTest(i=i, key=key):
+                d = Folder(self)
+                spec = d.write("bad.yaml", text)
+                out = os.path.join(d.path, "out.h5")
+                p = run([spec, "-o", out] + extra)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                lines = p.stderr.strip().splitlines()
+                self.assertEqual(len(lines), 1, p.stderr)
+                self.assertEqual(p.stdout, "")
+                if key is not None:
+                    self.assertIn(key, lines[0])
+                if line > 0:
+                    self.assertIn("bad.yaml:%d:" % line, lines[0])
+                else:
+                    self.assertIn("--set", lines[0])
+                self.assertEqual(d.files(), ["bad.yaml"])  # no output, no temporary left
+
+    def test_unknown_key_suggests_the_nearest(self):
+        d = Folder(self)
+        p = run([d.write("bad.yaml", "name: x\nsensors: {point_sdt: 0.1}\n"), "-o",
+                 os.path.join(d.path, "o.h5")])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("point_std", p.stderr)
+
+    def test_missing_file_and_bad_option(self):
+        p = run(["/nonexistent/spec.yaml"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("/nonexistent/spec.yaml", p.stderr)
+        p = run(["--no-such-option"])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1)
+
+
+class Outputs(unittest.TestCase):
+    def test_existing_output_is_kept_without_force(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT)
+        out = d.write("out.h5", "precious")
+        p = run([spec, "-o", out, "--quiet"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("out.h5", p.stderr)
+        self.assertEqual(open(out).read(), "precious")
+        p = run([spec, "-o", out, "--quiet", "--force"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(h5py.is_hdf5(out))
+        self.assertEqual(d.files(), ["out.h5", "s.yaml"])
+
+    def test_interrupt_removes_the_temporary_and_keeps_the_old_file(self):
+        d = Folder(self)
+        spec = d.write("long.yaml", "name: long\nduration: 600\n")
+        out = d.write("out.h5", "old")
+        proc = subprocess.Popen([BINARY, spec, "-o", out, "--force", "--quiet"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1.5)
+        self.assertIsNone(proc.poll())
+        t0 = time.time()
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=10)
+        self.assertLess(time.time() - t0, 1.0)  # ends within a second
+        self.assertEqual(proc.returncode, 130)
+        self.assertEqual(d.files(), ["long.yaml", "out.h5"])
+        self.assertEqual(open(out).read(), "old")
+
+    def test_sigterm_exit_code(self):
+        d = Folder(self)
+        spec = d.write("long.yaml", "name: long\nduration: 600\n")
+        proc = subprocess.Popen([BINARY, spec, "-o", os.path.join(d.path, "o.h5"), "--quiet"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)
+        self.assertEqual(proc.returncode, 143)
+        self.assertEqual(d.files(), ["long.yaml"])
+
+
+class Traces(unittest.TestCase):
+    def test_set_changes_exactly_the_named_value(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT)
+        a, b = os.path.join(d.path, "a.h5"), os.path.join(d.path, "b.h5")
+        self.assertEqual(run([spec, "-o", a, "-q"]).returncode, 0)
+        p = run([spec, "-o", b, "-q", "--set", "sensors.point_std=0.002"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(a) as fa, h5py.File(b) as fb:
+            sa = fa["short"].attrs["spec"].splitlines()
+            sb = fb["short"].attrs["spec"].splitlines()
+        self.assertEqual(len(sa), len(sb))
+        diff = [(x, y) for x, y in zip(sa, sb) if x != y]
+        self.assertEqual(len(diff), 1, diff)
+        self.assertIn("point_std", diff[0][1])
+        self.assertIn("0.002", diff[0][1])
+
+    def test_same_seed_gives_identical_datasets(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT)
+        a, b = os.path.join(d.path, "a.h5"), os.path.join(d.path, "b.h5")
+        self.assertEqual(run([spec, "-o", a, "-q"]).returncode, 0)
+        self.assertEqual(run([spec, "-o", b, "-q"]).returncode, 0)
+        with h5py.File(a) as fa, h5py.File(b) as fb:
+            for name in DATASETS:
+                self.assertTrue(np.array_equal(fa["short"][name][()], fb["short"][name][()]), name)
+
+    def test_h5py_reads_the_numbers_the_metrics_were_computed_from(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "step.h5")
+        p = run([os.path.join(EXPERIMENTS, "step.yaml"), "-o", out, "-q",
+                 "--set", "duration=4.5"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out) as f:
+            g = f["with-feedforward"]
+            q = g["q"][()]
+            home = np.array([0, 0, 1.0, 0, 0, 0])
+            dq = q - home
+            # Recomputed from the trace in Python: same samples, same sums
+            # (order of summation differs: 1e-12 relative).
+            self.assertAlmostEqual(g["metrics/peak_z"][()], np.abs(dq[:, 2]).max(), places=14)
+            i = np.argmax(np.abs(dq[:, 4]))
+            self.assertAlmostEqual(g["metrics/peak_theta_y"][()], dq[i, 4], places=14)
+            rms = np.sqrt(np.mean(np.sum(dq[:, :3] ** 2, axis=1)))
+            self.assertLess(abs(g["metrics/rms_position_error"][()] - rms), 1e-12 * rms)
+            self.assertEqual(g["t"].shape, (4501,))
+            self.assertAlmostEqual(g["t"][2000], 2.0, places=12)
+            f_true = g["f"][()]
+            self.assertTrue(np.all(f_true[:2000] == 0))
+            self.assertTrue(np.all(f_true[2000:4000] == [1, -0.5, 7]))
+
+    def test_every_experiment_holds_the_layout(self):
+        for name in ["step", "circle", "circle-noisy"]:
+            with self.subTest(name=name):
+                d = Folder(self)
+                out = os.path.join(d.path, name + ".h5")
+                p = run([os.path.join(EXPERIMENTS, name + ".yaml"), "-o", out, "-q",
+                         "--set", "duration=1.2", "--set", "output.every=10"])
+                self.assertEqual(p.returncode, 0, p.stderr)
+                with h5py.File(out) as f:
+                    groups = [k for k in f.keys() if k != "summary"]
+                    self.assertGreaterEqual(len(groups), 1)
+                    for gname in groups:
+                        g = f[gname]
+                        for ds, cols in DATASETS.items():
+                            shape = (121,) if cols is None else (121, cols)
+                            self.assertEqual(g[ds].shape, shape, (gname, ds))
+                            self.assertTrue(g[ds].attrs["units"], (gname, ds))
+                            self.assertIsNotNone(g[ds].compression, (gname, ds))
+                        for m in METRICS:
+                            self.assertIn(m, g["metrics"])
+                            self.assertTrue(g["metrics"][m].attrs["units"])
+                        for c in ["steps", "rhs_evals", "reinits"]:
+                            self.assertGreater(g["metrics"][c][()], 0)
+                        self.assertIn("spec", g.attrs)
+                        self.assertIn("seed", g.attrs)
+                        self.assertIn("version", g.attrs)
+
+
+class Cli(unittest.TestCase):
+    def test_readme_key_table_is_the_codes(self):
+        readme = open(os.path.join(os.path.dirname(EXPERIMENTS), "README.md")).read()
+        table = readme.split("<!-- keys:begin -->\n")[1].split("<!-- keys:end -->")[0]
+        p = run(["keys"])
+        self.assertEqual(p.returncode, 0)
+        self.assertEqual(table, p.stdout)  # regenerate with: stewart-run keys
+
+    def test_version_and_help(self):
+        p = run(["--version"])
+        self.assertEqual(p.returncode, 0)
+        self.assertRegex(p.stdout, r"stewart-run \d+\.\d+\.\d+ \(git [0-9a-f]+")
+        p = run(["--help"])
+        self.assertEqual(p.returncode, 0)
+        for opt in ["--output", "--set", "--force", "--quiet", "--version"]:
+            self.assertIn(opt, p.stdout)
+
+    def test_analyze_prints_table1(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "a.h5")
+        p = run(["analyze", os.path.join(EXPERIMENTS, "observability.yaml"), "-o", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("rank 12 of 12, indices 2 2 2 2 2 2", p.stdout)
+        self.assertIn("| H | 9 | 9 | 6 | 6 | 7 | 7 |", p.stdout)
+        self.assertIn("| HA² | 3 | 3 | 3 | 5 | 3 | 5 |", p.stdout)
+        with h5py.File(out) as f:
+            ranks = f["observability/analysis/observability_rank_added"][()]
+            self.assertEqual(ranks.sum(axis=0).tolist(), [18, 18, 15, 17, 16, 18])
+
+
+if __name__ == "__main__":
+    BINARY, EXPERIMENTS = sys.argv[1], sys.argv[2]
+    unittest.main(argv=[sys.argv[0], "-v"])
