@@ -5,11 +5,17 @@ add_library(stewart_test_utils INTERFACE)
 target_include_directories(stewart_test_utils INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_test_utils INTERFACE stewart_sim GTest::gtest GTest::gtest_main)
 
+set(STEWART_TESTS_NEEDING_INSTALL end_to_end_test)
 function(stewart_add_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE stewart_test_utils ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(name IN_LIST STEWART_TESTS_NEEDING_INSTALL)  # they run the installed stewart-run
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES FIXTURES_REQUIRED stewart_installed)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 file(GLOB STEWART_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cc)
@@ -44,3 +50,11 @@ add_test(NAME Regression.Paper
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression_test.py
                  ${STEWART_TEST_PREFIX}/bin/stewart-run)
 set_tests_properties(Regression.Paper PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 600)
+
+# The binary's files against the library's numbers (needs the installed binary).
+if(TARGET end_to_end_test)
+  target_link_libraries(end_to_end_test PRIVATE stewart_experiment)
+  target_compile_definitions(end_to_end_test PRIVATE
+    STEWART_RUN_BINARY="${STEWART_TEST_PREFIX}/bin/stewart-run"
+    STEWART_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
+endif()
