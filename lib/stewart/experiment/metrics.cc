@@ -16,7 +16,8 @@ std::vector<std::pair<std::string, double>> Metrics::Named() const {
           {"rms_force_error", rms_force_error},
           {"rms_angular_velocity_error", rms_angular_velocity_error},
           {"mean_nees", mean_nees},
-          {"steady_angle_error", steady_angle_error}};
+          {"steady_angle_error", steady_angle_error},
+          {"saturated_samples", saturated_samples}};
 }
 
 MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold)
@@ -27,6 +28,7 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   const Vector3d dt = s.chi.segment<3>(kPosition) - home_.head<3>();
   const Vector3d dth = s.chi.segment<3>(kAngle) - home_.tail<3>();
   ++n_;
+  if (s.saturated) m_.saturated_samples += 1;
   m_.peak_z = std::max(m_.peak_z, std::abs(dt.z()));
   if (std::abs(dth.y()) > std::abs(m_.peak_theta_y)) m_.peak_theta_y = dth.y();
   m_.peak_angle = std::max(m_.peak_angle, dth.cwiseAbs().maxCoeff());

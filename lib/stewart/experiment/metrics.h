@@ -22,6 +22,7 @@ struct Metrics {
   double rms_angular_velocity_error = 0;  // rad/s, RMS of |ω̂ − ω|
   double mean_nees = std::numeric_limits<double>::quiet_NaN();  // before the first onset
   double steady_angle_error = std::numeric_limits<double>::quiet_NaN();  // rad, t ≥ steady_from
+  double saturated_samples = 0;           // samples whose u hit actuator.force_limit
 
   /// (name, value) in the order of the HDF5 layout.
   std::vector<std::pair<std::string, double>> Named() const;

@@ -367,6 +367,35 @@ std::vector<KeySpec> MakeKeyTable() {
     k.applies = PointPath::kCircle;
     t.push_back(k);
   }
+  {
+    KeySpec k = Key("actuator.force_limit", Kind::kRealOrNull, "N",
+                    "leg force limit |u_i|: commands beyond it are clipped and counted "
+                    "(metrics/saturated_samples); null or .inf: none");
+    k.reals = [](Resolved& r) { return &r.config.actuator.force_limit; };
+    k.null_value = std::numeric_limits<double>::infinity();
+    t.push_back(k);
+  }
+  t.push_back(Real("actuator.stroke_min", "m",
+                   "shortest leg length of the stroke range; a shorter leg stops the run",
+                   [](Resolved& r) { return &r.config.actuator.stroke_min; }));
+  {
+    KeySpec k = Key("actuator.stroke_max", Kind::kRealOrNull, "m",
+                    "longest leg length of the stroke range; a longer leg stops the run; "
+                    "null or .inf: none");
+    k.reals = [](Resolved& r) { return &r.config.actuator.stroke_max; };
+    k.null_value = std::numeric_limits<double>::infinity();
+    t.push_back(k);
+  }
+  t.push_back(Real("monitor.nis_limit", "1",
+                   "NIS above which the filter counts as diverging (default 100 × the 99.9% "
+                   "quantile of χ²(9))",
+                   [](Resolved& r) { return &r.config.monitor.nis_limit; }));
+  t.push_back(Real("monitor.nis_window", "s",
+                   "how long the NIS must stay above nis_limit to stop the run as diverged",
+                   [](Resolved& r) { return &r.config.monitor.nis_window; }));
+  t.push_back(Real("monitor.min_leg_length", "m",
+                   "a true leg shorter than this is a degenerate pose and stops the run",
+                   [](Resolved& r) { return &r.config.monitor.min_leg_length; }));
   t.push_back(Real("metrics.steady_from", "s", "start of the window of steady_angle_error",
                    [](Resolved& r) { return &r.config.steady_from; }));
   t.push_back(Int("output.every", "", "keep every Nth sample in the trace (positive integer)",
@@ -949,7 +978,10 @@ void ApplyOverride(const std::string& argument, Document& doc) {
     const std::string selector = run ? run->name : rest.substr(0, rest.find('.'));
     if (!run && !selector.empty() &&
         selector.find_first_not_of("0123456789") == std::string::npos) {
-      const std::size_t index = std::stoul(selector);
+      // Fuzz fix: std::stoul threw std::out_of_range for an index beyond
+      // size_t; from_chars leaves `index` at its maximum then (out of range).
+      std::size_t index = std::numeric_limits<std::size_t>::max();
+      std::from_chars(selector.data(), selector.data() + selector.size(), index);
       if (index >= doc.runs.size()) {
         fail_at(1, key,
                 "run index " + selector + " out of range: " +

@@ -179,6 +179,23 @@ bool ObjectExists(const H5::H5Location& root, const std::string& path) {
   return true;
 }
 
+// Calls f(H5::H5Object&) on the group or dataset at the absolute path `abs`
+// of `file`; `describe` names it in errors. Call with Hdf5Mutex() held.
+template <typename F>
+void WithObjectAt(const H5::H5File& file, const std::string& abs, const std::string& describe,
+                  F&& f) {
+  if (!ObjectExists(file, abs)) throw OutputError("no object " + describe);
+  if (abs == "/" || file.childObjType(abs) == H5O_TYPE_GROUP) {
+    H5::Group g = file.openGroup(abs);
+    f(static_cast<H5::H5Object&>(g));
+  } else if (file.childObjType(abs) == H5O_TYPE_DATASET) {
+    H5::DataSet d = file.openDataSet(abs);
+    f(static_cast<H5::H5Object&>(d));
+  } else {
+    throw OutputError(describe + " is neither a group nor a dataset");
+  }
+}
+
 // Throws OutputError if `path` exists, or if a prefix of it is not a group
 // (so intermediate groups cannot be created). Call with Hdf5Mutex() held.
 void RequireFreePath(const H5::H5Location& root, const std::string& path,
@@ -324,6 +341,7 @@ std::string MetricUnits(const std::string& name) {
       {"rms_angular_velocity_error", "rad/s"},
       {"mean_nees", "1"},
       {"steady_angle_error", "rad"},
+      {"saturated_samples", "1"},
   };
   const auto it = kUnits.find(name);
   return it == kUnits.end() ? "unknown" : it->second;
@@ -700,6 +718,18 @@ std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
     impl_->RequireWritable("start run " + Quote(group));
     RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group), impl_->Describe());
     state->group = std::make_unique<H5::Group>(impl_->file->createGroup(group_path, IntermediateGroups()));
+    // On a failure below, `state` dies after the lock is released: its group
+    // handle must be closed here, under the lock (another thread may be in
+    // HDF5 as soon as the lock is released).
+    struct CloseOnFailure {
+      RunWriter::State* state;
+      ~CloseOnFailure() {
+        if (state != nullptr) {
+          state->file->CheckHealth();  // the flush before any close
+          state->Close();
+        }
+      }
+    } close_on_failure{state.get()};
     H5::Group& g = *state->group;
     SetStringAttribute(g, "spec", resolved_yaml);
     SetScalarAttribute<std::uint64_t>(g, "seed", H5::PredType::STD_U64LE, H5::PredType::NATIVE_UINT64,
@@ -716,6 +746,7 @@ std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
                                      [](const auto& w) { return w.expired(); }),
                       impl_->runs.end());
     impl_->runs.push_back(state);
+    close_on_failure.state = nullptr;
   });
   return std::unique_ptr<RunWriter>(new RunWriter(std::move(state)));
 }
@@ -820,6 +851,32 @@ void TraceFile::WriteString(const std::string& path, const std::string& text) {
                                                      H5::DSetCreatPropList::DEFAULT,
                                                      H5::DSetAccPropList::DEFAULT, IntermediateGroups());
     dataset.write(text, type);
+  });
+}
+
+// Runs `set` on the object at `object` of `impl`'s file (for the attribute
+// writers below).
+template <typename F>
+void SetAttributeOf(TraceFile::Impl& impl, const std::string& object, const std::string& name,
+                    F&& set) {
+  const std::string abs = Absolute(object) == "/" ? "/" : NormalizeObjectPath(object, "object path");
+  const std::string describe = Quote(abs) + " of " + impl.Describe();
+  GuardedWrite(impl, "cannot write attribute " + Quote(name) + " of " + describe, [&] {
+    impl.RequireWritable("write attribute " + Quote(name));
+    WithObjectAt(*impl.file, abs, describe, [&](H5::H5Object& o) { set(o); });
+  });
+}
+
+void TraceFile::WriteStringAttribute(const std::string& object, const std::string& name,
+                                     const std::string& value) {
+  SetAttributeOf(*impl_, object, name, [&](H5::H5Object& o) { SetStringAttribute(o, name, value); });
+}
+
+void TraceFile::WriteIntegerAttribute(const std::string& object, const std::string& name,
+                                      std::int64_t value) {
+  SetAttributeOf(*impl_, object, name, [&](H5::H5Object& o) {
+    SetScalarAttribute<std::int64_t>(o, name, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64,
+                                     value);
   });
 }
 
@@ -1035,17 +1092,7 @@ struct TraceReader::Impl {
   // Calls f(H5::H5Object&) on the group or dataset at `object`.
   template <typename F>
   void WithObject(const std::string& object, F&& f) const {
-    const std::string abs = Absolute(object);
-    if (!ObjectExists(*file, abs)) throw OutputError("no object " + Describe(object));
-    if (abs == "/" || file->childObjType(abs) == H5O_TYPE_GROUP) {
-      H5::Group g = file->openGroup(abs);
-      f(static_cast<H5::H5Object&>(g));
-    } else if (file->childObjType(abs) == H5O_TYPE_DATASET) {
-      H5::DataSet d = file->openDataSet(abs);
-      f(static_cast<H5::H5Object&>(d));
-    } else {
-      throw OutputError(Describe(object) + " is neither a group nor a dataset");
-    }
+    WithObjectAt(*file, Absolute(object), Describe(object), std::forward<F>(f));
   }
   H5::DataSet OpenDataSet(const std::string& object) const {
     const std::string abs = Absolute(object);

@@ -1,10 +1,46 @@
 #include "stewart/sim/closed_loop.h"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
+#include <Eigen/Cholesky>
+
+#include "stewart/model/kinematics.h"
 #include "stewart/sim/sensors.h"
 
 namespace stewart {
+namespace {
+
+std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+// The checks of a sample's truth that stop a run: a degenerate pose, a leg
+// out of its stroke. Returns an empty quantity when the pose is fine.
+RunStatus CheckPose(const PlatformModel& model, const ScenarioConfig& config, const Vector12d& chi,
+                    double t) {
+  const Vector6d l = CalcLegLengths(model, chi.head<6>());
+  const int shortest = [&] { Eigen::Index i; l.minCoeff(&i); return static_cast<int>(i); }();
+  const int longest = [&] { Eigen::Index i; l.maxCoeff(&i); return static_cast<int>(i); }();
+  if (!(l(shortest) > config.monitor.min_leg_length)) {
+    return {false, t, "pose", Format("leg %.0f length %.3g m is not positive (degenerate pose)",
+                                     shortest + 1, l(shortest))};
+  }
+  if (l(shortest) < config.actuator.stroke_min) {
+    return {false, t, "stroke", Format("leg %.0f length %.6g m below the stroke range (%.6g m)",
+                                       shortest + 1, l(shortest), config.actuator.stroke_min)};
+  }
+  if (l(longest) > config.actuator.stroke_max) {
+    return {false, t, "stroke", Format("leg %.0f length %.6g m above the stroke range (%.6g m)",
+                                       longest + 1, l(longest), config.actuator.stroke_max)};
+  }
+  return {};
+}
+
+}  // namespace
 
 long CountSamples(const ScenarioConfig& config) {
   return std::lround(config.duration / config.sample_period) + 1;
@@ -18,6 +54,8 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   const long n_samples = CountSamples(config);
   const ExternalLoad load = config.force.MakeLoad(dt);
   const long k_on = config.force.OnSample(dt), k_off = config.force.OffSample(dt);
+  const long nis_window_samples = std::max(1L, std::lround(config.monitor.nis_window / dt));
+  const double u_limit = config.actuator.force_limit;
 
   Vector12d chi0 = Vector12d::Zero();
   chi0.head<6>() = model.home();
@@ -26,51 +64,76 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   const LinearController controller(model, config.controller);
 
   ClosedLoopResult result;
+  RunStatus& status = result.status;
+  long nis_run = 0;  // consecutive samples with the NIS above its limit
   Sample s;
   s.y = sensors.Measure(chi0, load.point(0.0));
   PlatformEkf ekf = MakePlatformEkf(model, config.estimator, config.sensors, s.y);
   for (long k = 0; k < n_samples; ++k) {
-    if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
-      result.status = {false, static_cast<double>(k) * dt, "interrupted", "interrupted by a signal"};
-      break;
-    }
     s.index = k;
     s.t = static_cast<double>(k) * dt;
+    if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
+      status = {false, s.t, "interrupted", "interrupted by a signal"};
+      break;
+    }
     s.chi = plant.state();
     s.r = load.point(s.t);
+    if (status = CheckPose(model, config, s.chi, s.t); !status.ok) break;
     if (k > 0) {
       s.y = sensors.Measure(s.chi, s.r);
       if (!ekf.Predict(s.u, dt)) {  // with the u held over the last sample
-        result.status = {false, s.t, "filter", "the filter prediction became non-finite"};
+        status = {false, s.t, "filter", "the filter prediction became non-finite"};
         break;
       }
     }
     const auto update = ekf.Update(s.y);
     if (!update.ok) {
-      result.status = {false, s.t, "filter", "the filter update failed (innovation covariance "
-                                             "not positive definite or non-finite values)"};
+      status = {false, s.t, "filter",
+                "the filter update failed (innovation covariance not positive definite or "
+                "non-finite values)"};
       break;
     }
     s.x_hat = ekf.state();
     s.P = ekf.covariance();
     s.nis = update.nis;
-    s.u = controller.Compute(s.x_hat, &s.u_ff);
-    s.f = (k >= k_on && k < k_off) ? config.force.vector : Vector3d::Zero();
-    if (!s.u.allFinite()) {
-      result.status = {false, s.t, "controller", "non-finite leg forces"};
+    if (Eigen::LLT<Matrix18d>(s.P).info() != Eigen::Success) {
+      status = {false, s.t, "filter", "the filter covariance lost positive definiteness"};
       break;
     }
+    nis_run = s.nis > config.monitor.nis_limit ? nis_run + 1 : 0;
+    if (nis_run >= nis_window_samples) {
+      status = {false, s.t, "filter",
+                Format("the filter diverged: NIS above %.6g for %.3g s (now %.3g)",
+                       config.monitor.nis_limit, config.monitor.nis_window, s.nis)};
+      break;
+    }
+    try {
+      s.u = controller.Compute(s.x_hat, &s.u_ff);
+    } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
+      status = {false, s.t, "pose", e.what()};
+      break;
+    }
+    if (!s.u.allFinite()) {
+      status = {false, s.t, "controller", "non-finite leg forces"};
+      break;
+    }
+    s.saturated = (s.u.cwiseAbs().array() > u_limit).any();
+    if (s.saturated) {
+      s.u = s.u.cwiseMax(-u_limit).cwiseMin(u_limit);
+      ++result.saturated_samples;
+    }
+    s.f = (k >= k_on && k < k_off) ? config.force.vector : Vector3d::Zero();
     if (sink != nullptr) sink->OnSample(s);
     ++result.samples;
     if (k + 1 < n_samples) {
       const PlantStatus ps = plant.Advance(static_cast<double>(k + 1) * dt, s.u, load);
       if (!ps.ok) {
-        result.status = {false, ps.time, "plant", ps.flag_name + ": " + ps.message};
+        status = {false, ps.time, "plant", ps.flag_name + ": " + ps.message};
         break;
       }
     }
   }
-  if (result.status.ok) result.status.time = static_cast<double>(n_samples - 1) * dt;
+  if (status.ok) status.time = static_cast<double>(n_samples - 1) * dt;
   result.counters = plant.counters();
   return result;
 }

@@ -25,6 +25,7 @@ struct Sample {
   Vector6d u_ff;           // their feedforward part, N
   Vector3d f;              // true external force over [t_k, t_k+1) (zero while off), N
   Vector3d r;              // true force point at t_k, m
+  bool saturated = false;  // some leg's command was clipped to actuator.force_limit
 };
 
 /// Receives every sample as the run goes.
@@ -38,7 +39,13 @@ class SampleSink {
 struct RunStatus {
   bool ok = true;
   double time = 0;          // s, simulated time reached
-  std::string quantity;     // what failed, e.g. "plant", "filter"
+  /// What stopped the run: "plant" (CVODE failure or non-finite state),
+  /// "filter" (a failed prediction or update, a covariance that lost positive
+  /// definiteness, a sustained NIS beyond monitor.nis_limit), "pose" (a leg
+  /// shorter than monitor.min_leg_length, B(q̂) singular), "stroke" (a leg
+  /// outside the actuator's stroke range), "controller" (non-finite leg
+  /// forces) or "interrupted" (a signal).
+  std::string quantity;
   std::string message;      // empty when ok
 };
 
@@ -46,6 +53,7 @@ struct RunStatus {
 struct ClosedLoopResult {
   RunStatus status;
   long samples = 0;                 // samples delivered to the sink
+  long saturated_samples = 0;       // samples whose u was clipped by the force limit
   IntegratorCounters counters;      // of the plant's integrator
 };
 

@@ -8,16 +8,19 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
 
+#include <Eigen/LU>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
 
 namespace stewart {
@@ -84,6 +87,86 @@ std::string FlagName(int flag) {
   return result;
 }
 
+// The Newton systems (I − γJ) x = b of BDF, solved by LU with partial (row)
+// pivoting and forward/back substitution, as SUNDIALS' dense solver does, but
+// on a fixed-size 12×12 Eigen matrix. SUNDIALS' dense SUNMatrix and
+// SUNLinSol_Dense are written for any n (column pointers, runtime loops): at
+// n = 12 their J copy, I − γJ, LU and solves took ~120k instructions of the
+// ~270k of a 1 ms sample (callgrind), about 7× what the same algorithm costs
+// at a fixed size. Both are SUNDIALS' documented custom implementations: an
+// empty object from SUNMatNewEmpty / SUNLinSolNewEmpty given content and ops.
+using NewtonLu = Eigen::PartialPivLU<Matrix12d>;
+
+Matrix12d& NewtonMatrixOf(SUNMatrix a) { return *static_cast<Matrix12d*>(a->content); }
+NewtonLu& NewtonLuOf(SUNLinearSolver ls) { return *static_cast<NewtonLu*>(ls->content); }
+
+// The 12×12 matrix; CVODE clones it for its saved copy of J.
+SUNMatrix NewNewtonMatrix(SUNContext ctx) {
+  SUNMatrix a = SUNMatNewEmpty(ctx);
+  if (a == nullptr) return nullptr;
+  a->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
+  a->ops->clone = [](SUNMatrix b) { return NewNewtonMatrix(b->sunctx); };
+  a->ops->destroy = [](SUNMatrix b) {
+    delete static_cast<Matrix12d*>(b->content);
+    b->content = nullptr;
+    SUNMatFreeEmpty(b);
+  };
+  a->ops->zero = [](SUNMatrix b) {
+    NewtonMatrixOf(b).setZero();
+    return SUNMAT_SUCCESS;
+  };
+  a->ops->copy = [](SUNMatrix from, SUNMatrix to) {
+    NewtonMatrixOf(to) = NewtonMatrixOf(from);
+    return SUNMAT_SUCCESS;
+  };
+  a->ops->scaleaddi = [](sunrealtype c, SUNMatrix b) {  // b ← c·b + I
+    Matrix12d& m = NewtonMatrixOf(b);
+    m *= c;
+    m.diagonal().array() += 1.0;
+    return SUNMAT_SUCCESS;
+  };
+  a->content = new (std::nothrow) Matrix12d(Matrix12d::Zero());
+  if (a->content == nullptr) {
+    SUNMatFreeEmpty(a);
+    return nullptr;
+  }
+  return a;
+}
+
+// The direct solver of the Newton matrix above.
+SUNLinearSolver NewNewtonSolver(SUNContext ctx) {
+  SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
+  if (ls == nullptr) return nullptr;
+  ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  ls->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  ls->ops->initialize = [](SUNLinearSolver) { return SUNLS_SUCCESS; };
+  ls->ops->setup = [](SUNLinearSolver s, SUNMatrix a) {
+    NewtonLu& lu = NewtonLuOf(s);
+    lu.compute(NewtonMatrixOf(a));
+    // A zero pivot (I − γJ singular at this γ): a recoverable failure, so that
+    // CVODE retries with another step, as with SUNDIALS' dense solver.
+    const bool singular = (lu.matrixLU().diagonal().array() == 0.0).any();
+    return singular ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  };
+  ls->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    Eigen::Map<Vector12d>(N_VGetArrayPointer(x)) =
+        NewtonLuOf(s).solve(Eigen::Map<const Vector12d>(N_VGetArrayPointer(b)));
+    return SUNLS_SUCCESS;
+  };
+  ls->ops->free = [](SUNLinearSolver s) {
+    delete static_cast<NewtonLu*>(s->content);
+    s->content = nullptr;
+    SUNLinSolFreeEmpty(s);
+    return SUNLS_SUCCESS;
+  };
+  ls->content = new (std::nothrow) NewtonLu();
+  if (ls->content == nullptr) {
+    SUNLinSolFreeEmpty(ls);
+    return nullptr;
+  }
+  return ls;
+}
+
 void RequireFiniteState(const Vector12d& chi, double t) {
   if (!chi.allFinite()) throw InvalidParameter("plant.chi0", "state must be finite");
   if (!std::isfinite(t)) throw InvalidParameter("plant.t0", "time must be finite");
@@ -116,14 +199,15 @@ struct CvodePlant::Impl {
     Check(CVodeSStolerances(cvode.get(), options.rtol, options.atol), "CVodeSStolerances");
     Check(CVodeSetMaxNumSteps(cvode.get(), options.max_steps), "CVodeSetMaxNumSteps");
     if (bdf) {
-      // Newton on a dense 12×12 system with CVODE's difference-quotient
-      // Jacobian: 12 extra χ̇ evaluations per Jacobian, cheap at this size.
-      matrix.reset(SUNDenseMatrix(state::kPlantSize, state::kPlantSize, ctx.get()));
-      if (!matrix) Fail("SUNDenseMatrix");
-      linear_solver.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
-      if (!linear_solver) Fail("SUNLinSol_Dense");
+      // Newton on the dense 12×12 system with the exact Jacobian (EvalJacobian),
+      // solved directly by LU (NewNewtonSolver).
+      matrix.reset(NewNewtonMatrix(ctx.get()));
+      if (!matrix) Fail("NewNewtonMatrix");
+      linear_solver.reset(NewNewtonSolver(ctx.get()));
+      if (!linear_solver) Fail("NewNewtonSolver");
       Check(CVodeSetLinearSolver(cvode.get(), linear_solver.get(), matrix.get()),
             "CVodeSetLinearSolver");
+      Check(CVodeSetJacFn(cvode.get(), &Impl::Jacobian), "CVodeSetJacFn");
     } else {
       // Plain fixed-point (no Anderson acceleration): Adams needs no Jacobian.
       nonlinear_solver.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
@@ -149,30 +233,55 @@ struct CvodePlant::Impl {
                                                   N_VGetArrayPointer(ydot));
   }
 
-  // χ̇ at (t, y) with the load frozen at the last instant of the current piece
-  // (see Advance). Never lets an exception cross into CVODE's C code.
-  int EvalRhs(double t, const double* y_in, double* ydot) {
-    const Eigen::Map<const Vector12d> chi(y_in);
-    // A non-finite trial state comes from a step too large (e.g. near the
-    // θy = ±90° singularity of E(θ)): let CVODE retry with a smaller one.
-    if (!chi.allFinite()) return kRhsRecoverable;
+  // The load f(t), r(t) frozen at the last instant of the current piece (see
+  // Advance), for the right-hand side and its Jacobian. Returns kRhsOk or the
+  // CVODE code to return; never lets an exception cross into CVODE's C code.
+  int EvalLoad(double t, Vector3d* f, Vector3d* r) {
     const double t_load = std::min(t, piece_last);
-    Vector3d f, r;
     try {
-      f = load->force(t_load);
-      r = load->point(t_load);
+      *f = load->force(t_load);
+      *r = load->point(t_load);
     } catch (...) {
       pending_exception = std::current_exception();
       return kRhsUnrecoverable;
     }
     // No step size will make a non-finite input finite: stop.
-    if (!u_finite || !f.allFinite() || !r.allFinite()) {
+    if (!u_finite || !f->allFinite() || !r->allFinite()) {
       non_finite_input = true;
       return kRhsUnrecoverable;
     }
+    return kRhsOk;
+  }
+
+  // χ̇ at (t, y).
+  int EvalRhs(double t, const double* y_in, double* ydot) {
+    const Eigen::Map<const Vector12d> chi(y_in);
+    // A non-finite trial state comes from a step too large (e.g. near the
+    // θy = ±90° singularity of E(θ)): let CVODE retry with a smaller one.
+    if (!chi.allFinite()) return kRhsRecoverable;
+    Vector3d f, r;
+    if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
     Eigen::Map<Vector12d> chi_dot(ydot);
     chi_dot = CalcStateDerivative(model, Vector12d(chi), u, f, r);
     return chi_dot.allFinite() ? kRhsOk : kRhsRecoverable;
+  }
+
+  static int Jacobian(sunrealtype t, N_Vector y_in, N_Vector /*fy*/, SUNMatrix jac,
+                      void* user_data, N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+    return static_cast<Impl*>(user_data)->EvalJacobian(t, N_VGetArrayPointer(y_in),
+                                                       &NewtonMatrixOf(jac));
+  }
+
+  // ∂χ̇/∂χ at (t, y), exact (CalcStateDerivativeJacobian): CVODE's difference
+  // quotients would cost 12 χ̇ evaluations and carry O(√eps) relative errors
+  // into the Newton matrix.
+  int EvalJacobian(double t, const double* y_in, Matrix12d* jac) {
+    const Eigen::Map<const Vector12d> chi(y_in);
+    if (!chi.allFinite()) return kRhsRecoverable;
+    Vector3d f, r;
+    if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
+    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), u, f, r).leftCols<state::kPlantSize>();
+    return jac->allFinite() ? kRhsOk : kRhsRecoverable;
   }
 
   // Keeps CVODE's error message for the status. Warnings (error_code > 0,

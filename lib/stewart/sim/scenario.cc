@@ -75,6 +75,25 @@ void ScenarioConfig::Validate() const {
   if (!std::isfinite(steady_from) || steady_from < 0) {
     throw InvalidParameter("metrics.steady_from", "must be finite and >= 0, got " + Str(steady_from));
   }
+  if (std::isnan(actuator.force_limit) || !(actuator.force_limit > 0)) {
+    throw InvalidParameter("actuator.force_limit",
+                           "must be positive (or .inf: no limit), got " + Str(actuator.force_limit));
+  }
+  if (!std::isfinite(actuator.stroke_min) || actuator.stroke_min < 0) {
+    throw InvalidParameter("actuator.stroke_min",
+                           "must be finite and >= 0, got " + Str(actuator.stroke_min));
+  }
+  if (std::isnan(actuator.stroke_max) || !(actuator.stroke_max > actuator.stroke_min)) {
+    throw InvalidParameter("actuator.stroke_max", "must exceed actuator.stroke_min = " +
+                                                      Str(actuator.stroke_min) + ", got " +
+                                                      Str(actuator.stroke_max));
+  }
+  RequirePositive("monitor.nis_limit", monitor.nis_limit);
+  RequirePositive("monitor.nis_window", monitor.nis_window);
+  if (!std::isfinite(monitor.min_leg_length) || monitor.min_leg_length < 0) {
+    throw InvalidParameter("monitor.min_leg_length",
+                           "must be finite and >= 0, got " + Str(monitor.min_leg_length));
+  }
   if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
   if (!std::isfinite(force.on) || force.on < 0) {
     throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));

@@ -45,6 +45,25 @@ struct ForceProfile {
   ExternalLoad MakeLoad(double dt) const;
 };
 
+/// Optional actuator limits (off by default): a leg force limit, applied by
+/// saturation and counted, and a stroke range of the leg lengths, whose
+/// violation stops the run.
+struct ActuatorLimits {
+  double force_limit = std::numeric_limits<double>::infinity();  // N, |u_i| ≤ limit
+  double stroke_min = 0.0;                                        // m, shortest leg length
+  double stroke_max = std::numeric_limits<double>::infinity();    // m, longest leg length
+};
+
+/// When a run counts as numerically failed (besides integrator failures and
+/// non-finite values). The defaults leave the paper's scenarios far inside:
+/// a 7 N force step keeps the NIS above 1000 for ~0.35 s, above 30 for ~0.5 s.
+struct FailureMonitor {
+  // 100 × the 99.9% quantile of χ² with 9 degrees of freedom (27.88).
+  double nis_limit = 2788.0;
+  double nis_window = 2.0;  // s the NIS must stay above nis_limit to count as divergence
+  double min_leg_length = 1e-6;  // m: a shorter true leg is a degenerate pose
+};
+
 /// Everything one closed-loop run needs.
 struct ScenarioConfig {
   PlatformParameters platform;
@@ -57,6 +76,8 @@ struct ScenarioConfig {
   double sample_period = 1e-3;   // s
   std::uint64_t seed = 1;        // measurement-noise generator
   double steady_from = 4.0;      // s, start of the window of steady_angle_error
+  ActuatorLimits actuator;
+  FailureMonitor monitor;
 
   /// Throws InvalidParameter naming the field of the first invalid value
   /// (non-positive duration or sample period, on ≥ off, non-finite force, a

@@ -1,0 +1,141 @@
+// Numerical failure is an outcome, not a crash: each mode provoked, with the
+// quantity, the time and the message checked.
+#include <atomic>
+
+#include <gtest/gtest.h>
+
+#include "stewart/experiment/metrics.h"
+#include "stewart/sim/closed_loop.h"
+
+namespace stewart {
+namespace {
+
+ScenarioConfig Short() {
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.duration = 0.5;
+  c.force.on = 0.1;
+  c.force.off = 0.4;
+  return c;
+}
+
+class Counter : public SampleSink {
+ public:
+  void OnSample(const Sample& s) override {
+    ++n;
+    last_t = s.t;
+    saturated += s.saturated;
+    max_u = std::max(max_u, s.u.cwiseAbs().maxCoeff());
+  }
+  long n = 0, saturated = 0;
+  double last_t = -1, max_u = 0;
+};
+
+TEST(Failure, IntegratorFailureStopsTheRunWithCvodesFlag) {
+  ScenarioConfig c = Short();
+  c.plant.max_steps = 1;
+  Counter sink;
+  const ClosedLoopResult r = RunClosedLoop(c, &sink);
+  EXPECT_FALSE(r.status.ok);
+  EXPECT_EQ(r.status.quantity, "plant");
+  EXPECT_NE(r.status.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.status.message;
+  EXPECT_LT(r.status.time, c.sample_period);  // the first sample already needs more steps
+  EXPECT_EQ(r.samples, sink.n);               // the trace holds every sample up to the failure
+}
+
+TEST(Failure, SustainedInnovationIsFilterDivergence) {
+  // A filter that believes the force constant and known (no process noise,
+  // tiny initial std) cannot explain a 7 N step: the NIS stays far above
+  // its limit for as long as the force acts.
+  ScenarioConfig c = Short();
+  c.duration = 4.0;
+  c.force.on = 0.5;
+  c.force.off = 3.9;
+  c.estimator.process_std.force = 0.0;
+  c.estimator.initial_std.force = 1e-9;
+  c.controller.feedforward = false;
+  const ClosedLoopResult r = RunClosedLoop(c, nullptr);
+  EXPECT_FALSE(r.status.ok);
+  EXPECT_EQ(r.status.quantity, "filter");
+  EXPECT_NE(r.status.message.find("diverged"), std::string::npos) << r.status.message;
+  // Detected one window (2 s) after the NIS first exceeds its limit, shortly
+  // after the onset at 0.5 s.
+  EXPECT_GE(r.status.time, 0.5 + c.monitor.nis_window);
+  EXPECT_LE(r.status.time, 0.6 + c.monitor.nis_window);
+}
+
+TEST(Failure, PaperScenariosStayFarFromTheDivergenceMonitor) {
+  // The default monitor must never fire on the paper's step (NIS > limit
+  // lasts < 0.3 s there); halving the window still passes.
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.monitor.nis_window = 1.0;
+  EXPECT_TRUE(RunClosedLoop(c, nullptr).status.ok);
+}
+
+TEST(Failure, StrokeRangeStopsTheRun) {
+  ScenarioConfig c = Short();
+  c.controller.feedforward = false;
+  c.actuator.stroke_max = 1.12;  // home legs are ≈ 1.09 m; the force lifts the platform
+  const ClosedLoopResult r = RunClosedLoop(c, nullptr);
+  EXPECT_FALSE(r.status.ok);
+  EXPECT_EQ(r.status.quantity, "stroke");
+  EXPECT_NE(r.status.message.find("above the stroke range"), std::string::npos) << r.status.message;
+  EXPECT_GT(r.status.time, c.force.on);
+}
+
+TEST(Failure, DegeneratePoseStopsTheRun) {
+  ScenarioConfig c = Short();
+  c.monitor.min_leg_length = 5.0;  // longer than any leg: every pose counts as degenerate
+  const ClosedLoopResult r = RunClosedLoop(c, nullptr);
+  EXPECT_FALSE(r.status.ok);
+  EXPECT_EQ(r.status.quantity, "pose");
+  EXPECT_EQ(r.status.time, 0.0);
+  EXPECT_EQ(r.samples, 0);
+}
+
+TEST(Failure, ForceLimitSaturatesAndCounts) {
+  ScenarioConfig c = Short();
+  Counter free_sink;
+  RunClosedLoop(c, &free_sink);
+  ASSERT_EQ(free_sink.saturated, 0);
+  c.actuator.force_limit = 0.9 * free_sink.max_u;  // clip only the largest commands
+  Counter sink;
+  const ClosedLoopResult r = RunClosedLoop(c, &sink);
+  ASSERT_TRUE(r.status.ok) << r.status.message;
+  EXPECT_GT(r.saturated_samples, 0);
+  EXPECT_EQ(r.saturated_samples, sink.saturated);
+  EXPECT_LE(sink.max_u, c.actuator.force_limit);  // what the plant received
+  const Metrics m = ComputeMetrics(c);
+  EXPECT_EQ(m.saturated_samples, static_cast<double>(r.saturated_samples));
+}
+
+TEST(Failure, CancelStopsAtTheNextSample) {
+  const ScenarioConfig c = Short();
+  const std::atomic<bool> cancel{true};
+  const ClosedLoopResult r = RunClosedLoop(c, nullptr, &cancel);
+  EXPECT_FALSE(r.status.ok);
+  EXPECT_EQ(r.status.quantity, "interrupted");
+  EXPECT_EQ(r.samples, 0);
+}
+
+TEST(Failure, LimitsAndMonitorAreValidated) {
+  ScenarioConfig c = Short();
+  c.actuator.stroke_min = 1.2;
+  c.actuator.stroke_max = 1.1;
+  try {
+    c.Validate();
+    FAIL() << "accepted stroke_max < stroke_min";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.field(), "actuator.stroke_max");
+  }
+  c = Short();
+  c.monitor.nis_window = 0;
+  try {
+    c.Validate();
+    FAIL() << "accepted a zero window";
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.field(), "monitor.nis_window");
+  }
+}
+
+}  // namespace
+}  // namespace stewart
