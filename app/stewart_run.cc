@@ -4,15 +4,20 @@
 // 130/143 interrupted by SIGINT/SIGTERM).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "stewart/experiment/analysis_report.h"
+#include "stewart/experiment/merge.h"
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
@@ -42,6 +47,9 @@ void InstallSignalHandlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // Past a file-size limit (ulimit -f) a write must fail with EFBIG, which the
+  // writer reports as an output error, instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 std::string VersionLine() {
@@ -52,27 +60,60 @@ std::string DefaultOutput(const stewart::ExperimentSpec& spec) {
   return "results/" + spec.name + ".h5";
 }
 
-int Run(const std::string& spec_path, const std::vector<std::string>& sets, std::string output,
-        bool force, bool quiet) {
+// The options of a run besides the spec and its overrides.
+struct RunArguments {
+  std::string output;
+  bool force = false;
+  bool quiet = false;
+  int jobs = 1;
+  std::string shard;  // "I/N"; empty: the whole experiment
+};
+
+// Without a sweep, the first failed run ends it (exit 3, no file). In a sweep
+// every point runs, each failure is reported, the file is written and the
+// exit code is 3 if any point failed.
+int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunArguments args) {
+  std::optional<stewart::Shard> shard;
+  try {
+    if (!args.shard.empty()) shard = stewart::ParseShard(args.shard);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "stewart-run: " << e.what() << "\n";
+    return kBadInput;
+  }
   const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
-  if (output.empty()) output = DefaultOutput(spec);
+  if (args.output.empty()) args.output = DefaultOutput(spec);
   stewart::RunnerOptions options;
-  options.output_path = output;
-  options.overwrite = force;
-  options.out = quiet ? nullptr : &std::cout;
-  options.progress = !quiet && isatty(STDOUT_FILENO);
+  options.output_path = args.output;
+  options.overwrite = args.force;
+  options.out = args.quiet ? nullptr : &std::cout;
+  options.progress = !args.quiet && isatty(STDOUT_FILENO);
   options.version = VersionLine();
+  options.jobs = args.jobs;
+  options.shard = shard;
   const stewart::ExperimentOutcome outcome = stewart::RunExperiment(spec, options, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
+  std::size_t failed = 0;
   for (const stewart::RunOutcome& run : outcome.runs) {
-    if (!run.status.ok) {
-      std::cerr << "stewart-run: " << spec_path << ": run '" << run.name << "' failed at t = "
-                << run.status.time << " s: " << run.status.quantity << ": " << run.status.message
-                << "\n";
-      return kNumerical;
-    }
+    if (run.status.ok) continue;
+    std::cerr << "stewart-run: " << spec_path << ": run '" << run.name << "' failed at t = "
+              << run.status.time << " s: " << run.status.quantity << ": " << run.status.message
+              << "\n";
+    if (!spec.is_sweep) return kNumerical;
+    ++failed;
   }
-  if (!quiet) std::cout << "wrote " << output << "\n";
+  if (!args.quiet) {
+    std::cout << "wrote " << args.output;
+    if (failed > 0) std::cout << " (" << failed << " of " << outcome.runs.size() << " points failed)";
+    std::cout << "\n";
+  }
+  return failed > 0 ? kNumerical : kOk;
+}
+
+int Merge(const std::string& output, const std::vector<std::string>& shards, bool force) {
+  const stewart::MergeOutcome outcome = stewart::MergeShards(output, shards, force, &g_cancel);
+  if (outcome.interrupted) return 128 + g_signal.load();
+  std::cout << "wrote " << output << " (" << outcome.points << " points from " << shards.size()
+            << " shards)\n";
   return kOk;
 }
 
@@ -125,44 +166,41 @@ int PrintKeys() {
   return kOk;
 }
 
-int main(int argc, char** argv) {
-  InstallSignalHandlers();
-  if (argc == 2 && std::string(argv[1]) == "keys") return PrintKeys();
-  const bool analyze = argc > 1 && std::string(argv[1]) == "analyze";
-  CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
-                         "closed-loop eigenvalues and the observability table (Table 1)"
-                       : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
-                         "  stewart-run SPEC.yaml [options]\n"
-                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]\n"
-                         "  stewart-run keys    (every spec key with its default, unit and meaning)",
-               analyze ? "stewart-run analyze" : "stewart-run"};
-  std::string spec_path, output;
-  std::vector<std::string> sets;
-  bool force = false, quiet = false;
-  app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
-  app.add_option("-o,--output", output,
-                 analyze ? "also store the analysis in this HDF5 file"
-                         : "output trace (HDF5); default results/<spec name>.h5");
-  app.add_option("--set", sets, "override a spec key by dotted path, value parsed as YAML "
-                                "(e.g. --set sensors.point_std=0.05); repeatable");
-  app.add_flag("--force", force, "overwrite an existing output file (default: refuse)");
-  if (!analyze) app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+namespace {
+
+// Parses the command line; returns the exit code when parsing ends the
+// program (--help, --version: 0 on stdout; a bad command line: 2).
+std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   app.set_version_flag("--version", VersionLine());
   app.get_formatter()->column_width(34);
-  app.option_defaults()->always_capture_default();
   try {
-    app.parse(analyze ? argc - 1 : argc, analyze ? argv + 1 : argv);
+    app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: on stdout
     std::cerr << "stewart-run: " << e.what() << " (see --help)\n";
     return kBadInput;
   }
+  return std::nullopt;
+}
+
+// Runs `body`, turning an exception into one line on stderr and its exit
+// code (`spec_path` names the spec in the messages that need it).
+template <typename F>
+int WithExitCodes(const std::string& spec_path, F&& body) {
   try {
-    return analyze ? Analyze(spec_path, sets, output, force) : Run(spec_path, sets, output, force, quiet);
+    return body();
   } catch (const stewart::SpecError& e) {
     std::cerr << "stewart-run: " << e.what() << "\n";
     return kBadInput;
   } catch (const stewart::OutputError& e) {
+    std::cerr << "stewart-run: " << e.what() << "\n";
+    // The trace file is closed and its temporary removed by now. After a
+    // failed write (a full disk) HDF5 1.10.8 crashes in its own exit-time
+    // clean-up (H5F__close_cb); skip it so the exit code stays 2.
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(kBadInput);
+  } catch (const stewart::MergeError& e) {
     std::cerr << "stewart-run: " << e.what() << "\n";
     return kBadInput;
   } catch (const stewart::InvalidParameter& e) {
@@ -172,4 +210,63 @@ int main(int argc, char** argv) {
     std::cerr << "stewart-run: " << e.what() << "\n";
     return kOther;
   }
+}
+
+int MergeMain(int argc, char** argv) {
+  CLI::App app{"Join the shard files of one experiment (stewart-run SPEC.yaml --shard I/N) into "
+               "the file the unsharded run would have written",
+               "stewart-run merge"};
+  std::string output;
+  std::vector<std::string> shards;
+  bool force = false;
+  app.add_option("output", output, "merged trace (HDF5)")->required();
+  app.add_option("shards", shards, "the shard files (HDF5), in any order")->required();
+  app.add_flag("--force", force, "overwrite an existing output file (default: refuse)");
+  if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
+  return WithExitCodes("", [&] { return Merge(output, shards, force); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  InstallSignalHandlers();
+  if (argc == 2 && std::string(argv[1]) == "keys") return PrintKeys();
+  if (argc > 1 && std::string(argv[1]) == "merge") return MergeMain(argc - 1, argv + 1);
+  const bool analyze = argc > 1 && std::string(argv[1]) == "analyze";
+  CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
+                         "closed-loop eigenvalues and the observability table (Table 1)"
+                       : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
+                         "  stewart-run SPEC.yaml [options]\n"
+                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]\n"
+                         "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
+                         "  stewart-run keys    (every spec key with its default, unit and meaning)",
+               analyze ? "stewart-run analyze" : "stewart-run"};
+  std::string spec_path;
+  std::vector<std::string> sets;
+  RunArguments args;
+  args.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
+  app.add_option("-o,--output", args.output,
+                 analyze ? "also store the analysis in this HDF5 file"
+                         : "output trace (HDF5); default results/<spec name>.h5");
+  app.add_option("--set", sets, "override a spec key by dotted path, value parsed as YAML "
+                                "(e.g. --set sensors.point_std=0.05); repeatable");
+  app.add_flag("--force", args.force, "overwrite an existing output file (default: refuse)");
+  if (!analyze) {
+    app.add_flag("-q,--quiet", args.quiet, "print nothing but errors");
+    app.add_option("-j,--jobs", args.jobs,
+                   "runs / sweep points simulated at once, one thread each (default: the number "
+                   "of cores); the numbers do not depend on it")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--shard", args.shard,
+                   "I/N: run only the points whose sweep index (without a sweep: position) is I "
+                   "mod N, into a shard file for `stewart-run merge`");
+  }
+  if (const std::optional<int> done = Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
+    return *done;
+  }
+  return WithExitCodes(spec_path, [&] {
+    return analyze ? Analyze(spec_path, sets, args.output, args.force) : Run(spec_path, sets, args);
+  });
 }

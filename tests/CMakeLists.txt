@@ -58,3 +58,20 @@ if(TARGET end_to_end_test)
     STEWART_RUN_BINARY="${STEWART_TEST_PREFIX}/bin/stewart-run"
     STEWART_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
 endif()
+
+# scripts/slurm/ on a private single-node Slurm (munged, slurmctld, slurmd started
+# and stopped by the test, as root): a 4-task array of an 8-point sweep plus its
+# merge job, compared with the unsharded run.
+add_test(NAME Slurm.ArrayAndMerge
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.ArrayAndMerge PROPERTIES
+                     FIXTURES_REQUIRED stewart_installed TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Sweeps, --jobs, --shard and merge through the runner library.
+if(TARGET sweep_test)
+  target_link_libraries(sweep_test PRIVATE stewart_experiment)
+endif()
+if(TARGET spec_fuzz_regression_test)
+  target_link_libraries(spec_fuzz_regression_test PRIVATE stewart_spec)
+endif()

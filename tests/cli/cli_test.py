@@ -134,6 +134,37 @@ class Outputs(unittest.TestCase):
         self.assertTrue(h5py.is_hdf5(out))
         self.assertEqual(d.files(), ["out.h5", "s.yaml"])
 
+    def test_output_path_problems_are_bad_input_before_simulating(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT)
+        for out, needle in [(d.path, "folder"),                                # a folder
+                            (os.path.join(d.path, "no", "such", "o.h5"), "no")]:  # missing folder
+            with self.subTest(out=out):
+                t0 = time.time()
+                p = run([spec, "-o", out, "--quiet"])
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+                self.assertIn(out, p.stderr)
+                self.assertLess(time.time() - t0, 5.0)
+        self.assertEqual(d.files(), ["s.yaml"])
+
+    def test_full_disk_is_an_output_error_and_leaves_nothing(self):
+        # A file-size limit of 256 KiB stands in for a full disk: the first
+        # write past it fails with EFBIG (SIGXFSZ is ignored by the binary).
+        import resource
+        d = Folder(self)
+        spec = d.write("s.yaml", "name: big\nduration: 5\n")
+        limit = 256 * 1024
+        p = subprocess.run([BINARY, spec, "-o", os.path.join(d.path, "o.h5"), "--quiet"],
+                           capture_output=True, text=True, timeout=300,
+                           preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE,
+                                                                 (limit, limit)))
+        self.assertEqual(p.returncode, 2, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("o.h5", lines[0])
+        self.assertEqual(d.files(), ["s.yaml"])
+
     def test_interrupt_removes_the_temporary_and_keeps_the_old_file(self):
         d = Folder(self)
         spec = d.write("long.yaml", "name: long\nduration: 600\n")
@@ -270,6 +301,147 @@ class Cli(unittest.TestCase):
             ranks = f["observability/analysis/observability_rank_added"][()]
             self.assertEqual(ranks.sum(axis=0).tolist(), [18, 18, 15, 17, 16, 18])
 
+
+SWEEP = ("name: sw\nduration: 0.3\nforce: {on: 0.1, off: 0.2}\n"
+         "sweep:\n  sensors.point_std: [0.001, 0.01]\n  seed: {count: 2}\n")
+SHARD_MARKS = {"shard_index", "shard_count", "shard_total_points", "shard_all_points"}
+
+
+def objects(f):
+    """Every group and dataset of an open h5py file by path, the root included."""
+    items = {"/": f}
+    f.visititems(lambda name, obj: items.__setitem__("/" + name, obj))
+    return items
+
+
+class Sweeps(unittest.TestCase):
+    def assertSameFiles(self, path_a, path_b, ignore_root=()):
+        """Same objects, every dataset bit for bit, same attributes (but `ignore_root`)."""
+        with h5py.File(path_a) as a, h5py.File(path_b) as b:
+            oa, ob = objects(a), objects(b)
+            self.assertEqual(sorted(oa), sorted(ob))
+            for path, x in oa.items():
+                y = ob[path]
+                skip = set(ignore_root) if path == "/" else set()
+                self.assertEqual(set(x.attrs) - skip, set(y.attrs) - skip, path)
+                for k in set(x.attrs) - skip:
+                    self.assertEqual(np.asarray(x.attrs[k]).tobytes(), np.asarray(y.attrs[k]).tobytes(),
+                                     (path, k))
+                if isinstance(x, h5py.Dataset):
+                    self.assertEqual((x.dtype, x.shape), (y.dtype, y.shape), path)
+                    self.assertEqual(x[()].tobytes(), y[()].tobytes(), path)
+
+    def sweep(self, d, name, *args):
+        out = os.path.join(d.path, name)
+        p = run([os.path.join(d.path, "sw.yaml"), "-o", out, "-q"] + list(args))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return out
+
+    def test_jobs_do_not_change_the_file_and_summary_is_a_table(self):
+        d = Folder(self)
+        d.write("sw.yaml", SWEEP)
+        one = self.sweep(d, "j1.h5", "--jobs", "1")
+        two = self.sweep(d, "j2.h5", "--jobs", "2")
+        self.assertSameFiles(one, two)
+        with h5py.File(two) as f:
+            s = f["summary"][()]
+            self.assertEqual(s.dtype.names[:6], ("run", "base_run", "sensors.point_std", "seed",
+                                                 "sweep_index", "status_ok"))
+            for m in METRICS:
+                self.assertIn(m, s.dtype.names)
+            self.assertEqual([r.decode() for r in s["run"]], ["sw/0", "sw/1", "sw/2", "sw/3"])
+            self.assertEqual([v.decode() for v in s["sensors.point_std"]],
+                             ["0.001", "0.001", "0.01", "0.01"])
+            self.assertEqual([v.decode() for v in s["seed"]], ["1", "2", "1", "2"])
+            self.assertEqual(s["sweep_index"].tolist(), [0.0, 1.0, 2.0, 3.0])
+            self.assertEqual(s["status_ok"].tolist(), [1.0] * 4)
+            for i in range(4):
+                g = f["sw/%d" % i]
+                self.assertEqual(s["peak_z"][i], g["metrics/peak_z"][()])
+                self.assertEqual(g.attrs["seed"], i % 2 + 1)
+                self.assertEqual(g["t"].shape, (301,))
+
+    def test_shards_merge_into_the_unsharded_file(self):
+        d = Folder(self)
+        d.write("sw.yaml", SWEEP)
+        full = self.sweep(d, "full.h5", "--jobs", "2")
+        s0 = self.sweep(d, "s0.h5", "--shard", "0/2", "--jobs", "1")
+        s1 = self.sweep(d, "s1.h5", "--shard", "1/2")
+        with h5py.File(s1) as f:
+            self.assertEqual(sorted(f["sw"]), ["1", "3"])
+            self.assertEqual((f.attrs["shard_index"], f.attrs["shard_count"],
+                              f.attrs["shard_total_points"]), (1, 2, 4))
+            self.assertEqual(f["summary"]["sweep_index"].tolist(), [1.0, 3.0])
+        merged = os.path.join(d.path, "merged.h5")
+        p = run(["merge", merged, s1, s0])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("4 points", p.stdout)
+        self.assertSameFiles(merged, full)
+        with h5py.File(merged) as f:
+            self.assertEqual(set(f.attrs) & SHARD_MARKS, set())
+        p = run(["merge", merged, s0, s1])  # exists: refused without --force
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(run(["merge", merged, s0, s1, "--force"]).returncode, 0)
+        self.assertSameFiles(merged, full)
+
+    def test_merge_names_missing_and_duplicate_points(self):
+        d = Folder(self)
+        d.write("sw.yaml", SWEEP)
+        s0 = self.sweep(d, "s0.h5", "--shard", "0/2")
+        out = os.path.join(d.path, "m.h5")
+        for shards, needles in [([s0], ["sw/1", "sw/3"]), ([s0, s0], ["sw/0", "sw/2"])]:
+            p = run(["merge", out] + shards)
+            self.assertEqual(p.returncode, 2)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            for n in needles:
+                self.assertIn(n, p.stderr)
+            self.assertFalse(os.path.exists(out))
+        other = self.sweep(d, "o1.h5", "--shard", "1/2", "--set", "sensors.leg_length_std=2e-5")
+        p = run(["merge", out, s0, other])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("spec_hash", p.stderr)
+
+    def test_bad_shard_and_jobs_are_bad_input(self):
+        d = Folder(self)
+        spec = d.write("sw.yaml", SWEEP)
+        for args in [["--shard", "2/2"], ["--shard", "1"], ["--shard", "-1/2"], ["--shard", "a/b"],
+                     ["--jobs", "0"], ["--jobs", "x"]]:
+            with self.subTest(args=args):
+                p = run([spec, "-o", os.path.join(d.path, "o.h5")] + args)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+                self.assertEqual(d.files(), ["sw.yaml"])
+
+    def test_failed_point_is_marked_and_the_file_kept(self):
+        d = Folder(self)
+        spec = d.write("sw.yaml", SWEEP.replace("sensors.point_std: [0.001, 0.01]",
+                                                "plant.max_steps: [100000, 1]"))
+        out = os.path.join(d.path, "f.h5")
+        p = run([spec, "-o", out, "--jobs", "2"])
+        self.assertEqual(p.returncode, 3, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 2, p.stderr)  # one per failed point
+        self.assertIn("2 of 4 points failed", p.stdout)
+        with h5py.File(out) as f:
+            self.assertEqual(f["summary"]["status_ok"].tolist(), [1.0, 1.0, 0.0, 0.0])
+            self.assertEqual([f["sw/%d" % i].attrs["status"] for i in range(4)],
+                             ["ok", "ok", "failed", "failed"])
+            self.assertEqual(f["sw/0"]["t"].shape, (301,))
+        # Without a sweep too: the failed run's trace is kept up to the failure,
+        # marked, and the message names the run, the time and the quantity.
+        spec = d.write("nf.yaml", "name: nf\nduration: 0.3\nruns:\n  - {name: a}\n"
+                                  "  - {name: b, plant: {max_steps: 1}}\n")
+        out = os.path.join(d.path, "nf.h5")
+        p = run([spec, "-o", out, "--jobs", "2", "-q"])
+        self.assertEqual(p.returncode, 3)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        for needle in ["'b'", "failed at t = ", "plant", "CV_TOO_MUCH_WORK"]:
+            self.assertIn(needle, lines[0])
+        with h5py.File(out) as f:
+            self.assertEqual(f["b"].attrs["status"], "failed")
+            self.assertIn("CV_TOO_MUCH_WORK", f["b"].attrs["message"])
+            self.assertEqual(f["a"].attrs["status"], "ok")
+        self.assertEqual(sorted(os.listdir(d.path)), ["f.h5", "nf.h5", "nf.yaml", "sw.yaml"])
 
 if __name__ == "__main__":
     BINARY, EXPERIMENTS = sys.argv[1], sys.argv[2]

@@ -1,8 +1,15 @@
 #include "stewart/experiment/runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include "stewart/io/hdf5_writer.h"
 
@@ -15,45 +22,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// Forwards samples to the trace and the metrics, and draws the progress line
-// at most five times a second.
-class RunSinks : public SampleSink {
- public:
-  RunSinks(RunWriter* writer, MetricsAccumulator* metrics, const std::string& name, double duration,
-           std::ostream* progress)
-      : writer_(writer), metrics_(metrics), name_(name), duration_(duration), progress_(progress),
-        start_(Clock::now()), last_(start_) {}
-
-  void OnSample(const Sample& s) override {
-    writer_->OnSample(s);
-    metrics_->OnSample(s);
-    if (progress_ != nullptr && (s.index & 63) == 0) {
-      const Clock::time_point now = Clock::now();
-      if (Seconds(last_, now) >= 0.2) {
-        last_ = now;
-        const double elapsed = Seconds(start_, now);
-        char line[256];
-        std::snprintf(line, sizeof line, "\r%s: t = %.2f / %.2f s, %.0f samples/s   ",
-                      name_.c_str(), s.t, duration_, elapsed > 0 ? (s.index + 1) / elapsed : 0.0);
-        *progress_ << line << std::flush;
-        drawn_ = true;
-      }
-    }
-  }
-  void ClearLine() {
-    if (drawn_) *progress_ << "\r\033[K" << std::flush;
-  }
-
- private:
-  RunWriter* writer_;
-  MetricsAccumulator* metrics_;
-  std::string name_;
-  double duration_;
-  std::ostream* progress_;
-  Clock::time_point start_, last_;
-  bool drawn_ = false;
-};
-
 std::string Fixed(double v, int digits) {
   if (std::isnan(v)) return "n/a";
   char buf[64];
@@ -61,7 +29,317 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
+// "42.0 s", "3m07s", "2h05m".
+std::string FormatDuration(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  char buf[64];
+  const long s = std::lround(seconds);
+  if (seconds < 60) {
+    std::snprintf(buf, sizeof buf, "%.1f s", seconds);
+  } else if (s < 3600) {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  }
+  return buf;
+}
+
+// Parses a non-empty string of decimal digits; false if it is not one (or
+// too large for an int).
+bool ParseCount(const std::string& text, int* value) {
+  if (text.empty() || text.size() > 9) return false;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+  }
+  *value = std::stoi(text);
+  return true;
+}
+
+// The progress line and the summary lines of the runs in flight. Every
+// write to the stream is serialised; the line is redrawn at most five times a
+// second, by whichever run reports when it is due.
+class Reporter {
+ public:
+  // `aggregate`: more than one run in flight, so the line counts points.
+  Reporter(std::ostream* out, bool progress, bool aggregate, std::size_t points,
+           long total_samples)
+      : out_(out), draw_(progress && out != nullptr), aggregate_(aggregate), points_(points),
+        total_samples_(total_samples), start_(Clock::now()), last_(start_) {}
+
+  // What a run tells about itself when it reports.
+  struct RunView {
+    const std::string* name;
+    double duration;
+    Clock::time_point start;
+  };
+
+  // `delta` more samples of the run `run`, now at sample `s`.
+  void Tick(const RunView& run, const Sample& s, long delta) {
+    samples_done_.fetch_add(delta, std::memory_order_relaxed);
+    if (!draw_) return;
+    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;  // another run is drawing
+    const Clock::time_point now = Clock::now();
+    if (Seconds(last_, now) < 0.2) return;
+    last_ = now;
+    char line[256];
+    if (aggregate_) {
+      const double elapsed = Seconds(start_, now);
+      const double fraction = static_cast<double>(samples_done_.load(std::memory_order_relaxed)) /
+                              static_cast<double>(std::max(1L, total_samples_));
+      const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : NAN;
+      std::snprintf(line, sizeof line, "\rpoints %zu / %zu done, %zu running, %s elapsed, ETA %s   ",
+                    points_done_, points_, in_flight_, FormatDuration(elapsed).c_str(),
+                    FormatDuration(eta).c_str());
+    } else {
+      const double elapsed = Seconds(run.start, now);
+      std::snprintf(line, sizeof line, "\r%s: t = %.2f / %.2f s, %.0f samples/s   ",
+                    run.name->c_str(), s.t, run.duration,
+                    elapsed > 0 ? (s.index + 1) / elapsed : 0.0);
+    }
+    *out_ << line << std::flush;
+    drawn_ = true;
+  }
+
+  void Started() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++in_flight_;
+  }
+
+  // The run ended; `remaining` samples it never reported are counted done.
+  // Prints its summary line if `print`.
+  void Ended(const RunOutcome& run, long remaining, bool print) {
+    samples_done_.fetch_add(remaining, std::memory_order_relaxed);
+    std::lock_guard<std::mutex> lock(mutex_);
+    --in_flight_;
+    ++points_done_;
+    if (print && out_ != nullptr) {
+      ClearLocked();
+      *out_ << FormatSummaryLine(run) << "\n" << std::flush;
+    }
+  }
+
+  void Clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ClearLocked();
+  }
+
+ private:
+  void ClearLocked() {
+    if (drawn_) *out_ << "\r\033[K" << std::flush;
+    drawn_ = false;
+  }
+
+  std::ostream* out_;
+  const bool draw_, aggregate_;
+  const std::size_t points_;
+  const long total_samples_;
+  std::atomic<long> samples_done_{0};
+  std::mutex mutex_;  // guards the members below and the stream
+  std::size_t points_done_ = 0, in_flight_ = 0;
+  Clock::time_point start_, last_;
+  bool drawn_ = false;
+};
+
+// Forwards a run's samples to its trace and metrics, reports progress every
+// 64 samples, and turns an external cancel into the experiment's stop flag.
+class RunSinks : public SampleSink {
+ public:
+  RunSinks(RunWriter* writer, MetricsAccumulator* metrics, Reporter* reporter,
+           Reporter::RunView view, const std::atomic<bool>* cancel, std::atomic<bool>* stop)
+      : writer_(writer), metrics_(metrics), reporter_(reporter), view_(view), cancel_(cancel),
+        stop_(stop) {}
+
+  void OnSample(const Sample& s) override {
+    writer_->OnSample(s);
+    metrics_->OnSample(s);
+    if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+      stop_->store(true, std::memory_order_relaxed);
+    }
+    if ((s.index & 63) == 63) {
+      reporter_->Tick(view_, s, s.index + 1 - reported_);
+      reported_ = s.index + 1;
+    }
+  }
+  long reported() const { return reported_; }
+
+ private:
+  RunWriter* writer_;
+  MetricsAccumulator* metrics_;
+  Reporter* reporter_;
+  Reporter::RunView view_;
+  const std::atomic<bool>* cancel_;
+  std::atomic<bool>* stop_;
+  long reported_ = 0;
+};
+
+// Runs the selected runs on a pool of threads. A thread takes the next run in
+// spec order and starts its group under dispatch_mutex_, so that groups are
+// created in spec order whatever the completion order.
+class Scheduler {
+ public:
+  enum class End { kNotStarted, kCompleted, kStopped };
+
+  Scheduler(const std::vector<const RunSpec*>& runs, TraceFile* file, Reporter* reporter,
+            bool stop_on_failure, const std::atomic<bool>* cancel)
+      : runs_(runs), file_(file), reporter_(reporter), stop_on_failure_(stop_on_failure),
+        cancel_(cancel), outcomes_(runs.size()), ends_(runs.size(), End::kNotStarted) {}
+
+  // Runs everything on `jobs` threads (the calling one when jobs is 1), then
+  // rethrows the first exception of any run.
+  void Run(int jobs) {
+    if (jobs <= 1) {
+      Work();
+    } else {
+      std::vector<std::thread> threads;
+      for (int i = 0; i < jobs; ++i) threads.emplace_back([this] { Work(); });
+      for (std::thread& t : threads) t.join();
+    }
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  const std::vector<RunOutcome>& outcomes() const { return outcomes_; }
+  const std::vector<End>& ends() const { return ends_; }
+
+ private:
+  void Work() {
+    try {
+      while (true) {
+        std::size_t i = 0;
+        std::unique_ptr<RunWriter> writer;
+        {
+          std::lock_guard<std::mutex> lock(dispatch_mutex_);
+          if (stop_.load() || next_ == runs_.size()) return;
+          i = next_++;
+          const RunSpec& run = *runs_[i];
+          writer = file_->BeginRun(run.name, run.resolved_yaml, run.config.seed, run.output_every);
+        }
+        RunOne(i, writer.get());
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(dispatch_mutex_);
+      if (!error_) error_ = std::current_exception();
+      stop_.store(true);
+    }
+  }
+
+  void RunOne(std::size_t i, RunWriter* writer) {
+    const RunSpec& run = *runs_[i];
+    RunOutcome& ro = outcomes_[i];
+    ro.name = run.name;
+    reporter_->Started();
+    const Clock::time_point start = Clock::now();
+    const PlatformModel model(run.config.platform);
+    MetricsAccumulator metrics(model.home(), run.config.steady_from);
+    RunSinks sinks(writer, &metrics, reporter_, {&run.name, run.config.duration, start}, cancel_,
+                   &stop_);
+    const ClosedLoopResult result = RunClosedLoop(run.config, &sinks, &stop_);
+    ro.status = result.status;
+    ro.metrics = metrics.Result();
+    ro.counters = result.counters;
+    ro.samples = result.samples;
+    writer->Finish(ro.metrics, ro.counters, ro.status);
+    ro.wall_seconds = Seconds(start, Clock::now());
+    // "interrupted" is the closed loop's answer to the stop flag: a signal,
+    // another run's failure or an exception.
+    const bool stopped = !ro.status.ok && ro.status.quantity == "interrupted";
+    ends_[i] = stopped ? End::kStopped : End::kCompleted;
+    if (!stopped && !ro.status.ok && stop_on_failure_) stop_.store(true);
+    const bool signalled = cancel_ != nullptr && cancel_->load();
+    reporter_->Ended(ro, CountSamples(run.config) - sinks.reported(), !stopped || signalled);
+  }
+
+  const std::vector<const RunSpec*>& runs_;
+  TraceFile* file_;
+  Reporter* reporter_;
+  const bool stop_on_failure_;
+  const std::atomic<bool>* cancel_;
+  std::atomic<bool> stop_{false};  // the runs in flight stop at their next sample
+  std::mutex dispatch_mutex_;      // guards next_, error_ and the group creation
+  std::size_t next_ = 0;
+  std::exception_ptr error_;
+  std::vector<RunOutcome> outcomes_;  // one slot per run, written by the thread running it
+  std::vector<End> ends_;
+};
+
+// `/summary` of a sweep: one row per point of `runs`, in their order.
+SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const RunSpec*>& runs,
+                          const std::vector<RunOutcome>& outcomes) {
+  SummaryTable table;
+  table.string_columns = {"run", "base_run"};
+  table.string_columns.insert(table.string_columns.end(), spec.sweep_keys.begin(),
+                              spec.sweep_keys.end());
+  table.number_columns = {"sweep_index", "status_ok"};
+  for (const auto& [name, value] : Metrics{}.Named()) table.number_columns.push_back(name);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunSpec& run = *runs[i];
+    std::vector<std::string> strings = {run.name, run.base_run};
+    for (const std::string& key : spec.sweep_keys) {
+      const auto it = std::find_if(run.swept_values.begin(), run.swept_values.end(),
+                                   [&](const auto& kv) { return kv.first == key; });
+      strings.push_back(it == run.swept_values.end() ? "" : it->second);
+    }
+    std::vector<double> numbers = {static_cast<double>(run.sweep_index),
+                                   outcomes[i].status.ok ? 1.0 : 0.0};
+    for (const auto& [name, value] : outcomes[i].metrics.Named()) numbers.push_back(value);
+    table.strings.push_back(std::move(strings));
+    table.numbers.push_back(std::move(numbers));
+  }
+  return table;
+}
+
+// The root attributes of a trace (see root_attribute in the header).
+void WriteRootAttributes(const ExperimentSpec& spec, const std::optional<Shard>& shard,
+                         TraceFile* file) {
+  file->WriteStringAttribute("/", root_attribute::kSpecHash, ExperimentHash(spec));
+  if (!shard) return;
+  std::string names;
+  for (const RunSpec& run : spec.runs) names += run.name + "\n";
+  file->WriteIntegerAttribute("/", root_attribute::kShardIndex, shard->index);
+  file->WriteIntegerAttribute("/", root_attribute::kShardCount, shard->count);
+  file->WriteIntegerAttribute("/", root_attribute::kShardTotalPoints,
+                              static_cast<std::int64_t>(spec.runs.size()));
+  file->WriteStringAttribute("/", root_attribute::kShardAllPoints, names);
+}
+
 }  // namespace
+
+Shard ParseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  Shard shard;
+  if (slash == std::string::npos || !ParseCount(text.substr(0, slash), &shard.index) ||
+      !ParseCount(text.substr(slash + 1), &shard.count) || shard.count < 1 ||
+      shard.index >= shard.count) {
+    throw std::invalid_argument("--shard: expected I/N with 0 <= I < N (e.g. 0/4), got '" + text +
+                                "'");
+  }
+  return shard;
+}
+
+bool InShard(const ExperimentSpec& spec, std::size_t position, const Shard& shard) {
+  const long key = spec.is_sweep ? spec.runs[position].sweep_index : static_cast<long>(position);
+  return key % shard.count == shard.index;
+}
+
+std::string ExperimentHash(const ExperimentSpec& spec) {
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a, 64 bits
+  auto add = [&](const std::string& text) {
+    // Length first, so that field boundaries count.
+    std::uint64_t size = text.size();
+    for (int i = 0; i < 8; ++i, size >>= 8) {
+      hash = (hash ^ (size & 0xff)) * 1099511628211ull;
+    }
+    for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  };
+  add(spec.name);
+  for (const RunSpec& run : spec.runs) {
+    add(run.name);
+    add(run.resolved_yaml);
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
+  return buf;
+}
 
 std::string FormatSummaryLine(const RunOutcome& run) {
   const Metrics& m = run.metrics;
@@ -78,37 +356,51 @@ std::string FormatSummaryLine(const RunOutcome& run) {
 
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,
                                 const std::atomic<bool>* cancel) {
+  const Shard shard = options.shard.value_or(Shard{});
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    throw std::invalid_argument("shard " + std::to_string(shard.index) + "/" +
+                                std::to_string(shard.count) + ": expected I/N with 0 <= I < N");
+  }
+  std::vector<const RunSpec*> runs;
+  long total_samples = 0;
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    if (!InShard(spec, i, shard)) continue;
+    runs.push_back(&spec.runs[i]);
+    total_samples += CountSamples(spec.runs[i].config);
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, std::min(options.jobs > 0 ? options.jobs : cores,
+                                        static_cast<int>(runs.size())));
+
   TraceFile::CheckWritable(options.output_path, options.overwrite);
   TraceFile file(options.output_path, options.overwrite, spec.name, options.version);
+  WriteRootAttributes(spec, options.shard, &file);
+  Reporter reporter(options.out, options.progress, jobs > 1, runs.size(), total_samples);
+  // A numerical failure ends that run only: its trace is kept up to the failure
+  // (status "failed"), the other runs carry on, and the file is committed.
+  Scheduler scheduler(runs, &file, &reporter, /*stop_on_failure=*/false, cancel);
+  try {
+    scheduler.Run(jobs);
+  } catch (...) {
+    reporter.Clear();
+    throw;  // the file's destructor removes the temporary
+  }
+  reporter.Clear();
+
   ExperimentOutcome outcome;
-  bool all_ok = true;
-  for (const RunSpec& run : spec.runs) {
-    RunOutcome ro;
-    ro.name = run.name;
-    const Clock::time_point start = Clock::now();
-    const PlatformModel model(run.config.platform);
-    MetricsAccumulator metrics(model.home(), run.config.steady_from);
-    std::unique_ptr<RunWriter> writer =
-        file.BeginRun(run.name, run.resolved_yaml, run.config.seed, run.output_every);
-    RunSinks sinks(writer.get(), &metrics, run.name, run.config.duration,
-                   options.progress ? options.out : nullptr);
-    const ClosedLoopResult result = RunClosedLoop(run.config, &sinks, cancel);
-    sinks.ClearLine();
-    ro.status = result.status;
-    ro.metrics = metrics.Result();
-    ro.counters = result.counters;
-    ro.samples = result.samples;
-    writer->Finish(ro.metrics, ro.counters, ro.status);
-    ro.wall_seconds = Seconds(start, Clock::now());
-    if (options.out != nullptr) *options.out << FormatSummaryLine(ro) << "\n" << std::flush;
-    outcome.runs.push_back(ro);
-    if (!result.status.ok) {
-      all_ok = false;
-      outcome.interrupted = result.status.quantity == "interrupted";
-      break;
+  const bool signalled = cancel != nullptr && cancel->load();
+  bool all_completed = true, all_ok = true;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Scheduler::End end = scheduler.ends()[i];
+    all_completed = all_completed && end == Scheduler::End::kCompleted;
+    if (end == Scheduler::End::kCompleted || (end == Scheduler::End::kStopped && signalled)) {
+      outcome.runs.push_back(scheduler.outcomes()[i]);
+      all_ok = all_ok && outcome.runs.back().status.ok;
     }
   }
-  if (all_ok) {
+  outcome.interrupted = signalled && !all_completed;
+  if (all_completed) {
+    if (spec.is_sweep) file.WriteSummary(SweepSummary(spec, runs, scheduler.outcomes()));
     file.Commit();
     outcome.committed = true;
   } else {

@@ -1,9 +1,12 @@
-// Runs an experiment spec: every run through the closed loop, its samples
-// streamed to the HDF5 trace and to the metrics, a progress line on a
-// terminal and a summary line per run at the end.
+// Runs an experiment spec: its runs (or sweep points) on a pool of threads,
+// each run's samples streamed to the HDF5 trace and to its metrics, a
+// progress line on a terminal and a summary line per run; for a sweep, the
+// `/summary` table at the end. `--shard I/N` runs one slice of the runs.
 #pragma once
 
 #include <atomic>
+#include <cstddef>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -13,12 +16,52 @@
 
 namespace stewart {
 
+/// One of `count` disjoint slices of an experiment (`--shard index/count`):
+/// the sweep points whose sweep_index ≡ index (mod count) or, for a spec
+/// without a sweep, the runs whose position in the spec ≡ index (mod count).
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+/// Parses "I/N" (decimal integers, 0 ≤ I < N). Throws std::invalid_argument
+/// with a one-line message naming the text otherwise.
+Shard ParseShard(const std::string& text);
+
+/// True if run `position` of `spec.runs` belongs to `shard`.
+bool InShard(const ExperimentSpec& spec, std::size_t position, const Shard& shard);
+
+/// A hash of the whole expanded experiment (the spec's name, then every
+/// run's name and resolved YAML, in spec order), as "fnv1a64:<16 hex
+/// digits>": equal for the shards of one experiment, different as soon as a
+/// value (e.g. a --set) differs.
+std::string ExperimentHash(const ExperimentSpec& spec);
+
+/// Names of the root attributes RunExperiment writes besides `version` and
+/// `spec_name` (io/hdf5_writer.h).
+namespace root_attribute {
+/// Every file: ExperimentHash() of the whole experiment (string).
+inline constexpr char kSpecHash[] = "spec_hash";
+/// The shard marks, only in a shard's file (`merge` leaves them out):
+/// I and N of `--shard I/N` (int64), the number of runs or sweep points of
+/// the whole experiment (int64), and their names in spec order, one a line.
+inline constexpr char kShardIndex[] = "shard_index";
+inline constexpr char kShardCount[] = "shard_count";
+inline constexpr char kShardTotalPoints[] = "shard_total_points";
+inline constexpr char kShardAllPoints[] = "shard_all_points";
+}  // namespace root_attribute
+
 struct RunnerOptions {
   std::string output_path;     // the trace file (HDF5)
   bool overwrite = false;      // replace an existing output file
-  bool progress = false;       // print a progress line per run (a terminal)
+  bool progress = false;       // draw a progress line (a terminal)
   std::ostream* out = nullptr; // progress and summary lines; null: silent
   std::string version;         // stored in the trace
+  /// Runs simulated at once, each on its own thread; 0: the number of cores
+  /// (std::thread::hardware_concurrency()). The numbers do not depend on it.
+  int jobs = 0;
+  /// Run only this slice of the runs, and mark the file as that shard.
+  std::optional<Shard> shard;
 };
 
 /// What happened to one run.
@@ -32,15 +75,32 @@ struct RunOutcome {
 };
 
 struct ExperimentOutcome {
+  /// The runs that ran to their end or failed numerically, in spec order
+  /// (after an interruption also the runs it stopped).
   std::vector<RunOutcome> runs;
   bool committed = false;  // the output file is in place
   bool interrupted = false;
 };
 
-/// Runs every run of `spec` in order, writing `options.output_path` through a
-/// temporary file that is renamed into place only when every run succeeded
-/// (otherwise removed). Throws OutputError (io/hdf5_writer.h) before any
-/// simulation when the output cannot be written.
+/// Runs the runs of `spec` (those of `options.shard` only, if set) on
+/// `options.jobs` threads, writing `options.output_path` through a temporary
+/// file renamed into place at the end. Each run is simulated exactly as it
+/// would be alone; a thread takes the next run in spec order and creates its
+/// group at once, so the groups are created in spec order. A summary line is
+/// printed as each run ends (completion order); with more than one run in
+/// flight, the progress line counts points done / total with elapsed time and
+/// ETA instead of one run's simulated time.
+///
+/// Without a sweep, the first numerical failure stops the other runs and the
+/// file is removed. In a sweep, a failed point does not stop the others: its
+/// group keeps status "failed", `/summary` (one row per point, written after
+/// every point ran) has status_ok = 0, and the file is committed. A signal
+/// (`cancel`) stops every run and removes the file.
+///
+/// Throws OutputError (io/hdf5_writer.h) before any simulation when the
+/// output cannot be written, std::invalid_argument for a bad shard; an
+/// exception from a run (e.g. a write failure) stops the others, removes the
+/// file and is rethrown.
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,
                                 const std::atomic<bool>* cancel = nullptr);
 

@@ -4,7 +4,9 @@
 // alone.
 //
 // Layout written here (a contract: scripts and plots depend on these names):
-//   /                 attributes `version`, `spec_name`
+//   /                 attributes `version`, `spec_name` (the runner adds
+//                     `spec_hash` and, in a shard, the shard marks: see
+//                     experiment/runner.h)
 //   /<run>            one group per run ('/' in a run name nests groups);
 //                     attributes `spec` (resolved YAML), `seed` (uint64),
 //                     `version`, `status` ("ok" | "failed"), `message`,
@@ -28,8 +30,11 @@
 // Thread-safety: the HDF5 library on this machine is built without thread
 // safety, so every HDF5 call made through this header (TraceFile, RunWriter,
 // TraceReader, in any number of objects) is serialised by one process-wide
-// mutex. Each object may therefore be used from any thread, but a single
-// RunWriter is meant to be fed by one thread (the run it records).
+// mutex. Each object may therefore be used from any thread, and several
+// RunWriters of one TraceFile may be fed concurrently, each by one thread
+// (the run it records: a RunWriter's OnSample/Finish/destructor must not
+// race with each other). Commit() and Abort() close every live RunWriter:
+// call them once the runs' threads are done with their writers.
 #pragma once
 
 #include <cstdint>
@@ -128,6 +133,15 @@ class TraceFile {
   /// Writes `text` as a scalar variable-length UTF-8 string dataset at `path`
   /// (e.g. "/analysis/table1" holding Markdown). Throws OutputError.
   void WriteString(const std::string& path, const std::string& text);
+
+  /// Sets (creating or replacing) the string attribute `name` of the group or
+  /// dataset `object` ("/" for the root; e.g. the root's `spec_hash`).
+  /// Throws OutputError if the object is missing or HDF5 fails.
+  void WriteStringAttribute(const std::string& object, const std::string& name,
+                            const std::string& value);
+  /// The same for a scalar int64 attribute (e.g. the root's `shard_index`).
+  void WriteIntegerAttribute(const std::string& object, const std::string& name,
+                             std::int64_t value);
 
   /// Copies the object (group with everything below it, or dataset) at
   /// `source_object` of the HDF5 file `source_file` to `target_object` here
