@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Plots metrics of a sweep against its swept key, from the file's /summary.
+
+Usage: scripts/plot_sweep.py SWEEP.h5 KEY METRIC [METRIC ...] -o OUT.png [--logx]
+KEY is the swept dotted key (a /summary column); a list value (e.g. a pole
+pair) is plotted by its first element. One panel per metric.
+"""
+import argparse
+
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+UNITS = {"peak_z": "m", "peak_theta_y": "rad", "peak_angle": "rad", "rms_position_error": "m",
+         "rms_angle_error": "rad", "force_settle_time": "s", "rms_force_error": "N",
+         "rms_angular_velocity_error": "rad/s", "mean_nees": "1", "steady_angle_error": "rad"}
+
+
+def first_number(text):
+    text = text.decode() if isinstance(text, bytes) else text
+    return float(text.strip().strip("[]").split(",")[0])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("file")
+    ap.add_argument("key")
+    ap.add_argument("metrics", nargs="+")
+    ap.add_argument("-o", "--out", required=True)
+    ap.add_argument("--logx", action="store_true")
+    a = ap.parse_args()
+    with h5py.File(a.file) as f:
+        summary = f["summary"][()]
+        name = f.attrs.get("spec_name", a.file)
+    x = np.array([first_number(v) for v in summary[a.key]])
+    ok = summary["status_ok"] == 1
+    fig, axes = plt.subplots(len(a.metrics), 1, figsize=(6.5, 2.3 * len(a.metrics)), sharex=True,
+                             squeeze=False)
+    for ax, metric in zip(axes[:, 0], a.metrics):
+        ax.plot(x[ok], summary[metric][ok], "o-")
+        ax.set_ylabel("%s (%s)" % (metric, UNITS.get(metric, "")))
+        ax.grid(alpha=0.4)
+        if a.logx:
+            ax.set_xscale("log")
+    axes[-1, 0].set_xlabel(a.key + (" (first pole)" if "poles" in a.key else ""))
+    fig.suptitle("sweep %s: %d points%s" % (name if isinstance(name, str) else name.decode(),
+                                           len(x), "" if ok.all() else
+                                           " (%d failed, not drawn)" % (~ok).sum()))
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+    print(a.out)
+
+
+if __name__ == "__main__":
+    main()
