@@ -4,6 +4,8 @@
 // that starts the filter from the first measurement.
 #pragma once
 
+#include <array>
+
 #include "stewart/estimation/kalman_filter.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/platform_model.h"
@@ -70,6 +72,14 @@ class PlatformFilterModel {
  public:
   static constexpr int kStates = state::kFilterSize;      // 18
   static constexpr int kMeasurements = measurement::kSize;  // 9
+  /// f and r are constant (ḟ = ṙ = 0): Φ's last 6 rows are [0 I], which
+  /// ExtendedKalmanFilter uses to nearly halve the work of ΦPΦᵀ.
+  static constexpr int kConstantStates = state::kFilterSize - state::kPlantSize;  // 6
+  /// h depends on the pose q and the point r only (H = [J_l 0 0 0; 0 0 0 I]):
+  /// ExtendedKalmanFilter skips H's zero columns (ṫ, ω, f).
+  static constexpr std::array<int, 9> kMeasuredStates = {
+      state::kPose,     state::kPose + 1, state::kPose + 2,  state::kPose + 3,  state::kPose + 4,
+      state::kPose + 5, state::kPoint,    state::kPoint + 1, state::kPoint + 2};
   using Input = Vector6d;  // leg forces u (N), held over the prediction step
 
   /// Throws InvalidParameter("estimator.prediction_substeps") if

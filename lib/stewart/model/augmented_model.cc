@@ -8,6 +8,15 @@ namespace {
 template <int N>
 using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
 
+// [a]×: the matrix with [a]× b = a × b.
+Matrix3d Skew(const Vector3d& a) {
+  Matrix3d S;
+  S << 0, -a(2), a(1),  //
+      a(2), 0, -a(0),   //
+      -a(1), a(0), 0;
+  return S;
+}
+
 }  // namespace
 
 Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector18d& x,
@@ -19,29 +28,93 @@ Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector1
   return x_dot;
 }
 
+// The closed form of ∂χ̇/∂x, x = [t; θ; ṫ; ω; f; r], all vectors in W.
+//
+// A rotation of the platform by a small rotation vector δφ (in W) changes R to
+// (I + [δφ]×) R, and δφ = E(θ) δθ; so ∂/∂θ = ∂/∂φ · E. With p_i = R p_i^P,
+// S_i = t + p_i − L_i, l_i = |S_i|, s_i = S_i / l_i and G_i = u_i (I − s_i s_iᵀ) / l_i
+// (u_i ∂s_i/∂S_i), the leg wrench F = Σ u_i s_i, M = Σ u_i p_i × s_i has
+//   ∂F/∂t = Σ G_i,          ∂F/∂φ = −Σ G_i [p_i]×,
+//   ∂M/∂t = Σ [p_i]× G_i,   ∂M/∂φ = Σ (u_i [s_i]× [p_i]× − [p_i]× G_i [p_i]×).
+// The angular acceleration α = I'⁻¹ N, N = M + r × f − ω × h, h = I' ω, with
+// δI' = [δφ]× I' − I' [δφ]× (and likewise for I'⁻¹), has
+//   ∂α/∂φ = −[α]× + I'⁻¹ ([N]× + ∂M/∂φ + [ω]× [h]× − [ω]× I' [ω]×),
+//   ∂α/∂t = I'⁻¹ ∂M/∂t,   ∂α/∂ω = I'⁻¹ ([h]× − [ω]× I'),
+//   ∂α/∂f = I'⁻¹ [r]×,    ∂α/∂r = −I'⁻¹ [f]×,
+// and ∂v̇/∂(t, φ) = ∂F/∂(t, φ) / m, ∂v̇/∂f = I / m. The angle rates of
+// CalcAngleRates, θ̇x = (cγ ωx + sγ ωy)/cβ, θ̇y = −sγ ωx + cγ ωy,
+// θ̇z = ωz + sβ θ̇x, differentiate term by term (they do not depend on θx).
+Matrix12x18d CalcStateDerivativeJacobian(const PlatformModel& model, const Vector12d& chi,
+                                         const Vector6d& u, const Vector3d& f, const Vector3d& r) {
+  using namespace state;
+  const Vector3d theta = chi.segment<3>(kAngle);
+  const Vector3d w = chi.segment<3>(kAngularVelocity);
+  const LegGeometry<double> g = CalcLegGeometry<double>(model, Vector6d(chi.segment<6>(kPose)));
+  const Matrix3d& R = g.R_WP;
+  const Matrix3d I_W = R * model.I_P() * R.transpose();
+  const Matrix3d I_W_inv = R * model.I_P_inv() * R.transpose();
+
+  Vector3d net_moment = r.cross(f);  // N, completed below
+  Matrix3d dF_dt = Matrix3d::Zero(), dF_dphi = Matrix3d::Zero();
+  Matrix3d dM_dt = Matrix3d::Zero(), dM_dphi = Matrix3d::Zero();
+  for (int i = 0; i < kLegs; ++i) {
+    const Vector3d& s = g.s[i];
+    const Vector3d& p = g.p_PoPi_W[i];
+    const Matrix3d G = (u(i) / g.length(i)) * (Matrix3d::Identity() - s * s.transpose());
+    const Matrix3d P = Skew(p);
+    const Matrix3d PG = P * G;
+    net_moment += u(i) * p.cross(s);
+    dF_dt += G;
+    dF_dphi += PG.transpose();  // −G [p]×, as G is symmetric and [p]× skew
+    dM_dt += PG;
+    dM_dphi += u(i) * Skew(s) * P - PG * P;
+  }
+  const Vector3d h = I_W * w;
+  net_moment -= w.cross(h);
+  const Vector3d alpha = I_W_inv * net_moment;
+  const Matrix3d W = Skew(w);
+  const Matrix3d E = CalcAngularVelocityMap<double>(theta);
+
+  using std::cos;
+  using std::sin;
+  const double cb = cos(theta(1)), sb = sin(theta(1)), tb = sb / cb;
+  const double cg = cos(theta(2)), sg = sin(theta(2));
+  const Vector3d theta_dot = CalcAngleRates<double>(theta, w);
+
+  Matrix12x18d J = Matrix12x18d::Zero();
+  J.block<3, 3>(kPosition, kVelocity).setIdentity();
+  J.block<3, 3>(kAngle, kAngle) << 0, theta_dot(0) * tb, theta_dot(1) / cb,  //
+      0, 0, -theta_dot(0) * cb,                                              //
+      0, theta_dot(0) / cb, theta_dot(1) * tb;
+  J.block<3, 3>(kAngle, kAngularVelocity) << cg / cb, sg / cb, 0,  //
+      -sg, cg, 0,                                                  //
+      tb * cg, tb * sg, 1;
+  const double inv_mass = 1.0 / model.mass();
+  J.block<3, 3>(kVelocity, kPosition) = dF_dt * inv_mass;
+  J.block<3, 3>(kVelocity, kAngle) = (dF_dphi * E) * inv_mass;
+  J.block<3, 3>(kVelocity, kForce) = Matrix3d::Identity() * inv_mass;
+  J.block<3, 3>(kAngularVelocity, kPosition) = I_W_inv * dM_dt;
+  J.block<3, 3>(kAngularVelocity, kAngle) =
+      (I_W_inv * (Skew(net_moment) + dM_dphi + W * Skew(h) - W * I_W * W) - Skew(alpha)) * E;
+  J.block<3, 3>(kAngularVelocity, kAngularVelocity) = I_W_inv * (Skew(h) - W * I_W);
+  J.block<3, 3>(kAngularVelocity, kForce) = I_W_inv * Skew(r);
+  J.block<3, 3>(kAngularVelocity, kPoint) = -I_W_inv * Skew(f);
+  return J;
+}
+
 void CalcAugmentedStateDerivativeAndJacobian(const PlatformModel& model, const Vector18d& x,
                                              const Vector6d& u, Vector18d* x_dot, Matrix18d* A) {
-  using T = AD<18>;
-  Vec<T, 18> xa;
-  for (int k = 0; k < 18; ++k) xa(k) = T(x(k), 18, k);
-  const Vec<T, 6> ua = u.cast<T>();
-  const Vec<T, 12> chi = xa.head<12>();
-  const Vec<T, 3> f = xa.segment<3>(state::kForce);
-  const Vec<T, 3> r = xa.segment<3>(state::kPoint);
-  const Vec<T, 12> d = CalcStateDerivative<T>(model, chi, ua, f, r);
-  x_dot->setZero();
-  A->setZero();
-  for (int i = 0; i < 12; ++i) {
-    (*x_dot)(i) = d(i).value();
-    A->row(i) = d(i).derivatives().transpose();
-  }
+  *x_dot = CalcAugmentedStateDerivative(model, x, u);
+  *A = CalcAugmentedStateJacobian(model, x, u);
 }
 
 Matrix18d CalcAugmentedStateJacobian(const PlatformModel& model, const Vector18d& x,
                                      const Vector6d& u) {
-  Vector18d x_dot;
   Matrix18d A;
-  CalcAugmentedStateDerivativeAndJacobian(model, x, u, &x_dot, &A);
+  A.topRows<12>() = CalcStateDerivativeJacobian(model, x.head<12>(), u,
+                                                x.segment<3>(state::kForce),
+                                                x.segment<3>(state::kPoint));
+  A.bottomRows<6>().setZero();  // ḟ = ṙ = 0
   return A;
 }
 

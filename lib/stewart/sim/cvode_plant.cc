@@ -1,9 +1,13 @@
 // The only translation unit that sees SUNDIALS: every handle is owned by a
-// unique_ptr with a deleter, and CVODE talks to the plant through one RHS
-// callback and one error handler, both fed the Impl through user_data.
+// unique_ptr with a deleter, and CVODE talks to the plant through the RHS and
+// Jacobian callbacks and one error handler, all fed the Impl through
+// user_data. The vector operations, the Newton matrix and its direct solver
+// are this file's fixed-size implementations of SUNDIALS' interfaces (see
+// UseFixedSizeVectorOps and NewtonLu for why).
 #include "stewart/sim/cvode_plant.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -13,7 +17,6 @@
 #include <type_traits>
 #include <utility>
 
-#include <Eigen/LU>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_linearsolver.h>
@@ -87,15 +90,125 @@ std::string FlagName(int flag) {
   return result;
 }
 
-// The Newton systems (I − γJ) x = b of BDF, solved by LU with partial (row)
-// pivoting and forward/back substitution, as SUNDIALS' dense solver does, but
-// on a fixed-size 12×12 Eigen matrix. SUNDIALS' dense SUNMatrix and
-// SUNLinSol_Dense are written for any n (column pointers, runtime loops): at
-// n = 12 their J copy, I − γJ, LU and solves took ~120k instructions of the
-// ~270k of a 1 ms sample (callgrind), about 7× what the same algorithm costs
-// at a fixed size. Both are SUNDIALS' documented custom implementations: an
-// empty object from SUNMatNewEmpty / SUNLinSolNewEmpty given content and ops.
-using NewtonLu = Eigen::PartialPivLU<Matrix12d>;
+// CVODE's vector arithmetic on the 12 entries of χ with fixed-size Eigen
+// expressions. The SUNDIALS of Debian 12 is built without optimisation: its
+// serial vector operations spill every value to the stack and cost ~20
+// instructions per entry; callgrind put ~40% of a BDF sample's instructions
+// in them once the Jacobian and the linear algebra below were fast. The
+// overrides compute the same thing entry by entry (the norms may sum in
+// another order, a change at the ulp level). CVODE clones all its work
+// vectors, ops table included, from the state vector given to CVodeInit, so
+// every vector of this integrator has kPlantSize entries and these ops.
+Eigen::Map<Vector12d> Entries(N_Vector v) { return Eigen::Map<Vector12d>(NV_DATA_S(v)); }
+
+void UseFixedSizeVectorOps(N_Vector v) {
+  N_Vector_Ops ops = v->ops;
+  ops->nvlinearsum = [](sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+    Entries(z) = a * Entries(x) + b * Entries(y);
+  };
+  ops->nvconst = [](sunrealtype c, N_Vector z) { Entries(z).setConstant(c); };
+  ops->nvprod = [](N_Vector x, N_Vector y, N_Vector z) {
+    Entries(z) = Entries(x).cwiseProduct(Entries(y));
+  };
+  ops->nvdiv = [](N_Vector x, N_Vector y, N_Vector z) {
+    Entries(z) = Entries(x).cwiseQuotient(Entries(y));
+  };
+  ops->nvscale = [](sunrealtype c, N_Vector x, N_Vector z) { Entries(z) = c * Entries(x); };
+  ops->nvabs = [](N_Vector x, N_Vector z) { Entries(z) = Entries(x).cwiseAbs(); };
+  ops->nvinv = [](N_Vector x, N_Vector z) { Entries(z) = Entries(x).cwiseInverse(); };
+  ops->nvaddconst = [](N_Vector x, sunrealtype b, N_Vector z) {
+    Entries(z) = Entries(x).array() + b;
+  };
+  ops->nvmaxnorm = [](N_Vector x) { return Entries(x).cwiseAbs().maxCoeff(); };
+  ops->nvmin = [](N_Vector x) { return Entries(x).minCoeff(); };
+  ops->nvwrmsnorm = [](N_Vector x, N_Vector w) {
+    return std::sqrt(Entries(x).cwiseProduct(Entries(w)).squaredNorm() / state::kPlantSize);
+  };
+  // The fused operations, in the order of SUNDIALS' fallbacks (a loop of
+  // N_VScale / N_VLinearSum), so that they round alike.
+  ops->nvlinearcombination = [](int n, sunrealtype* c, N_Vector* x, N_Vector z) {
+    Vector12d sum = c[0] * Entries(x[0]);
+    for (int i = 1; i < n; ++i) sum += c[i] * Entries(x[i]);
+    Entries(z) = sum;
+    return 0;
+  };
+  ops->nvscaleaddmulti = [](int n, sunrealtype* a, N_Vector x, N_Vector* y, N_Vector* z) {
+    const Vector12d xv = Entries(x);
+    for (int i = 0; i < n; ++i) Entries(z[i]) = a[i] * xv + Entries(y[i]);
+    return 0;
+  };
+}
+
+// The Newton systems (I − γJ) x = b of BDF, solved directly on the 12×12
+// matrix. SUNDIALS' dense SUNMatrix and SUNLinSol_Dense, built without
+// optimisation and written for any n, took ~120k of the ~270k instructions
+// of a 1 ms sample (callgrind) for the J copy, I − γJ, LU and solves. These
+// are SUNDIALS' documented custom implementations (an empty object from
+// SUNMatNewEmpty / SUNLinSolNewEmpty given content and ops) running the same
+// algorithm at a fixed size, ~8× fewer instructions.
+constexpr int kN = state::kPlantSize;  // order of the Newton systems
+
+// LU with partial pivoting done column by column as SUNDIALS' denseGETRF and
+// denseGETRS do it: the largest |entry| of the column as pivot (the first on
+// ties), whole-row interchanges, multipliers scaled by the reciprocal of the
+// pivot, then the same substitutions. Same operations in the same order, so
+// the same rounding.
+class NewtonLu {
+ public:
+  // Factors `a`; false when a pivot is exactly zero (`a` singular). The
+  // column updates skip a zero a_kj, as SUNDIALS does: I − γJ is sparse
+  // enough (ṫ = v alone fills rows 0–2) for that to skip most of them.
+  bool Factor(const Matrix12d& a) {
+    lu_ = a;
+    double* col[kN];
+    for (int j = 0; j < kN; ++j) col[j] = lu_.data() + kN * j;
+    for (int k = 0; k < kN; ++k) {
+      int p = k;
+      for (int i = k + 1; i < kN; ++i) {
+        if (std::abs(col[k][i]) > std::abs(col[k][p])) p = i;
+      }
+      pivot_[k] = p;
+      if (col[k][p] == 0.0) return false;
+      if (p != k) {
+        for (int j = 0; j < kN; ++j) std::swap(col[j][k], col[j][p]);
+      }
+      const double scale = 1.0 / col[k][k];
+      for (int i = k + 1; i < kN; ++i) col[k][i] *= scale;
+      for (int j = k + 1; j < kN; ++j) {
+        const double a_kj = col[j][k];
+        if (a_kj == 0.0) continue;
+        for (int i = k + 1; i < kN; ++i) col[j][i] -= a_kj * col[k][i];
+      }
+    }
+    return true;
+  }
+
+  // b ← A⁻¹ b for the A of the last successful Factor. Unrolled (~130
+  // multiply-adds, a few kB of code): it runs ~10 times a sample, and the
+  // loops of a dozen entries otherwise cost twice the instructions in
+  // bookkeeping.
+  void Solve(double* b) const {
+    for (int k = 0; k < kN; ++k) std::swap(b[k], b[pivot_[k]]);
+#pragma GCC unroll 12
+    for (int k = 0; k < kN - 1; ++k) {  // L (unit diagonal)
+      const double b_k = b[k];
+#pragma GCC unroll 12
+      for (int i = k + 1; i < kN; ++i) b[i] -= lu_(i, k) * b_k;
+    }
+#pragma GCC unroll 12
+    for (int k = kN - 1; k > 0; --k) {  // U
+      b[k] /= lu_(k, k);
+      const double b_k = b[k];
+#pragma GCC unroll 12
+      for (int i = 0; i < k; ++i) b[i] -= lu_(i, k) * b_k;
+    }
+    b[0] /= lu_(0, 0);
+  }
+
+ private:
+  Matrix12d lu_;  // L below the diagonal (unit diagonal implied), U on and above
+  std::array<int, kN> pivot_;  // row interchanged with row k at step k
+};
 
 Matrix12d& NewtonMatrixOf(SUNMatrix a) { return *static_cast<Matrix12d*>(a->content); }
 NewtonLu& NewtonLuOf(SUNLinearSolver ls) { return *static_cast<NewtonLu*>(ls->content); }
@@ -140,17 +253,14 @@ SUNLinearSolver NewNewtonSolver(SUNContext ctx) {
   ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
   ls->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
   ls->ops->initialize = [](SUNLinearSolver) { return SUNLS_SUCCESS; };
+  // A zero pivot (I − γJ singular at this γ) is a recoverable failure, so
+  // that CVODE retries with another step, as with SUNDIALS' dense solver.
   ls->ops->setup = [](SUNLinearSolver s, SUNMatrix a) {
-    NewtonLu& lu = NewtonLuOf(s);
-    lu.compute(NewtonMatrixOf(a));
-    // A zero pivot (I − γJ singular at this γ): a recoverable failure, so that
-    // CVODE retries with another step, as with SUNDIALS' dense solver.
-    const bool singular = (lu.matrixLU().diagonal().array() == 0.0).any();
-    return singular ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+    return NewtonLuOf(s).Factor(NewtonMatrixOf(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
   };
   ls->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
-    Eigen::Map<Vector12d>(N_VGetArrayPointer(x)) =
-        NewtonLuOf(s).solve(Eigen::Map<const Vector12d>(N_VGetArrayPointer(b)));
+    Entries(x) = Entries(b);
+    NewtonLuOf(s).Solve(NV_DATA_S(x));
     return SUNLS_SUCCESS;
   };
   ls->ops->free = [](SUNLinearSolver s) {
@@ -186,6 +296,7 @@ struct CvodePlant::Impl {
     ctx.reset(raw_ctx);
     y.reset(N_VNew_Serial(state::kPlantSize, ctx.get()));
     if (!y) Fail("N_VNew_Serial");
+    UseFixedSizeVectorOps(y.get());  // before CVodeInit clones it
     y_data = N_VGetArrayPointer(y.get());
     YMap() = chi0;
 
@@ -280,7 +391,7 @@ struct CvodePlant::Impl {
     if (!chi.allFinite()) return kRhsRecoverable;
     Vector3d f, r;
     if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
-    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), u, f, r).leftCols<state::kPlantSize>();
+    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), u, f, r).leftCols<kN>();
     return jac->allFinite() ? kRhsOk : kRhsRecoverable;
   }
 

@@ -18,9 +18,9 @@ namespace stewart {
 /// Integrator settings of the plant.
 struct PlantOptions {
   /// kBdf: variable-order BDF with Newton iterations on a dense direct linear
-  /// solver (CVODE's finite-difference Jacobian); robust if the dynamics turn
-  /// stiff. kAdams: Adams–Moulton with fixed-point iterations, no Jacobian;
-  /// cheaper per step on this non-stiff system.
+  /// solver (LU with partial pivoting) and the exact Jacobian; robust if the
+  /// dynamics turn stiff. kAdams: Adams–Moulton with fixed-point iterations,
+  /// no Jacobian; cheaper per step on this non-stiff system.
   enum class Method { kBdf, kAdams };
   Method method = Method::kBdf;
   double rtol = 1e-8;       // relative tolerance, dimensionless
@@ -53,7 +53,7 @@ struct PlantStatus {
 /// Integrator statistics summed over every (re)initialisation of CVODE.
 struct IntegratorCounters {
   long steps = 0;                 // internal steps taken
-  long rhs_evals = 0;             // χ̇ evaluations, including those of the finite-difference Jacobian
+  long rhs_evals = 0;             // χ̇ evaluations (the Jacobian is exact: none go into it)
   long linear_solver_setups = 0;  // BDF only
   long error_test_fails = 0;
   long nonlinear_iterations = 0;
