@@ -18,6 +18,17 @@ if(STEWART_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizers for a second build directory (scripts/test-sanitizers):
+# -DSTEWART_SANITIZE=address,undefined compiles and links everything with
+# -fsanitize=address,undefined; any report aborts (-fno-sanitize-recover).
+set(STEWART_SANITIZE "" CACHE STRING
+    "Comma-separated -fsanitize= list (e.g. address,undefined); empty: none")
+if(STEWART_SANITIZE)
+  add_compile_options(-fsanitize=${STEWART_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${STEWART_SANITIZE})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
 

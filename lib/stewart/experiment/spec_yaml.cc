@@ -17,6 +17,8 @@
 // serialised back, so no default number is duplicated here.
 #include "stewart/experiment/spec.h"
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -85,6 +87,16 @@ Location LocationOf(const YAML::Node& node, const Source& source) {
   return loc;
 }
 
+/// yaml-cpp's message of a parse error. Fuzz fix: its nesting limit (a
+/// DepthGuard of 500 levels, which keeps the recursive parser off the end of
+/// the stack) says only "bad file".
+std::string YamlMessage(const YAML::Exception& e) {
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {
+    return "nested too deeply (" + std::to_string(deep->depth()) + " levels)";
+  }
+  return e.msg;
+}
+
 [[noreturn]] void Fail(const Location& loc, const std::string& key, const std::string& message) {
   throw SpecError(loc.file, loc.line, loc.column, key, message + loc.suffix);
 }
@@ -122,7 +134,13 @@ std::string FormatReal(double v) {
   return s;
 }
 
+// Fuzz fix: libstdc++'s std::regex matches recursively, a few stack frames
+// per character, and overflowed the stack (SIGSEGV) on a number of ~50 000
+// digits. No number needs this many characters: longer text is not a number.
+constexpr std::size_t kMaxNumberText = 1000;
+
 bool ParseRealText(const std::string& text, double* out) {
+  if (text.size() > kMaxNumberText) return false;
   static const std::regex kFloat(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
   static const std::regex kInf(R"([-+]?\.(inf|Inf|INF))");
   static const std::regex kNan(R"(\.(nan|NaN|NAN))");
@@ -144,6 +162,7 @@ bool ParseRealText(const std::string& text, double* out) {
 }
 
 bool ParseIntegerText(const std::string& text, long long* out) {
+  if (text.size() > kMaxNumberText) return false;
   static const std::regex kInt(R"([-+]?[0-9]+)");
   if (!std::regex_match(text, kInt)) return false;
   const char* first = text.data() + (text[0] == '+' ? 1 : 0);
@@ -818,6 +837,11 @@ struct Document {
 
 void CheckRunName(const std::string& name, const Location& loc, const std::string& key) {
   if (name.empty()) Fail(loc, key, "must not be empty");
+  // Fuzz fix: yaml-cpp writes control characters unquoted, so the resolved
+  // YAML of `name: "step\r\r"` read back as another name (and a name is also
+  // an HDF5 group and a file name, and goes into one-line error messages).
+  if (std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; }))
+    Fail(loc, key, "must not contain control characters");
   if (name.find('/') != std::string::npos)
     Fail(loc, key, "must not contain '/', got '" + name + "'");
 }
@@ -870,20 +894,68 @@ RunLayer ReadRun(const YAML::Node& node, int index, const SourcePtr& source) {
   return run;
 }
 
+/// Records where each document of a stream and its root node start.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;  // of each document
+  std::vector<YAML::Mark> roots;   // of each document's root node
+
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
 Document ReadDocument(const std::string& text, const std::string& file) {
   Document doc;
   doc.source = std::make_shared<Source>(Source{file, false, 0, ""});
   doc.location = Location{file, 0, 0, ""};
-  std::vector<YAML::Node> documents;
+  // Fuzz fix: YAML::LoadAll loops forever, adding a null document per turn
+  // until memory runs out, on a token that cannot start a node (a stray ',':
+  // yaml-cpp issue #1040, fixed upstream after 0.8.0): the parser reports a
+  // document without consuming the token. So the documents are counted here,
+  // a document starting where the previous one did is reported as malformed,
+  // and the first is loaded with YAML::Load (which parses one document).
+  DocumentCounter counter;
+  std::vector<YAML::Node> documents;  // the first, when it is the only one
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(counter)) {
+      const std::vector<YAML::Mark>& starts = counter.starts;
+      if (starts.size() > 1 && starts.back().pos == starts[starts.size() - 2].pos) {
+        throw SpecError(file, starts.back().line + 1, starts.back().column + 1, "",
+                        "malformed YAML: unexpected character");
+      }
+    }
+    if (counter.starts.size() == 1) documents.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
     throw SpecError(file, e.mark.is_null() ? 0 : e.mark.line + 1,
-                    e.mark.is_null() ? 0 : e.mark.column + 1, "", "malformed YAML: " + e.msg);
+                    e.mark.is_null() ? 0 : e.mark.column + 1, "", "malformed YAML: " + YamlMessage(e));
   }
-  if (documents.size() > 1) {
-    Fail(LocationOf(documents[1], *doc.source), "",
-         "expected one YAML document, got " + std::to_string(documents.size()));
+  if (counter.starts.size() > 1) {
+    const YAML::Mark& second = counter.roots.size() > 1 ? counter.roots[1] : counter.starts[1];
+    Fail(Location{file, second.line + 1, second.column + 1, ""}, "",
+         "expected one YAML document, got " + std::to_string(counter.starts.size()));
   }
   if (documents.empty() || documents[0].IsNull()) return doc;  // an empty spec: all defaults
   const YAML::Node& root = documents[0];
@@ -937,7 +1009,7 @@ void ApplyOverride(const std::string& argument, Document& doc) {
     parsed.push_back(YAML::Load(argument.substr(eq + 1)));
   } catch (const YAML::Exception& e) {
     fail_at(value_column + (e.mark.is_null() ? 0 : e.mark.column), key,
-            "malformed YAML value: " + e.msg);
+            "malformed YAML value: " + YamlMessage(e));
   }
   const YAML::Node& value = parsed[0];
   const Location value_location = LocationOf(value, *source);
@@ -1092,6 +1164,11 @@ void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallbac
 // ---------------------------------------------------------------------------
 // Sweep grid.
 
+// Fuzz fix: every run of a spec is resolved (and kept in memory) up front,
+// so `seed: {count: 1000000000}` or a few long axes hung the loader and
+// exhausted memory. A spec holds at most kMaxRuns runs (runs × grid points).
+constexpr std::size_t kMaxRuns = 100000;
+
 struct Axis {
   std::string key;
   std::vector<Layer> points;       // one layer per value
@@ -1120,6 +1197,9 @@ std::vector<Axis> ExpandAxes(const std::vector<SweepAxis>& sweep, const Resolved
       }
       const Location count_location = LocationOf(count, *s.source);
       const long long n = DecodeInteger(count, dotted + ".count", count_location);
+      if (n > static_cast<long long>(kMaxRuns))
+        Fail(count_location, dotted + ".count",
+             "at most " + std::to_string(kMaxRuns) + " runs per spec, got " + count.Scalar());
       if (n < 1)
         Fail(count_location, dotted + ".count",
              "must be a positive integer, got " + count.Scalar());
@@ -1203,7 +1283,14 @@ ExperimentSpec Resolve(const Document& doc) {
     }
     const std::vector<Axis> axes = ExpandAxes(doc.sweep, base_resolved);
     std::size_t total = 1;
-    for (const Axis& a : axes) total *= a.points.size();
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      total *= axes[k].points.size();  // total <= kMaxRuns before: no overflow
+      if (total > kMaxRuns / bases.size()) {  // every base run has the same grid
+        Fail(doc.sweep[k].key_location, "sweep." + axes[k].key,
+             "too many runs: at most " + std::to_string(kMaxRuns) +
+                 " per spec (runs × sweep points)");
+      }
+    }
     for (std::size_t index = 0; index < total; ++index) {
       // Mixed radix, last key fastest.
       std::vector<std::size_t> digit(axes.size());

@@ -1,0 +1,2 @@
+duration: 1
+sweep: {seed: {count: 1000000000}}
