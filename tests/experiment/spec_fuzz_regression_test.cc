@@ -166,17 +166,21 @@ TEST(SpecFuzzRegression, DeepNestingIsMalformedYaml) {
     return std::string(depth, open) + std::string(depth, close);
   };
   std::string message = ErrorOf("sweep: {duration: " + nested('[', ']', 100000) + "}\n");
-  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos) << message;
+  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos)
+      << message.substr(0, 200);
   std::string maps;
   for (int i = 0; i < 5000; ++i) maps += "{a: ";
   message = ErrorOf("platform: " + maps + "1" + std::string(5000, '}') + "\n");
-  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos) << message;
+  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos)
+      << message.substr(0, 200);
   std::string block;
   for (int i = 0; i < 3000; ++i) block += std::string(i, ' ') + "k:\n";
   message = ErrorOf(block);
-  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos) << message;
+  EXPECT_NE(message.find("malformed YAML: nested too deeply"), std::string::npos)
+      << message.substr(0, 200);
   message = ErrorOf("", {"force.vector=" + nested('[', ']', 100000)});
-  EXPECT_NE(message.find("malformed YAML value: nested too deeply"), std::string::npos) << message;
+  EXPECT_NE(message.find("malformed YAML value: nested too deeply"), std::string::npos)
+      << message.substr(0, 200);
   // Below the limit the loader sees the nodes, and rejects them as values.
   message = ErrorOf("sweep: {duration: " + nested('[', ']', 400) + "}\n");
   EXPECT_NE(message.find("duration: expected a number, got a sequence"), std::string::npos)
