@@ -24,7 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kRegressions = fs::path(__FILE__).parent_path().parent_path() / "fuzz" / "regressions";
+const fs::path kRegressions =
+    fs::path(__FILE__).parent_path().parent_path() / "fuzz" / "regressions";
 
 struct FuzzInput {
   std::string yaml;

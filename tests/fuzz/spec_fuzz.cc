@@ -51,7 +51,7 @@ void Split(const std::string& input, std::string* yaml, std::vector<std::string>
   }
 }
 
-constexpr double kRunBudget = 64;         // runs resolved per input, at most
+constexpr double kRunBudget = 64;          // runs resolved per input, at most
 constexpr double kLoaderMaxRuns = 100000;  // spec_yaml.cc's kMaxRuns
 
 /// Points of one sweep axis (1 when the loader would reject it anyway).
@@ -74,7 +74,8 @@ double EstimateRuns(const std::string& yaml, const std::vector<std::string>& ove
     double runs = 1;
     std::map<std::string, double> axes;
     if (root.IsMap()) {
-      if (root["runs"] && root["runs"].IsSequence()) runs = std::max<double>(1, root["runs"].size());
+      if (root["runs"] && root["runs"].IsSequence())
+        runs = std::max<double>(1, root["runs"].size());
       const YAML::Node sweep = root["sweep"];
       if (sweep && sweep.IsMap()) {
         for (auto it = sweep.begin(); it != sweep.end(); ++it) {
@@ -119,8 +120,8 @@ void CheckRoundTrip(const stewart::ExperimentSpec& spec) {
     try {
       again = stewart::ParseExperimentSpec(run.resolved_yaml, "resolved.yaml");
     } catch (const stewart::SpecError& e) {
-      Bug("the resolved YAML of a valid run does not load", std::string(e.what()) + "\n" +
-                                                                 run.resolved_yaml);
+      Bug("the resolved YAML of a valid run does not load",
+          std::string(e.what()) + "\n" + run.resolved_yaml);
     }
     if (again.runs.size() != 1 || again.runs[0].resolved_yaml != run.resolved_yaml) {
       Bug("the resolved YAML does not round-trip",

@@ -950,7 +950,8 @@ Document ReadDocument(const std::string& text, const std::string& file) {
     if (counter.starts.size() == 1) documents.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
     throw SpecError(file, e.mark.is_null() ? 0 : e.mark.line + 1,
-                    e.mark.is_null() ? 0 : e.mark.column + 1, "", "malformed YAML: " + YamlMessage(e));
+                    e.mark.is_null() ? 0 : e.mark.column + 1, "",
+                    "malformed YAML: " + YamlMessage(e));
   }
   if (counter.starts.size() > 1) {
     const YAML::Mark& second = counter.roots.size() > 1 ? counter.roots[1] : counter.starts[1];
