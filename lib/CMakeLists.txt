@@ -25,9 +25,11 @@ endif()
 # stewart_io: the HDF5 trace file. HDF5 stays private: its headers appear
 # only in io/hdf5_writer.cc. Both targets are needed (hdf5_cpp alone fails to
 # link with "H5check_version ... DSO missing").
+# zlib compresses the chunks before HDF5 writes them (hdf5_writer.cc).
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(ZLIB REQUIRED)
 add_library(stewart_io STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/io/hdf5_writer.cc)
-target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE hdf5::hdf5_cpp hdf5::hdf5 ZLIB::ZLIB)
 
 # stewart_spec: the YAML experiment spec (experiment/spec.h). yaml-cpp stays
 # private: its headers appear only in experiment/spec_yaml.cc.

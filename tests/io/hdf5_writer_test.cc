@@ -731,6 +731,43 @@ Sample NoisySample(long k, std::mt19937* rng) {
   return s;
 }
 
+// Chunks mix deflated byte planes (smooth signals: exponents, high mantissa
+// bytes) with stored ones (noise): every kind must read back exactly,
+// through HDF5's own inflate + unshuffle. Columns of noise, constants and
+// smooth signals side by side, over several chunks and a partial last one.
+TEST_F(Hdf5Test, MixedEntropyChunksRoundTripExactly) {
+  const std::string path = Path("trace.h5");
+  constexpr long kRows = 2 * 1024 + 300;
+  std::mt19937 rng(7);
+  std::vector<Sample> written;
+  {
+    TraceFile file(path, false, "t", kVersion);
+    auto run = file.BeginRun("mixed", "", 0u, 1);
+    for (long k = 0; k < kRows; ++k) {
+      Sample s = k % 2 == 0 ? NoisySample(k, &rng) : MakeSample(k);
+      s.f.setConstant(3.0);  // a constant column
+      written.push_back(s);
+      run->OnSample(s);
+    }
+    run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    file.Commit();
+  }
+  TraceReader reader(path);
+  const Eigen::MatrixXd q = reader.ReadDataset("mixed/q");
+  const Eigen::MatrixXd x_hat = reader.ReadDataset("mixed/x_hat");
+  const Eigen::MatrixXd f = reader.ReadDataset("mixed/f");
+  const Eigen::MatrixXd t = reader.ReadDataset("mixed/t");
+  ASSERT_EQ(q.rows(), kRows);
+  ASSERT_EQ(x_hat.rows(), kRows);
+  for (long k = 0; k < kRows; ++k) {
+    const Sample& s = written[static_cast<std::size_t>(k)];
+    ASSERT_TRUE(q.row(k).transpose() == s.chi.head<6>()) << "row " << k;
+    ASSERT_TRUE(x_hat.row(k).transpose() == s.x_hat) << "row " << k;
+    ASSERT_TRUE(f.row(k).transpose() == s.f) << "row " << k;
+    ASSERT_EQ(t(k, 0), s.t) << "row " << k;
+  }
+}
+
 // Child-process exit codes of FullDiskFailsCleanly.
 constexpr int kChildPassed = 0;
 constexpr int kChildFailed = 1;
@@ -829,16 +866,16 @@ TEST_F(Hdf5Test, ReadableByH5py) {
   const std::string out = ReadText(json);
 
   EXPECT_THAT(out, HasSubstr(R"("/hover/t": {"chunks": [1024], "compression": "gzip", )"
-                             R"("compression_opts": 4, "dtype": "float64", "shape": [2500], "units": "s"})"));
+                             R"("compression_opts": 1, "dtype": "float64", "shape": [2500], "units": "s"})"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/q": {"chunks": [1024, 6], "compression": "gzip", )"
-                             R"("compression_opts": 4, "dtype": "float64", "shape": [2500, 6], )"
+                             R"("compression_opts": 1, "dtype": "float64", "shape": [2500, 6], )"
                              R"("units": "m, m, m, rad, rad, rad"})"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/x_hat": {"chunks": [1024, 18])"));
   EXPECT_THAT(out, HasSubstr(R"("shape": [2500, 18], "units": "m^2, m^2, m^2, rad^2)"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/y": {"chunks": [1024, 9])"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/nis": {"chunks": [1024])"));
   EXPECT_THAT(out, HasSubstr(R"("/circle/3/qdot": {"chunks": [5, 6], "compression": "gzip", )"
-                             R"("compression_opts": 4, "dtype": "float64", "shape": [5, 6], )"
+                             R"("compression_opts": 1, "dtype": "float64", "shape": [5, 6], )"
                              R"("units": "m/s, m/s, m/s, rad/s, rad/s, rad/s"})"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/metrics/steps": {"chunks": null, "compression": null, )"
                              R"("compression_opts": null, "dtype": "int64", "shape": [], "units": "1"})"));

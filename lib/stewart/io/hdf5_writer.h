@@ -13,7 +13,7 @@
 //                     and also `output_every` (int64), `status_quantity`
 //                     (string), `status_time` (float64, s).
 //     t (N), q, qdot (N×6), x_hat, P_diag (N×18), y (N×9), u, u_ff (N×6),
-//     f, r (N×3), nis (N): float64, chunked, shuffled and deflated (level 4),
+//     f, r (N×3), nis (N): float64, chunked, shuffled and deflated (level 1),
 //     rows = kept samples, each with a string attribute `units`.
 //     metrics/        one scalar float64 dataset per Metrics::Named() entry
 //                     and one scalar int64 dataset per integrator counter,
