@@ -5,3 +5,4 @@ foreach(source ${STEWART_BENCH_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE stewart_sim benchmark::benchmark)
 endforeach()
+target_link_libraries(closed_loop_bench PRIVATE stewart_io)  # the traced scenario

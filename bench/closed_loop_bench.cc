@@ -1,14 +1,20 @@
 // Cost of the closed loop per 1 ms sample and of a whole scenario: one EKF
 // step (Predict + Update), one controller step, one closed-loop sample
 // (measure, predict, update, control, advance the plant), and the paper's
-// 8 s step scenario end to end without a trace. The scenario benchmarks
-// report the real-time factor, simulated seconds per CPU second.
+// 8 s step scenario end to end: without a sink, with the streaming metrics,
+// and with metrics and the full HDF5 trace (every sample kept, as the CLI
+// writes it). The scenario benchmarks report the real-time factor,
+// simulated seconds per CPU second.
+#include <unistd.h>
+
+#include <cstdio>
 #include <memory>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "stewart/experiment/metrics.h"
+#include "stewart/io/hdf5_writer.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/sensors.h"
@@ -138,17 +144,51 @@ BENCHMARK(BM_ClosedLoopSample)->Unit(benchmark::kMicrosecond);
 // A whole paper scenario through RunClosedLoop: without a sink (plant, filter
 // and controller alone), or with the streaming metrics (what ComputeMetrics
 // does; no trace file). real_time_factor = simulated s / CPU s.
-void BM_Scenario(benchmark::State& st, const std::string& name, bool with_metrics) {
+// Both sinks of a CLI run: the trace writer and the metrics.
+class TraceAndMetrics : public SampleSink {
+ public:
+  TraceAndMetrics(RunWriter* writer, MetricsAccumulator* metrics)
+      : writer_(writer), metrics_(metrics) {}
+  void OnSample(const Sample& s) override {
+    writer_->OnSample(s);
+    metrics_->OnSample(s);
+  }
+
+ private:
+  RunWriter* writer_;
+  MetricsAccumulator* metrics_;
+};
+
+enum class Sink { kNone, kMetrics, kTrace };
+
+// A whole paper scenario through RunClosedLoop: without a sink (plant, filter
+// and controller alone), with the streaming metrics (what ComputeMetrics
+// does), or with the metrics and the trace written into an HDF5 file in the
+// working folder and committed (fsync included: its wait is not CPU time).
+// real_time_factor = simulated s / CPU s.
+void BM_Scenario(benchmark::State& st, const std::string& name, Sink sink) {
   const ScenarioConfig config = PaperScenario(name);
   const PlatformModel model(config.platform);
+  const std::string path = "closed_loop_bench." + std::to_string(::getpid()) + ".h5";
   long samples = 0;
   for (auto _ : st) {
     MetricsAccumulator metrics(model.home(), config.steady_from);
-    const ClosedLoopResult result = RunClosedLoop(config, with_metrics ? &metrics : nullptr);
+    ClosedLoopResult result;
+    if (sink == Sink::kTrace) {
+      TraceFile file(path, /*overwrite=*/true, name, "bench");
+      std::unique_ptr<RunWriter> writer = file.BeginRun(name, "", config.seed, 1);
+      TraceAndMetrics both(writer.get(), &metrics);
+      result = RunClosedLoop(config, &both);
+      writer->Finish(metrics.Result(), result.counters, result.status);
+      file.Commit();
+    } else {
+      result = RunClosedLoop(config, sink == Sink::kMetrics ? &metrics : nullptr);
+    }
     if (!result.status.ok) return st.SkipWithError(result.status.message.c_str());
     samples = result.samples;
     benchmark::DoNotOptimize(metrics.Result());
   }
+  std::remove(path.c_str());
   // Rates divide by the CPU time: real_time_factor = simulated s per CPU s,
   // cpu_per_sample = CPU s per sample.
   st.counters["real_time_factor"] =
@@ -157,9 +197,11 @@ void BM_Scenario(benchmark::State& st, const std::string& name, bool with_metric
       benchmark::Counter(static_cast<double>(samples),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_Scenario, StepNoSink, "step-with-feedforward", false)
+BENCHMARK_CAPTURE(BM_Scenario, StepNoSink, "step-with-feedforward", Sink::kNone)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Scenario, StepMetrics, "step-with-feedforward", true)
+BENCHMARK_CAPTURE(BM_Scenario, StepMetrics, "step-with-feedforward", Sink::kMetrics)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Scenario, StepMetricsTrace, "step-with-feedforward", Sink::kTrace)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """Times stewart-run on each experiment: samples per second, file size, peak
-memory; and checks that the peak memory of a 600 s simulated run is within
-10% of a 60 s one (samples are streamed, so memory must not grow).
+memory; the CPU time of one whole 8 s step run with its full trace; the
+throughput of a sweep on --jobs 1 against --jobs 2; and checks that the peak
+memory of a 600 s simulated run is within 10% of a 60 s one (samples are
+streamed, so memory must not grow).
 
 Usage: scripts/bench_cli.py [--binary build/app/stewart-run] [--skip-long]
+                            [--repeat 5]
 Prints a Markdown table. A benchmark, not a test: figures are only
 comparable within one run on one machine.
 """
@@ -43,10 +46,75 @@ def samples_in(path):
         return n
 
 
+def single_run(a, out_dir):
+    """One 8 s step run with feedforward, every sample in the trace: the
+    process's whole CPU time (start-up, controller design, simulation,
+    trace), the minimum of --repeat runs."""
+    spec = os.path.join(out_dir, "one-step.yaml")
+    with open(spec, "w") as f:
+        f.write("name: one-step\nduration: 8.0\n"
+                "force: {vector: [1, -0.5, 7], on: 2.0, off: 4.0,"
+                " point: {path: fixed, position: [0.1, 0, 0]}}\n"
+                "controller: {feedforward: true}\noutput: {every: 1}\n")
+    out = os.path.join(out_dir, "one-step.h5")
+    cpu = min(timed_run(a.binary, [spec, "-o", out, "--force", "--quiet"])[1]
+              for _ in range(a.repeat))
+    print("\none 8 s step run with its full trace (%d samples): %.3f s CPU for the whole process"
+          " (min of %d), real-time factor %.1f" % (samples_in(out), cpu, a.repeat, 8.0 / cpu))
+
+
+def sweep_scaling(a, out_dir):
+    """A 16-point seed sweep of the 8 s step run, --jobs 1 against --jobs 2,
+    the minimum wall time of --repeat runs each; and, as the yardstick of
+    what the machine itself gives, the same 16 runs as separate processes,
+    one after another against two streams at once (no shared state at all)."""
+    body = ("duration: 8.0\n"
+            "force: {vector: [1, -0.5, 7], on: 2.0, off: 4.0,"
+            " point: {path: fixed, position: [0.1, 0, 0]}}\n")
+    spec = os.path.join(out_dir, "sweep-step.yaml")
+    with open(spec, "w") as f:
+        f.write("name: sweep-step\n" + body + "sweep: {seed: {count: 16}}\n")
+    single = os.path.join(out_dir, "single-step.yaml")
+    with open(single, "w") as f:
+        f.write("name: single-step\n" + body)
+
+    def stream(tag, count):
+        return ["for i in $(seq %d); do '%s' '%s' -o '%s/%s-'$i.h5 --force --quiet -j 1 || exit 1;"
+                " done" % (count, a.binary, single, out_dir, tag)]
+
+    def shell(script):
+        t0 = time.perf_counter()
+        subprocess.run(["bash", "-c", script], check=True)
+        return time.perf_counter() - t0
+
+    walls = {1: [], 2: []}
+    cpus = {1: [], 2: []}
+    serial, parallel = [], []
+    for _ in range(a.repeat):
+        for jobs in (1, 2):
+            out = os.path.join(out_dir, "sweep-step-%d.h5" % jobs)
+            wall, cpu, _ = timed_run(a.binary, [spec, "-o", out, "--force", "--quiet",
+                                                "--jobs", str(jobs)])
+            walls[jobs].append(wall)
+            cpus[jobs].append(cpu)
+        serial.append(shell(stream("s", 16)[0]))
+        parallel.append(shell("(%s) & (%s) & wait" % (stream("p", 8)[0], stream("q", 8)[0])))
+    w1, w2 = min(walls[1]), min(walls[2])
+    s1, s2 = min(serial), min(parallel)
+    print("\nsweep of 16 step runs: --jobs 1 %.2f s wall (%.2f s CPU), --jobs 2 %.2f s wall"
+          " (%.2f s CPU): throughput ratio %.2f on %d cores (min of %d)" %
+          (w1, min(cpus[1]), w2, min(cpus[2]), w1 / w2, os.cpu_count(), a.repeat))
+    print("the machine's own ratio, 16 separate processes one after another (%.2f s) against"
+          " two streams of 8 at once (%.2f s): %.2f; --jobs 2 reaches %.0f%% of it" %
+          (s1, s2, s1 / s2, 100.0 * (w1 / w2) / (s1 / s2)))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "app", "stewart-run"))
     ap.add_argument("--skip-long", action="store_true", help="skip the 60 s / 600 s memory check")
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="repetitions of the single-run and sweep timings (the minimum is kept)")
     a = ap.parse_args()
     out_dir = tempfile.mkdtemp(prefix="stewart-bench-")
     print("| experiment | samples | wall s | CPU s | samples/s (CPU) | file MiB | peak RSS MiB |")
@@ -58,6 +126,8 @@ def main():
         n = samples_in(out)
         print("| %s | %d | %.2f | %.2f | %.0f | %.2f | %.1f |" %
               (name, n, wall, cpu, n / cpu, os.path.getsize(out) / 2**20, rss))
+    single_run(a, out_dir)
+    sweep_scaling(a, out_dir)
     if not a.skip_long:
         rss = {}
         for duration in [60, 600]:

@@ -313,26 +313,31 @@ constexpr int kDeflateLevel = 1;
 // little-endian float64, which must be the in-memory double for the bytes
 // to be copied as they are.
 //
-// Where the speed comes from (callgrind, the 8 s step scenario with every
-// sample kept): HDF5's pipeline at level 4 spent 70k instructions per
-// sample in zlib, a third of the whole closed loop. Shuffled float64 has
-// two kinds of byte planes: the sign/exponent/high-mantissa planes, which
-// compress, and the low-mantissa planes, which are noise that deflate
-// spends ~100 instructions a byte on without shrinking. So each plane whose
-// order-0 entropy is within 3 % of 8 bits a byte (no Huffman code can save
-// more than that) is stored (deflate level 0, a copy), and the others are
-// deflated at level 1: the same ratio as level 4 within 1 % (1.48 on that
-// trace), at a fraction of the work (the README's benchmark section).
+// Where the speed comes from (callgrind, one 8 s step run, every sample
+// kept): HDF5's own pipeline at level 4 spent 70k instructions a sample in
+// zlib, a third of the whole closed loop. Shuffled float64 has two kinds of
+// byte planes: the sign/exponent/high-mantissa planes, which compress, and
+// the low-mantissa planes, near noise, on which deflate spends ~100
+// instructions a byte to save a few per cent. So a plane whose order-0
+// entropy is above 90 % of 8 bits a byte is stored (deflate level 0, a
+// copy inside the zlib stream) and the others are deflated at level 1.
+// On that run: 2.30 → 1.93 G instructions for the whole process (the trace
+// alone 619 → 243 M), for a file 3 % larger than level 4's (3.54 MB against
+// 3.44 MB; uncompressed 4.9 MB).
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && sizeof(double) == 8,
               "chunks are written as raw little-endian float64");
 constexpr double kStoredEntropyFraction = 0.90;
 
-// Whether a byte plane is worth deflating: its order-0 entropy is below
-// kStoredEntropyFraction of 8 bits a byte.
-bool WorthDeflating(const unsigned char* bytes, std::size_t n) {
-  if (n < 64) return true;  // tiny planes: no statistics, and cheap anyway
+// Whether a byte plane is worth deflating: its order-0 entropy, estimated
+// from every 4th byte of planes of 4096 bytes and more (at least 1024
+// samples of 256 values: the estimate of noise stays above 97 % of 8 bits),
+// is below kStoredEntropyFraction of 8 bits a byte.
+bool WorthDeflating(const unsigned char* bytes, std::size_t size) {
+  if (size < 256) return true;  // tiny planes: no statistics, and cheap anyway
+  const std::size_t stride = size >= 4096 ? 4 : 1;
   std::size_t counts[256] = {};
-  for (std::size_t i = 0; i < n; ++i) ++counts[bytes[i]];
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < size; i += stride, ++n) ++counts[bytes[i]];
   // n·H = n·log2(n) − Σ c·log2(c)
   double sum = 0;
   for (std::size_t c : counts) {
