@@ -27,6 +27,25 @@ if(STEWART_SANITIZE)
   add_compile_options(-fsanitize=${STEWART_SANITIZE} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${STEWART_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # Line tables only (the last -g wins): faster to compile than the build
+    # type's full -g, and reports keep their file:line stacks. (-O1 compiles
+    # faster still but runs the Eigen-heavy tests three times as slowly.)
+    add_compile_options(-gline-tables-only)
+  endif()
+endif()
+
+# The libFuzzer target of the spec loader, tests/fuzz/spec_fuzz (clang; used
+# with STEWART_SANITIZE=address,undefined by scripts/fuzz, in the same
+# build-asan/ as scripts/test-sanitizers, so that one build serves both).
+# Only the spec loader (stewart_spec) and the target carry the fuzzer's
+# coverage instrumentation: it guides the search through the code under
+# test, and keeps its comparison hooks out of the simulation the other
+# tests run.
+option(STEWART_BUILD_FUZZER "Build the libFuzzer target tests/fuzz/spec_fuzz (clang)" OFF)
+if(STEWART_BUILD_FUZZER AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "STEWART_BUILD_FUZZER needs clang (libFuzzer): configure with "
+                      "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -43,4 +62,7 @@ endif()
 if(STEWART_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(STEWART_BUILD_FUZZER)
+  add_subdirectory(tests/fuzz)
 endif()
