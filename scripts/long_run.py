@@ -6,8 +6,9 @@ flat: after the first 10% of the run, the peak may not exceed the level at
 10% by more than 10% (samples stream to disk; nothing grows with time).
 
 Usage: scripts/long_run.py [--binary build/app/stewart-run] [--duration 3600] [--every 100]
-Prints the memory profile and exits 1 when it is not flat. Not a ctest (it
-takes minutes); run it after changes to the runner or the writer.
+Prints the memory profile and exits 1 when it is not flat. The ctest
+LongRun.SimulatedHourMemoryIsFlat runs it (about a minute; not in the
+sanitizer build).
 """
 import argparse
 import os

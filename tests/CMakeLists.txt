@@ -51,6 +51,19 @@ add_test(NAME Regression.Paper
                  ${STEWART_TEST_PREFIX}/bin/stewart-run)
 set_tests_properties(Regression.Paper PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 600)
 
+# The simulated hour with its memory flat (scripts/long_run.py, about a
+# minute). Not under the sanitizers: several times slower there, and ASan's
+# allocator (quarantine, shadow memory) makes resident memory no measure of
+# the program's.
+if(NOT STEWART_SANITIZE)
+  add_test(NAME LongRun.SimulatedHourMemoryIsFlat
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/long_run.py
+                   --binary ${STEWART_TEST_PREFIX}/bin/stewart-run)
+  set_tests_properties(LongRun.SimulatedHourMemoryIsFlat PROPERTIES
+                       FIXTURES_REQUIRED stewart_installed TIMEOUT 900
+                       COST 1000)  # started first: it runs beside the rest
+endif()
+
 # The binary's files against the library's numbers (needs the installed binary).
 if(TARGET end_to_end_test)
   target_link_libraries(end_to_end_test PRIVATE stewart_experiment)
