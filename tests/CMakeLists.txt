@@ -9,6 +9,11 @@ set(STEWART_TESTS_NEEDING_INSTALL end_to_end_test)
 function(stewart_add_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
+  # -O1 (the last -O wins): the tests' own code is checks and set-up, the
+  # numbers come from the libraries (built as configured); it compiles
+  # about a quarter faster than -O3 and gives the same results (no
+  # fast-math, no FMA contraction on the x86-64 baseline).
+  target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} PRIVATE stewart_test_utils ${ARGN})
   if(name IN_LIST STEWART_TESTS_NEEDING_INSTALL)  # they run the installed stewart-run
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
