@@ -18,6 +18,7 @@
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
+#include "temp_folder_test.h"
 
 namespace stewart {
 namespace {
@@ -107,18 +108,8 @@ void ExpectSameFiles(const std::string& path_a, const std::string& path_b) {
   if (a.Exists("summary")) ExpectSameSummary(a.ReadSummary(), b.ReadSummary());
 }
 
-class SweepTest : public ::testing::Test {
+class SweepTest : public TempFolderTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "sweep_test.XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
 
   // Runs `spec` into the file `name` of the test folder.
   ExperimentOutcome Run(const ExperimentSpec& spec, const std::string& name, int jobs,
@@ -152,8 +143,6 @@ class SweepTest : public ::testing::Test {
     }
     EXPECT_FALSE(fs::exists(Path("out.h5")));
   }
-
-  std::string dir_;
 };
 
 TEST_F(SweepTest, JobsDoNotChangeOneBit) {

@@ -24,6 +24,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "temp_folder_test.h"
+
 namespace stewart {
 namespace {
 
@@ -137,19 +139,8 @@ Eigen::MatrixXd Expected(const std::string& name, long samples, int every) {
 const char* const kDatasets[] = {"t", "q", "qdot", "x_hat", "P_diag", "y",
                                  "u", "u_ff", "f", "r", "nis"};
 
-class Hdf5Test : public ::testing::Test {
+class Hdf5Test : public TempFolderTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "hdf5_writer_test.XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ignored);
-    fs::remove_all(dir_, ignored);
-  }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
   // Files in the test folder whose name starts with '.' (temporaries).
   std::vector<std::string> Temporaries() const {
     std::vector<std::string> out;
@@ -159,8 +150,6 @@ class Hdf5Test : public ::testing::Test {
     }
     return out;
   }
-
-  std::string dir_;
 };
 
 void CheckRun(const TraceReader& reader, const std::string& group, long samples, int every) {

@@ -2,6 +2,8 @@
 // quantity, the time and the message checked.
 #include <atomic>
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "stewart/experiment/metrics.h"
@@ -117,24 +119,24 @@ TEST(Failure, CancelStopsAtTheNextSample) {
   EXPECT_EQ(r.samples, 0);
 }
 
+// Validate() rejects `c`, naming `field`.
+void ExpectRejected(const ScenarioConfig& c, const std::string& field, const char* what) {
+  try {
+    c.Validate();
+    ADD_FAILURE() << "accepted " << what;
+  } catch (const InvalidParameter& e) {
+    EXPECT_EQ(e.field(), field);
+  }
+}
+
 TEST(Failure, LimitsAndMonitorAreValidated) {
   ScenarioConfig c = Short();
   c.actuator.stroke_min = 1.2;
   c.actuator.stroke_max = 1.1;
-  try {
-    c.Validate();
-    FAIL() << "accepted stroke_max < stroke_min";
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.field(), "actuator.stroke_max");
-  }
+  ExpectRejected(c, "actuator.stroke_max", "stroke_max < stroke_min");
   c = Short();
   c.monitor.nis_window = 0;
-  try {
-    c.Validate();
-    FAIL() << "accepted a zero window";
-  } catch (const InvalidParameter& e) {
-    EXPECT_EQ(e.field(), "monitor.nis_window");
-  }
+  ExpectRejected(c, "monitor.nis_window", "a zero window");
 }
 
 }  // namespace

@@ -216,6 +216,14 @@ KeySpec Real(std::string key, std::string unit, std::string meaning, double* (*g
   k.reals = get;
   return k;
 }
+// A number where null (or .inf) means "none": infinity.
+KeySpec RealOrNone(std::string key, std::string unit, std::string meaning,
+                   double* (*get)(Resolved&)) {
+  KeySpec k = Key(std::move(key), Kind::kRealOrNull, std::move(unit), std::move(meaning));
+  k.reals = get;
+  k.null_value = std::numeric_limits<double>::infinity();
+  return k;
+}
 KeySpec Reals(std::string key, int size, std::string unit, std::string meaning,
               double* (*get)(Resolved&)) {
   KeySpec k = Key(std::move(key), Kind::kReals, std::move(unit), std::move(meaning));
@@ -341,13 +349,8 @@ std::vector<KeySpec> MakeKeyTable() {
                     [](Resolved& r) { return r.config.force.vector.data(); }));
   t.push_back(Real("force.on", "s", "time the force switches on",
                    [](Resolved& r) { return &r.config.force.on; }));
-  {
-    KeySpec k = Key("force.off", Kind::kRealOrNull, "s",
-                    "time the force switches off; null or .inf: never");
-    k.reals = [](Resolved& r) { return &r.config.force.off; };
-    k.null_value = std::numeric_limits<double>::infinity();
-    t.push_back(k);
-  }
+  t.push_back(RealOrNone("force.off", "s", "time the force switches off; null or .inf: never",
+                         [](Resolved& r) { return &r.config.force.off; }));
   {
     KeySpec k = Key("force.point.path", Kind::kChoice, "",
                     "path of the point of application: fixed (position) or circle (radius, "
@@ -386,25 +389,17 @@ std::vector<KeySpec> MakeKeyTable() {
     k.applies = PointPath::kCircle;
     t.push_back(k);
   }
-  {
-    KeySpec k = Key("actuator.force_limit", Kind::kRealOrNull, "N",
-                    "leg force limit |u_i|: commands beyond it are clipped and counted "
-                    "(metrics/saturated_samples); null or .inf: none");
-    k.reals = [](Resolved& r) { return &r.config.actuator.force_limit; };
-    k.null_value = std::numeric_limits<double>::infinity();
-    t.push_back(k);
-  }
+  t.push_back(RealOrNone("actuator.force_limit", "N",
+                         "leg force limit |u_i|: commands beyond it are clipped and counted "
+                         "(metrics/saturated_samples); null or .inf: none",
+                         [](Resolved& r) { return &r.config.actuator.force_limit; }));
   t.push_back(Real("actuator.stroke_min", "m",
                    "shortest leg length of the stroke range; a shorter leg stops the run",
                    [](Resolved& r) { return &r.config.actuator.stroke_min; }));
-  {
-    KeySpec k = Key("actuator.stroke_max", Kind::kRealOrNull, "m",
-                    "longest leg length of the stroke range; a longer leg stops the run; "
-                    "null or .inf: none");
-    k.reals = [](Resolved& r) { return &r.config.actuator.stroke_max; };
-    k.null_value = std::numeric_limits<double>::infinity();
-    t.push_back(k);
-  }
+  t.push_back(RealOrNone("actuator.stroke_max", "m",
+                         "longest leg length of the stroke range; a longer leg stops the run; "
+                         "null or .inf: none",
+                         [](Resolved& r) { return &r.config.actuator.stroke_max; }));
   t.push_back(Real("monitor.nis_limit", "1",
                    "NIS above which the filter counts as diverging (default 100 × the 99.9% "
                    "quantile of χ²(9))",
