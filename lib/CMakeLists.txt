@@ -13,7 +13,7 @@ target_compile_features(stewart_core PUBLIC cxx_std_17)
 file(GLOB STEWART_SIM_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/sim/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/*.cc)
-list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "(spec_yaml|runner|analysis_report|merge)\\.cc$")
+list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "(spec_yaml|yaml_diagnosis|runner|analysis_report|merge)\\.cc$")
 if(STEWART_SIM_SOURCES)
   add_library(stewart_sim STATIC ${STEWART_SIM_SOURCES})
   target_link_libraries(stewart_sim PUBLIC stewart_core PRIVATE SUNDIALS::cvode)
@@ -32,9 +32,11 @@ add_library(stewart_io STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/io/hdf5_writer
 target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE hdf5::hdf5_cpp hdf5::hdf5 ZLIB::ZLIB)
 
 # stewart_spec: the YAML experiment spec (experiment/spec.h). yaml-cpp stays
-# private: its headers appear only in experiment/spec_yaml.cc.
+# private: its headers appear only in experiment/spec_yaml.cc and
+# experiment/yaml_diagnosis.cc (clearer parse-error messages).
 find_package(yaml-cpp 0.7 REQUIRED)
-add_library(stewart_spec STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/spec_yaml.cc)
+add_library(stewart_spec STATIC ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/spec_yaml.cc
+                                ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/yaml_diagnosis.cc)
 target_link_libraries(stewart_spec PUBLIC stewart_sim PRIVATE yaml-cpp)
 
 # stewart_experiment: runs specs into trace files (the CLI's library).

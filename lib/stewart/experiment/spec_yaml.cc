@@ -1,7 +1,7 @@
 // The YAML experiment spec (spec.h): reading, `runs:` merging, `--set`
 // overrides, sweep expansion, validation with file:line:column errors, the
-// resolved YAML of every run and the key documentation. The only file of the
-// project that includes yaml-cpp.
+// resolved YAML of every run and the key documentation. With
+// yaml_diagnosis.cc (clearer parse errors), the only file that includes yaml-cpp.
 //
 // Design. Every layer of a spec (the top-level keys, each run's overrides,
 // each `--set`, each sweep value) is flattened into leaves: dotted key →
@@ -35,6 +35,7 @@
 #include <set>
 #include <sstream>
 
+#include "stewart/experiment/yaml_diagnosis.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {
@@ -51,7 +52,10 @@ std::string OneLine(std::string text) {
 
 std::string FormatSpecError(const std::string& file, int line, int column, const std::string& key,
                             const std::string& message) {
-  std::string s = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+  // No "FILE:0:0:" where there is no line (a folder, a missing file).
+  std::string s = file + (line == 0 && column == 0
+                              ? std::string(": ")
+                              : ":" + std::to_string(line) + ":" + std::to_string(column) + ": ");
   if (!key.empty()) s += key + ": ";
   return OneLine(s + message);
 }
@@ -410,6 +414,19 @@ std::vector<KeySpec> MakeKeyTable() {
   t.push_back(Real("monitor.min_leg_length", "m",
                    "a true leg shorter than this is a degenerate pose and stops the run",
                    [](Resolved& r) { return &r.config.monitor.min_leg_length; }));
+  t.push_back(Real("monitor.angle_chart_margin", "rad",
+                   "the true or estimated θy closer than this to ±π/2 (where the X-Y-Z angles "
+                   "and E(θ) are singular; cond E = (1 + |sin θy|)/cos θy ≈ 10 at 0.2 rad) "
+                   "stops the run; 0: off",
+                   [](Resolved& r) { return &r.config.monitor.angle_chart_margin; }));
+  t.push_back(Real("monitor.min_joint_height", "m",
+                   "a platform joint (or the platform origin) lower than this above the base "
+                   "plane z = 0 stops the run; -.inf: off",
+                   [](Resolved& r) { return &r.config.monitor.min_joint_height; }));
+  t.push_back(Real("monitor.min_conditioning", "1",
+                   "σ_min/σ_max of the true B(q) below this (near a singular configuration; the "
+                   "reference workspace stays above 0.098) stops the run; 0: off",
+                   [](Resolved& r) { return &r.config.monitor.min_conditioning; }));
   t.push_back(Real("metrics.steady_from", "s", "start of the window of steady_angle_error",
                    [](Resolved& r) { return &r.config.steady_from; }));
   t.push_back(Int("output.every", "", "keep every Nth sample in the trace (positive integer)",
@@ -944,9 +961,12 @@ Document ReadDocument(const std::string& text, const std::string& file) {
     }
     if (counter.starts.size() == 1) documents.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
-    throw SpecError(file, e.mark.is_null() ? 0 : e.mark.line + 1,
-                    e.mark.is_null() ? 0 : e.mark.column + 1, "",
-                    "malformed YAML: " + YamlMessage(e));
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    const int column = e.mark.is_null() ? 0 : e.mark.column + 1;
+    if (const auto d = DiagnoseYamlError(text, line, column, YamlMessage(e))) {
+      throw SpecError(file, d->line, d->column, d->key, d->message);  // a tab, an open flow
+    }
+    throw SpecError(file, line, column, "", "malformed YAML: " + YamlMessage(e));
   }
   if (counter.starts.size() > 1) {
     const YAML::Mark& second = counter.roots.size() > 1 ? counter.roots[1] : counter.starts[1];

@@ -8,6 +8,7 @@
 
 #include "stewart/model/kinematics.h"
 #include "stewart/sim/sensors.h"
+#include "stewart/sim/validity_monitor.h"
 
 namespace stewart {
 namespace {
@@ -79,6 +80,7 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     s.chi = plant.state();
     s.r = load.point(s.t);
     if (status = CheckPose(model, config, s.chi, s.t); !status.ok) break;
+    if (status = CheckTrueValidity(model, config.monitor, s.chi.head<6>(), s.t); !status.ok) break;
     if (k > 0) {
       s.y = sensors.Measure(s.chi, s.r);
       if (!ekf.Predict(s.u, dt)) {  // with the u held over the last sample
@@ -100,6 +102,7 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
       status = {false, s.t, "filter", "the filter covariance lost positive definiteness"};
       break;
     }
+    if (status = CheckEstimateValidity(config.monitor, s.x_hat, s.t); !status.ok) break;
     nis_run = s.nis > config.monitor.nis_limit ? nis_run + 1 : 0;
     if (nis_run >= nis_window_samples) {
       status = {false, s.t, "filter",

@@ -44,7 +44,10 @@ struct RunStatus {
   /// definiteness, a sustained NIS beyond monitor.nis_limit), "pose" (a leg
   /// shorter than monitor.min_leg_length, B(q̂) singular), "stroke" (a leg
   /// outside the actuator's stroke range), "controller" (non-finite leg
-  /// forces) or "interrupted" (a signal).
+  /// forces), "angle-chart" (the true or estimated θy within
+  /// monitor.angle_chart_margin of ±π/2), "below-base" (a platform joint
+  /// below monitor.min_joint_height), "singular" (σ_min/σ_max of the true
+  /// B(q) below monitor.min_conditioning) or "interrupted" (a signal).
   std::string quantity;
   std::string message;      // empty when ok
 };

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stewart/sim/validity_monitor.h"
+
 namespace stewart {
 namespace {
 
@@ -94,6 +96,7 @@ void ScenarioConfig::Validate() const {
     throw InvalidParameter("monitor.min_leg_length",
                            "must be finite and >= 0, got " + Str(monitor.min_leg_length));
   }
+  ValidateValidityMonitor(monitor);
   if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
   if (!std::isfinite(force.on) || force.on < 0) {
     throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));

@@ -62,6 +62,10 @@ struct FailureMonitor {
   double nis_limit = 2788.0;
   double nis_window = 2.0;  // s the NIS must stay above nis_limit to count as divergence
   double min_leg_length = 1e-6;  // m: a shorter true leg is a degenerate pose
+  // Physical validity (sim/validity_monitor.h; doc/model.md "Physical validity").
+  double angle_chart_margin = 0.2;  // rad from θy = ±π/2 (cond E(θ) ≈ 10 there); 0: off
+  double min_joint_height = 0.0;    // m, least z of a platform joint; -infinity: off
+  double min_conditioning = 0.01;   // least σ_min/σ_max of the true B(q); 0: off
 };
 
 /// Everything one closed-loop run needs.

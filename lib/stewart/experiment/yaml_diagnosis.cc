@@ -1,0 +1,163 @@
+#include "stewart/experiment/yaml_diagnosis.h"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <sstream>
+#include <vector>
+
+namespace stewart {
+namespace {
+
+std::string At(int line, int column) { return std::to_string(line) + ":" + std::to_string(column); }
+
+/// The first line (up to `last_line`; all when 0) whose leading whitespace
+/// holds a tab, unless the line is blank or a comment.
+std::optional<YamlDiagnosis> FindTabInIndentation(const std::string& text, int last_line) {
+  std::size_t start = 0;
+  for (int line = 1; last_line <= 0 || line <= last_line; ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::size_t i = start;
+    int tab_column = 0;
+    for (; i < end && (text[i] == ' ' || text[i] == '\t'); ++i) {
+      if (text[i] == '\t' && tab_column == 0) tab_column = static_cast<int>(i - start) + 1;
+    }
+    if (tab_column > 0 && i < end && text[i] != '#' && text[i] != '\r') {
+      return YamlDiagnosis{line, tab_column, "",
+                           "tab character in indentation; YAML indents with spaces"};
+    }
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return std::nullopt;
+}
+
+/// Follows the parser's events and keeps the collections open so far, each
+/// with the dotted path of its key ("force", "platform.home", "runs[0]").
+class OpenCollections : public YAML::EventHandler {
+ public:
+  struct Collection {
+    bool flow = false;
+    bool is_map = false;
+    YAML::Mark mark;  // of its '{' or '[' (flow), or of its first token
+    std::string path;
+    bool expect_key = true;  // maps: the next node is a key
+    std::string last_key;    // maps: the key of the next value
+    int index = 0;           // sequences: the index of the next entry
+  };
+  std::vector<Collection> open;
+  bool repeated_document = false;  // yaml-cpp issue #1040: a document that consumes nothing
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    repeated_document = started_ && mark.pos == last_start_;
+    started_ = true;
+    last_start_ = mark.pos;
+    open.clear();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { NextPath(nullptr); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { NextPath(nullptr); }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    NextPath(&value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value style) override {
+    Push(false, style, mark);
+  }
+  void OnSequenceEnd() override { Pop(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value style) override {
+    Push(true, style, mark);
+  }
+  void OnMapEnd() override { Pop(); }
+
+ private:
+  /// The path of the node starting now ("?" for a key of a map; a scalar
+  /// key is remembered for the value that follows).
+  std::string NextPath(const std::string* scalar) {
+    if (open.empty()) return "";
+    Collection& top = open.back();
+    if (!top.is_map) return top.path + "[" + std::to_string(top.index++) + "]";
+    if (top.expect_key) {
+      top.expect_key = false;
+      top.last_key = scalar != nullptr ? *scalar : "?";
+      return "?";
+    }
+    top.expect_key = true;
+    return top.path.empty() ? top.last_key : top.path + "." + top.last_key;
+  }
+  void Push(bool is_map, YAML::EmitterStyle::value style, const YAML::Mark& mark) {
+    Collection c;
+    c.path = NextPath(nullptr);
+    c.flow = style == YAML::EmitterStyle::Flow;
+    c.is_map = is_map;
+    c.mark = mark;
+    open.push_back(std::move(c));
+  }
+  void Pop() {
+    if (!open.empty()) open.pop_back();
+  }
+
+  bool started_ = false;
+  int last_start_ = 0;
+};
+
+std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_line,
+                                          int error_column, const std::string& error) {
+  OpenCollections events;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(events) && !events.repeated_document) {
+    }
+    return std::nullopt;  // no error this time: nothing to say
+  } catch (const YAML::Exception&) {
+  }
+  // The outermost open flow that is some key's value (a flow at the root
+  // has no key: then its first open child that has one), and the innermost.
+  const OpenCollections::Collection* outer = nullptr;
+  const OpenCollections::Collection* inner = nullptr;
+  for (const auto& c : events.open) {
+    if (!c.flow) continue;
+    if (outer == nullptr || (outer->path.empty() && !c.path.empty())) outer = &c;
+    inner = &c;
+  }
+  if (outer == nullptr) return std::nullopt;
+  const auto bracket = [](const OpenCollections::Collection& c) {
+    return std::string(c.is_map ? "'{'" : "'['");
+  };
+  const auto closer = [](const OpenCollections::Collection& c) {
+    return std::string(c.is_map ? "'}'" : "']'");
+  };
+  YamlDiagnosis d;
+  d.line = outer->mark.line + 1;
+  d.column = outer->mark.column + 1;
+  d.key = outer->path;
+  d.message = "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) +
+              " is never closed: ";
+  if (inner == outer) {
+    d.message += "no matching " + closer(*outer);
+  } else {
+    d.message += "the " + bracket(*inner) + " at " + At(inner->mark.line + 1, inner->mark.column + 1) +
+                 " has no matching " + closer(*inner);
+  }
+  d.message += " (malformed YAML" + (error_line > 0 ? " at " + At(error_line, error_column) : "") +
+               ": " + error + ")";
+  return d;
+}
+
+}  // namespace
+
+std::optional<YamlDiagnosis> DiagnoseYamlError(const std::string& text, int error_line,
+                                               int error_column, const std::string& error) {
+  if (auto tab = FindTabInIndentation(text, error_line)) return tab;
+  if (error == YAML::ErrorMsg::FLOW_END || error == YAML::ErrorMsg::END_OF_MAP_FLOW ||
+      error == YAML::ErrorMsg::END_OF_SEQ_FLOW) {
+    return FindOpenFlow(text, error_line, error_column, error);
+  }
+  return std::nullopt;
+}
+
+}  // namespace stewart
