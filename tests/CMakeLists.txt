@@ -49,6 +49,11 @@ add_test(NAME Cli.EndToEnd
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.py
                  ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR}/experiments)
 set_tests_properties(Cli.EndToEnd PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 600)
+# The physical-validity monitors and three spec messages through the binary.
+add_test(NAME Cli.Validity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/validity_test.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run)
+set_tests_properties(Cli.Validity PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
 
 # Regression of the paper's reproduction against results/reference/ and the paper.
 add_test(NAME Regression.Paper

@@ -55,8 +55,10 @@ class BadInput(unittest.TestCase):
 
     # (spec text, key expected in the message, 1-based line expected, extra args)
     CATALOGUE = [
-        # malformed YAML: the unclosed flow sequence is noticed at the end (line 3)
-        ("name: x\nduration: [1, 2\n", None, 3, []),
+        # malformed YAML: the unclosed flow sequence, named where it opened (line 2)
+        ("name: x\nduration: [1, 2\n", "duration", 2, []),
+        ("name: x\nforce: {vector: [1, 2, 3}\n", "force", 2, []),          # open flow
+        ("name: x\nplatform:\n\tmass: 2\n", "tab character", 3, []),       # tab indent
         ("name: x\nplatfrom: {mass: 1}\n", "platfrom", 2, []),              # unknown key
         ("name: x\nplatform:\n  mas: 2\n", "platform.mas", 3, []),          # unknown nested key
         ("name: x\nseed: 1\nseed: 2\n", "seed", 3, []),                     # duplicate key

@@ -519,6 +519,28 @@ TEST(SpecErrors, CatalogueOfBadInputsNamesFileLineAndKey) {
        3,
        "",
        "malformed YAML"},
+      {"tab in indentation",  // yaml-cpp alone: "3:6: illegal map value"
+       "name: x\nplatform:\n\tmass: 2\n",
+       {},
+       "spec.yaml",
+       3,
+       "",
+       "spec.yaml:3:1: tab character in indentation; YAML indents with spaces"},
+      {"unclosed flow",  // yaml-cpp alone: "2:25: illegal flow end"
+       "name: x\nforce: {vector: [1, 2, 3}\n",
+       {},
+       "spec.yaml",
+       2,
+       "force",
+       "spec.yaml:2:8: force: the '{' opened at line 2 is never closed: the '[' at 2:17 has no "
+       "matching ']'"},
+      {"unclosed flow in a nested block map",
+       "name: x\nplatform:\n  mass: 2\n  home: [0, 0, 1,\n    0, 0, 0\nseed: 3\n",
+       {},
+       "spec.yaml",
+       4,
+       "platform.home",
+       "the '[' opened at line 4 is never closed: no matching ']'"},
       {"unknown top-level key",
        "name: x\nduraton: 3\n",
        {},
@@ -971,7 +993,13 @@ TEST(SpecLoad, ReadsAFileAndNamesItInErrors) {
     ADD_FAILURE() << "no SpecError";
   } catch (const SpecError& e) {
     EXPECT_EQ(e.line(), 0);
-    EXPECT_EQ(std::string(e.what()).rfind(missing + ":0:0: cannot read", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(missing + ": cannot read", 0), 0u) << e.what();  // no :0:0
+  }
+  try {
+    LoadExperimentSpec(dir.string());
+    ADD_FAILURE() << "no SpecError";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": cannot read the spec: it is a directory");
   }
   std::filesystem::remove_all(dir);
 }

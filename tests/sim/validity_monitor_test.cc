@@ -46,7 +46,7 @@ TEST(ValidityMonitor, ConditionOfEMatchesTheClosedFormBehindTheDefaultMargin) {
   }
   // The default margin: cond E ≈ 10 at its edge (|θy| = π/2 − 0.2).
   const double edge = kPi / 2 - FailureMonitor{}.angle_chart_margin;
-  EXPECT_NEAR((1 + std::sin(edge)) / std::cos(edge), 9.95, 0.01);
+  EXPECT_NEAR((1 + std::sin(edge)) / std::cos(edge), 9.967, 0.001);  // = (1 + cos 0.2)/sin 0.2
 }
 
 TEST(ValidityMonitor, LowestHeightIsThatOfTheLowestJointOrTheOrigin) {
