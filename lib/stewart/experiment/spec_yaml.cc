@@ -52,8 +52,9 @@ std::string OneLine(std::string text) {
 
 std::string FormatSpecError(const std::string& file, int line, int column, const std::string& key,
                             const std::string& message) {
-  // No "FILE:0:0:" where there is no line (a folder, a missing file).
-  std::string s = file + (line == 0 && column == 0
+  // No "FILE:0:0:" where a file has no line (a folder, a missing file);
+  // overrides keep "--set:0:COL".
+  std::string s = file + (line == 0 && column == 0 && file != "--set"
                               ? std::string(": ")
                               : ":" + std::to_string(line) + ":" + std::to_string(column) + ": ");
   if (!key.empty()) s += key + ": ";
@@ -416,8 +417,8 @@ std::vector<KeySpec> MakeKeyTable() {
                    [](Resolved& r) { return &r.config.monitor.min_leg_length; }));
   t.push_back(Real("monitor.angle_chart_margin", "rad",
                    "the true or estimated θy closer than this to ±π/2 (where the X-Y-Z angles "
-                   "and E(θ) are singular; cond E = (1 + |sin θy|)/cos θy ≈ 10 at 0.2 rad) "
-                   "stops the run; 0: off",
+                   "and E(θ) are singular; cond E(θ) ≈ 2/cos θy, 10 at the default) stops the "
+                   "run; 0: off",
                    [](Resolved& r) { return &r.config.monitor.angle_chart_margin; }));
   t.push_back(Real("monitor.min_joint_height", "m",
                    "a platform joint (or the platform origin) lower than this above the base "
