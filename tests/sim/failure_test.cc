@@ -1,6 +1,7 @@
 // Numerical failure is an outcome, not a crash: each mode provoked, with the
 // quantity, the time and the message checked.
 #include <atomic>
+#include <limits>
 
 #include <string>
 
@@ -55,6 +56,12 @@ TEST(Failure, SustainedInnovationIsFilterDivergence) {
   c.estimator.process_std.force = 0.0;
   c.estimator.initial_std.force = 1e-9;
   c.controller.feedforward = false;
+  // Steered by the diverging estimate, the true platform tumbles (a nearly
+  // singular B(q) at t ≈ 2.17 s, θy near −π/2 at 2.27 s) before the NIS
+  // window ends: the physical-validity monitors are off here.
+  c.monitor.min_conditioning = 0;
+  c.monitor.angle_chart_margin = 0;
+  c.monitor.min_joint_height = -std::numeric_limits<double>::infinity();
   const ClosedLoopResult r = RunClosedLoop(c, nullptr);
   EXPECT_FALSE(r.status.ok);
   EXPECT_EQ(r.status.quantity, "filter");
