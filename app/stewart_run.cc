@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -17,8 +18,10 @@
 #include <CLI/CLI.hpp>
 
 #include "stewart/experiment/analysis_report.h"
+#include "stewart/experiment/export_csv.h"
 #include "stewart/experiment/merge.h"
 #include "stewart/experiment/runner.h"
+#include "stewart/experiment/show.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/version.h"
@@ -60,35 +63,64 @@ std::string DefaultOutput(const stewart::ExperimentSpec& spec) {
   return "results/" + spec.name + ".h5";
 }
 
+// "1 point", "2 points".
+std::string Count(std::size_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 // The options of a run besides the spec and its overrides.
 struct RunArguments {
   std::string output;
   bool force = false;
   bool quiet = false;
-  int jobs = 1;
+  std::string jobs;   // a positive integer; empty: the number of cores
   std::string shard;  // "I/N"; empty: the whole experiment
 };
 
-// Without a sweep, the first failed run ends it (exit 3, no file). In a sweep
-// every point runs, each failure is reported, the file is written and the
-// exit code is 3 if any point failed.
+// `--jobs`: a positive integer. Throws std::invalid_argument otherwise.
+int ParseJobs(const std::string& text) {
+  if (text.empty()) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = 0;
+  const bool digits = !text.empty() && text.size() <= 6 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits) jobs = std::stoi(text);
+  if (jobs < 1) throw std::invalid_argument("--jobs must be a positive integer, got '" + text + "'");
+  return jobs;
+}
+
+// The spec's warnings, one stderr line each.
+void PrintWarnings(const stewart::ExperimentSpec& spec) {
+  for (const std::string& w : stewart::SpecWarnings(spec)) std::cerr << "stewart-run: warning: " << w << "\n";
+}
+
+// Without a sweep as in a sweep, every run runs (a numerical failure ends
+// that run only), each failure is reported on stderr, the file is written
+// and the exit code is 3 if any run failed; the closing line says how many.
 int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunArguments args) {
   std::optional<stewart::Shard> shard;
+  int jobs = 1;
   try {
+    jobs = ParseJobs(args.jobs);
     if (!args.shard.empty()) shard = stewart::ParseShard(args.shard);
   } catch (const std::invalid_argument& e) {
     std::cerr << "stewart-run: " << e.what() << "\n";
     return kBadInput;
   }
   const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
-  if (args.output.empty()) args.output = DefaultOutput(spec);
+  if (args.output.empty()) {
+    args.output = DefaultOutput(spec);
+    std::error_code ec;  // a failure shows as the output error below
+    std::filesystem::create_directories("results", ec);
+  }
+  stewart::TraceFile::CheckWritable(args.output, args.force);
+  if (!args.quiet) PrintWarnings(spec);
   stewart::RunnerOptions options;
   options.output_path = args.output;
   options.overwrite = args.force;
   options.out = args.quiet ? nullptr : &std::cout;
   options.progress = !args.quiet && isatty(STDOUT_FILENO);
   options.version = VersionLine();
-  options.jobs = args.jobs;
+  options.jobs = jobs;
   options.shard = shard;
   const stewart::ExperimentOutcome outcome = stewart::RunExperiment(spec, options, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
@@ -98,12 +130,15 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
     std::cerr << "stewart-run: " << spec_path << ": run '" << run.name << "' failed at t = "
               << run.status.time << " s: " << run.status.quantity << ": " << run.status.message
               << "\n";
-    if (!spec.is_sweep) return kNumerical;
     ++failed;
   }
   if (!args.quiet) {
     std::cout << "wrote " << args.output;
-    if (failed > 0) std::cout << " (" << failed << " of " << outcome.runs.size() << " points failed)";
+    if (failed > 0) std::cout << " (" << failed << " of " << Count(outcome.runs.size(), "run") << " failed)";
+    if (shard && outcome.runs.empty()) {
+      std::cout << " (empty shard " << shard->index << "/" << shard->count << ": the experiment has "
+                << Count(spec.runs.size(), "point") << ")";
+    }
     std::cout << "\n";
   }
   return failed > 0 ? kNumerical : kOk;
@@ -112,14 +147,15 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
 int Merge(const std::string& output, const std::vector<std::string>& shards, bool force) {
   const stewart::MergeOutcome outcome = stewart::MergeShards(output, shards, force, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
-  std::cout << "wrote " << output << " (" << outcome.points << " points from " << shards.size()
-            << " shards)\n";
+  std::cout << "wrote " << output << " (" << Count(outcome.points, "point") << " from "
+            << Count(shards.size(), "shard") << ")\n";
   return kOk;
 }
 
 int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
             const std::string& output, bool force) {
   const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
+  PrintWarnings(spec);
   if (!output.empty()) stewart::TraceFile::CheckWritable(output, force);
   std::vector<stewart::AnalysisReport> reports;
   for (const stewart::RunSpec& run : spec.runs) {
@@ -132,6 +168,8 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
       const stewart::AnalysisReport& r = reports[i];
       const std::string g = "/" + spec.runs[i].name + "/analysis/";
       Eigen::MatrixXd indices(1, 6), ranks(3, 6), eig(12, 2);
+      // The rank is an int64 scalar; the tables of counts (indices, ranks
+      // added: rows H, HA, HA²) stay float64 matrices with named columns.
       for (int k = 0; k < 6; ++k) indices(0, k) = r.controllability.indices[k];
       for (int c = 0; c < 6; ++c) {
         for (int k = 0; k < 3; ++k) ranks(k, c) = r.observability[c].rank_added[k];
@@ -140,12 +178,15 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
         eig(k, 0) = r.closed_loop_eigenvalues(k).real();
         eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
       }
-      file.WriteMatrix(g + "controllability_rank",
-                       Eigen::MatrixXd::Constant(1, 1, r.controllability.rank), "1");
-      file.WriteMatrix(g + "controllability_indices", indices, "1");
-      file.WriteMatrix(g + "K", r.design.K, "N/m, N/rad, N s/m, N s/rad");
-      file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)");
-      file.WriteMatrix(g + "observability_rank_added", ranks, "1");
+      file.WriteInteger(g + "controllability_rank", r.controllability.rank, "1");
+      file.WriteMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
+      file.WriteMatrix(g + "K", r.design.K, "N/m, N/rad, N s/m, N s/rad",
+                       "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz");
+      file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
+                       "real, imaginary");
+      file.WriteMatrix(g + "observability_rank_added", ranks, "1",
+                       "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
+                       "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
     }
     file.Commit();
@@ -226,25 +267,85 @@ int MergeMain(int argc, char** argv) {
   return WithExitCodes("", [&] { return Merge(output, shards, force); });
 }
 
+int ShowMain(int argc, char** argv) {
+  CLI::App app{"Print what a run would do: the resolved spec, the table of runs and sweep "
+               "points (index → swept values) and the output path; runs nothing",
+               "stewart-run show"};
+  std::string spec_path, output;
+  std::vector<std::string> sets;
+  app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
+  app.add_option("--set", sets, "override a spec key, as for a run; repeatable");
+  app.add_option("-o,--output", output, "the output the run would write; default results/<name>.h5");
+  if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
+  return WithExitCodes(spec_path, [&] {
+    const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
+    PrintWarnings(spec);
+    std::cout << stewart::FormatShow(spec, output.empty() ? DefaultOutput(spec) : output);
+    return static_cast<int>(kOk);
+  });
+}
+
+int ExportMain(int argc, char** argv) {
+  CLI::App app{"Write the runs of a trace as CSV files (one per run, a header naming every "
+               "column and unit) plus summary.csv",
+               "stewart-run export"};
+  std::string trace, run, dir;
+  app.add_option("trace", trace, "trace file (HDF5) written by stewart-run")->required();
+  app.add_option("--run", run, "export only this run (e.g. with-feedforward or sw/3)");
+  app.add_option("--csv", dir, "folder for the CSV files (created if missing)")->required();
+  if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
+  return WithExitCodes("", [&] {
+    try {
+      const std::vector<std::string> files = stewart::ExportCsv(trace, run, dir);
+      std::cout << "wrote " << Count(files.size(), "CSV file") << " to " << dir << "\n";
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "stewart-run: " << e.what() << "\n";
+      return static_cast<int>(kBadInput);
+    }
+    return static_cast<int>(kOk);
+  });
+}
+
+// The subcommand that `word` (not a file) likely misspells, or "".
+std::string MistypedCommand(const std::string& word) {
+  std::error_code ec;
+  if (word.empty() || word[0] == '-' || std::filesystem::exists(word, ec)) return "";
+  for (const char* command : {"keys", "merge", "analyze", "show", "export"}) {
+    if (word == command) return "";
+    if (stewart::EditDistance(word, command) <= 2) return command;
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   InstallSignalHandlers();
   if (argc == 2 && std::string(argv[1]) == "keys") return PrintKeys();
   if (argc > 1 && std::string(argv[1]) == "merge") return MergeMain(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "show") return ShowMain(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "export") return ExportMain(argc - 1, argv + 1);
+  if (argc > 1) {
+    if (const std::string command = MistypedCommand(argv[1]); !command.empty()) {
+      std::cerr << "stewart-run: '" << argv[1] << "' is neither a spec file nor a command; did you "
+                << "mean '" << command << "'? (see --help)\n";
+      return kBadInput;
+    }
+  }
   const bool analyze = argc > 1 && std::string(argv[1]) == "analyze";
   CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
                          "closed-loop eigenvalues and the observability table (Table 1)"
                        : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
                          "  stewart-run SPEC.yaml [options]\n"
-                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]\n"
+                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force]\n"
+                         "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]   (runs nothing)\n"
+                         "  stewart-run export OUT.h5 [--run RUN] --csv DIR\n"
                          "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
                          "  stewart-run keys    (every spec key with its default, unit and meaning)",
                analyze ? "stewart-run analyze" : "stewart-run"};
   std::string spec_path;
   std::vector<std::string> sets;
   RunArguments args;
-  args.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
   app.add_option("-o,--output", args.output,
                  analyze ? "also store the analysis in this HDF5 file"
@@ -256,12 +357,10 @@ int main(int argc, char** argv) {
     app.add_flag("-q,--quiet", args.quiet, "print nothing but errors");
     app.add_option("-j,--jobs", args.jobs,
                    "runs / sweep points simulated at once, one thread each (default: the number "
-                   "of cores); the numbers do not depend on it")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
+                   "of cores); the numbers do not depend on it");
     app.add_option("--shard", args.shard,
-                   "I/N: run only the points whose sweep index (without a sweep: position) is I "
-                   "mod N, into a shard file for `stewart-run merge`");
+                   "I/N: run only the runs and sweep points whose position in the whole "
+                   "experiment is I mod N, into a shard file for `stewart-run merge`");
   }
   if (const std::optional<int> done = Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
     return *done;

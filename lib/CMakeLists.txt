@@ -13,7 +13,7 @@ target_compile_features(stewart_core PUBLIC cxx_std_17)
 file(GLOB STEWART_SIM_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/sim/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/*.cc)
-list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "(spec_yaml|runner|analysis_report|merge)\\.cc$")
+list(FILTER STEWART_SIM_SOURCES EXCLUDE REGEX "(spec_yaml|runner|analysis_report|merge|show|export_csv)\\.cc$")
 if(STEWART_SIM_SOURCES)
   add_library(stewart_sim STATIC ${STEWART_SIM_SOURCES})
   target_link_libraries(stewart_sim PUBLIC stewart_core PRIVATE SUNDIALS::cvode)
@@ -41,5 +41,7 @@ target_link_libraries(stewart_spec PUBLIC stewart_sim PRIVATE yaml-cpp)
 add_library(stewart_experiment STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/runner.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/merge.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/analysis_report.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/analysis_report.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/show.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/export_csv.cc)
 target_link_libraries(stewart_experiment PUBLIC stewart_spec stewart_io)

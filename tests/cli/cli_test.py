@@ -24,7 +24,9 @@ DATASETS = {  # name -> columns (None: a vector of N)
 }
 METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
            "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",
-           "steady_angle_error"]
+           "steady_angle_error", "saturated_samples"]
+COUNTERS = ["steps", "rhs_evals", "linear_solver_setups", "error_test_fails",
+            "nonlinear_iterations", "nonlinear_conv_fails", "jacobian_evals", "reinits"]
 
 
 def run(args, **kw):
@@ -350,14 +352,19 @@ class Sweeps(unittest.TestCase):
             for m in METRICS:
                 self.assertIn(m, s.dtype.names)
             self.assertEqual([r.decode() for r in s["run"]], ["sw/0", "sw/1", "sw/2", "sw/3"])
-            self.assertEqual([v.decode() for v in s["sensors.point_std"]],
-                             ["0.001", "0.001", "0.01", "0.01"])
-            self.assertEqual([v.decode() for v in s["seed"]], ["1", "2", "1", "2"])
-            self.assertEqual(s["sweep_index"].tolist(), [0.0, 1.0, 2.0, 3.0])
-            self.assertEqual(s["status_ok"].tolist(), [1.0] * 4)
+            # Numeric swept values are numbers, integers int64 (issue 17).
+            self.assertEqual(s["sensors.point_std"].tolist(), [0.001, 0.001, 0.01, 0.01])
+            self.assertEqual(s.dtype["sensors.point_std"], np.float64)
+            self.assertEqual(s["seed"].tolist(), [1, 2, 1, 2])
+            for col in ["seed", "sweep_index", "status_ok", "saturated_samples"] + COUNTERS:
+                self.assertEqual(s.dtype[col], np.int64, col)
+            self.assertEqual(s["sweep_index"].tolist(), [0, 1, 2, 3])
+            self.assertEqual(s["status_ok"].tolist(), [1] * 4)
             for i in range(4):
                 g = f["sw/%d" % i]
                 self.assertEqual(s["peak_z"][i], g["metrics/peak_z"][()])
+                for c in COUNTERS:  # every metric, the integrator counters too
+                    self.assertEqual(s[c][i], g["metrics"][c][()], c)
                 self.assertEqual(g.attrs["seed"], i % 2 + 1)
                 self.assertEqual(g["t"].shape, (301,))
 
@@ -415,12 +422,13 @@ class Sweeps(unittest.TestCase):
     def test_failed_point_is_marked_and_the_file_kept(self):
         d = Folder(self)
         spec = d.write("sw.yaml", SWEEP.replace("sensors.point_std: [0.001, 0.01]",
-                                                "plant.max_steps: [100000, 1]"))
+                                                "plant.max_steps: [100000, 1]") +
+                       "metrics: {steady_from: 0.2}\n")  # no warning line on stderr
         out = os.path.join(d.path, "f.h5")
         p = run([spec, "-o", out, "--jobs", "2"])
         self.assertEqual(p.returncode, 3, p.stderr)
         self.assertEqual(len(p.stderr.strip().splitlines()), 2, p.stderr)  # one per failed point
-        self.assertIn("2 of 4 points failed", p.stdout)
+        self.assertIn("wrote %s (2 of 4 runs failed)" % out, p.stdout)
         with h5py.File(out) as f:
             self.assertEqual(f["summary"]["status_ok"].tolist(), [1.0, 1.0, 0.0, 0.0])
             self.assertEqual([f["sw/%d" % i].attrs["status"] for i in range(4)],
@@ -443,6 +451,271 @@ class Sweeps(unittest.TestCase):
             self.assertEqual(f["a"].attrs["status"], "ok")
         self.assertEqual(sorted(os.listdir(d.path)), ["f.h5", "nf.h5", "nf.yaml", "sw.yaml"])
 
+
+def b_conditioning(base_deg, plat_deg, rb=0.6, rp=0.4, home=(0.0, 0.0, 1.0)):
+    """sigma_min/sigma_max of B(q0) = [s_i; p_i x s_i] (README, "The model"), in numpy."""
+    t = np.array(home)
+    cols = []
+    for a, b in zip(base_deg, plat_deg):
+        base = rb * np.array([np.cos(np.radians(a)), np.sin(np.radians(a)), 0.0])
+        p = rp * np.array([np.cos(np.radians(b)), np.sin(np.radians(b)), 0.0])
+        s = t + p - base
+        s /= np.linalg.norm(s)
+        cols.append(np.r_[s, np.cross(p, s)])
+    sv = np.linalg.svd(np.array(cols).T, compute_uv=False)
+    return sv[-1] / sv[0]
+
+
+FAILING = "name: nf\nduration: 0.3\nruns:\n  - {name: a}\n  - {name: b, plant: {max_steps: 1}}\n"
+
+
+class Reporting(unittest.TestCase):
+    """Issue 17, "Reporting": one test per point."""
+
+    def test_failing_runs_close_with_the_count(self):
+        d = Folder(self)
+        for text, closing in [(FAILING, "(1 of 2 runs failed)"),
+                              ("name: one\nduration: 0.3\nplant: {max_steps: 1}\n", "(1 of 1 run failed)")]:
+            with self.subTest(closing=closing):
+                out = os.path.join(d.path, "o.h5")
+                p = run([d.write("f.yaml", text), "-o", out, "--force"])
+                self.assertEqual(p.returncode, 3, p.stderr)
+                self.assertEqual(p.stdout.splitlines()[-1], "wrote %s %s" % (out, closing))
+                self.assertTrue(h5py.is_hdf5(out))
+
+    def test_existing_output_names_force(self):
+        d = Folder(self)
+        out = d.write("o.h5", "x")
+        p = run([d.write("s.yaml", SHORT), "-o", out])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--force", p.stderr)
+
+    def test_jobs_zero_says_positive_integer(self):
+        d = Folder(self)
+        p = run([d.write("s.yaml", SHORT), "-o", os.path.join(d.path, "o.h5"), "-j", "0"])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(p.stderr, "stewart-run: --jobs must be a positive integer, got '0'\n")
+
+    def test_dash_output_is_refused(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT)
+        p = run([spec, "-o", "-"], cwd=d.path)
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("standard output", p.stderr)
+        self.assertEqual(d.files(), ["s.yaml"])
+
+    def test_set_overridden_by_every_run_warns_once(self):
+        d = Folder(self)
+        step = os.path.join(EXPERIMENTS, "step.yaml")
+        args = ["-o", os.path.join(d.path, "o.h5"), "--set", "duration=4.5"]
+        p = run([step] + args + ["--set", "controller.feedforward=false"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = [l for l in p.stderr.splitlines() if "controller.feedforward" in l]
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("every run sets", lines[0])
+        p = run([step] + args + ["--set", "sensors.point_std=0.002", "--force"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stderr, "")  # a --set that matters: no warning
+
+    def test_last_sample_does_not_pass_the_duration(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "o.h5")
+        spec = d.write("s.yaml", "name: s\nduration: 0.3\nsample_period: 0.007\n"
+                                 "metrics: {steady_from: 0.1}\n")
+        p = run([spec, "-o", out, "-q"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out) as f:
+            t = f["s/t"][()]
+        n = int(0.3 / 0.007)  # 42 whole periods fit: t_42 = 0.294
+        self.assertEqual(t.shape, (n + 1,))
+        self.assertLessEqual(t[-1], 0.3)
+        self.assertAlmostEqual(t[-1], n * 0.007, places=12)
+
+    def test_steady_from_past_duration_warns_once(self):
+        d = Folder(self)
+        p = run([d.write("f.yaml", FAILING.replace("plant: {max_steps: 1}", "seed: 3")),
+                 "-o", os.path.join(d.path, "o.h5")])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = p.stderr.splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("metrics.steady_from", lines[0])
+        self.assertIn("2 of 2 runs", lines[0])
+        p = run([d.write("g.yaml", SHORT + "metrics: {steady_from: 0.2}\n"),
+                 "-o", os.path.join(d.path, "g.h5")])
+        self.assertEqual(p.stderr, "")
+
+    def test_mistyped_commands_suggest(self):
+        for args, command in [(["key"], "keys"), (["merg", "a", "b"], "merge"), (["shwo", "x"], "show")]:
+            with self.subTest(args=args):
+                p = run(args)
+                self.assertEqual(p.returncode, 2)
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+                self.assertIn("did you mean '%s'?" % command, p.stderr)
+
+    def test_one_point_is_singular_and_help_lists_force(self):
+        d = Folder(self)
+        spec = d.write("one.yaml", "name: one\nduration: 0.1\n")
+        shard = os.path.join(d.path, "s.h5")
+        self.assertEqual(run([spec, "-o", shard, "-q", "--shard", "0/1"]).returncode, 0)
+        merged = os.path.join(d.path, "m.h5")
+        p = run(["merge", merged, shard])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout, "wrote %s (1 point from 1 shard)\n" % merged)
+        help_lines = run(["--help"]).stdout.splitlines()
+        analyze = [l for l in help_lines if "stewart-run analyze" in l]
+        self.assertEqual(len(analyze), 1)
+        self.assertIn("--force", analyze[0])
+
+    def test_joint_angles_in_radians_are_rejected_with_a_units_hint(self):
+        d = Folder(self)
+        base = [-10, 10, 110, 130, 230, 250]
+        plat = [-50, 50, 70, 170, 190, 290]
+        radians = [round(float(np.radians(a)), 2) for a in base]  # 0.17 for 10 degrees...
+        ratio = b_conditioning(radians, plat)
+        self.assertLess(ratio, 1e-3)                    # what the check must catch
+        self.assertGreater(b_conditioning(base, plat), 0.1)  # the reference passes by far
+        spec = d.write("rad.yaml", "name: r\nduration: 0.3\nplatform:\n  base_angles_deg: %s\n"
+                       % radians)
+        p = run([spec, "-o", os.path.join(d.path, "o.h5")])
+        self.assertEqual(p.returncode, 2)
+        lines = p.stderr.splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("rad.yaml:4:", lines[0])
+        self.assertIn("platform.base_angles_deg", lines[0])
+        self.assertIn("degrees", lines[0])
+        printed = float(lines[0].split("sigma_min/sigma_max = ")[1].split()[0])
+        self.assertLess(abs(printed - ratio), 1e-2 * ratio)  # 3 significant digits printed
+        self.assertEqual(d.files(), ["rad.yaml"])
+        p = run(["analyze", spec])
+        self.assertEqual(p.returncode, 2)
+
+
+class Analysable(unittest.TestCase):
+    """Issue 17, "Output that is easy to analyse"."""
+
+    def test_groups_and_datasets_in_spec_order_with_columns(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "o.h5")
+        spec = d.write("sw.yaml", "name: sw\nduration: 0.05\nsweep: {seed: {count: 11}}\n")
+        self.assertEqual(run([spec, "-o", out, "-q", "-j", "2"]).returncode, 0)
+        with h5py.File(out) as f:
+            self.assertEqual(list(f["sw"]), [str(i) for i in range(11)])
+            self.assertEqual(list(f["sw/0"])[:len(DATASETS)], list(DATASETS))
+            for name, cols in DATASETS.items():
+                ds = f["sw/0"][name]
+                if cols is not None:
+                    names = ds.attrs["columns"].split(", ")
+                    self.assertEqual(len(names), ds.shape[1], name)
+            self.assertEqual(f["sw/0/q"].attrs["columns"], "x, y, z, θx, θy, θz")
+        out = os.path.join(d.path, "step.h5")
+        self.assertEqual(run([os.path.join(EXPERIMENTS, "step.yaml"), "-o", out, "-q",
+                              "--set", "duration=0.05"]).returncode, 0)
+        with h5py.File(out) as f:
+            # Spec order. (h5py 3.7's list(f) reads the order flag of the file, not of
+            # its root group, so the root's runs are listed in order through f["/"].)
+            self.assertEqual(list(f["/"]), ["without-feedforward", "with-feedforward"])
+
+    def test_analyze_stores_scalars_as_scalars(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "a.h5")
+        p = run(["analyze", os.path.join(EXPERIMENTS, "observability.yaml"), "-o", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out) as f:
+            rank = f["observability/analysis/controllability_rank"]
+            self.assertEqual(rank.shape, ())
+            self.assertEqual(rank.dtype, np.int64)
+            self.assertEqual(rank[()], 12)
+            k = f["observability/analysis/K"]
+            self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
+
+    def test_sweep_run_lines_show_the_swept_values(self):
+        d = Folder(self)
+        p = run([d.write("sw.yaml", SWEEP), "-o", os.path.join(d.path, "o.h5"), "-j", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("sw/3 (sensors.point_std=0.01 seed=2): ok", p.stdout)
+
+    def test_export_writes_one_csv_per_run_and_a_summary(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "o.h5")
+        self.assertEqual(run([d.write("sw.yaml", SWEEP), "-o", out, "-q"]).returncode, 0)
+        csv_dir = os.path.join(d.path, "csv")
+        p = run(["export", out, "--csv", csv_dir])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(sorted(os.listdir(csv_dir)),
+                         ["summary.csv", "sw_0.csv", "sw_1.csv", "sw_2.csv", "sw_3.csv"])
+        import csv
+        with h5py.File(out) as f:
+            with open(os.path.join(csv_dir, "sw_2.csv")) as c:
+                rows = list(csv.reader(c))
+            header = rows[0]
+            g = f["sw/2"]
+            width = sum(1 if cols is None else cols for cols in DATASETS.values()) + 1  # + nis
+            self.assertEqual(len(header), width)
+            self.assertEqual(header[0], "t [s]")
+            self.assertIn("q.θy [rad]", header)
+            self.assertEqual(len(rows) - 1, g["t"].shape[0])
+            col = header.index("q.z [m]")
+            self.assertEqual([float(r[col]) for r in rows[1:]], g["q"][:, 2].tolist())  # bit for bit
+            with open(os.path.join(csv_dir, "summary.csv")) as c:
+                summary = list(csv.reader(c))
+            self.assertEqual(summary[0][:4], ["run", "base_run", "sensors.point_std", "seed"])
+            self.assertEqual([r[0] for r in summary[1:]], ["sw/0", "sw/1", "sw/2", "sw/3"])
+            self.assertEqual(float(summary[3][summary[0].index("peak_z")]),
+                             f["sw/2/metrics/peak_z"][()])
+        p = run(["export", out, "--run", "nope", "--csv", csv_dir])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("sw/0", p.stderr)
+        one = os.path.join(d.path, "one")
+        self.assertEqual(run(["export", out, "--run", "sw/1", "--csv", one]).returncode, 0)
+        self.assertEqual(sorted(os.listdir(one)), ["summary.csv", "sw_1.csv"])
+
+
+class DryRunAndShards(unittest.TestCase):
+    """Issue 17, "A dry run, balanced shards"."""
+
+    def test_show_prints_the_plan_and_runs_nothing(self):
+        d = Folder(self)
+        spec = d.write("sw.yaml", SWEEP)
+        p = run(["show", spec, "--set", "duration=0.2"], cwd=d.path)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("output: results/sw.h5", p.stdout)
+        self.assertIn("| 3 | sw/3 | 2 | 201 | sensors.point_std=0.01 seed=2 |", p.stdout)
+        self.assertIn("duration: 0.2", p.stdout)  # the resolved spec, --set applied
+        self.assertEqual(d.files(), ["sw.yaml"])
+
+    def test_shards_take_points_round_robin_over_the_whole_experiment(self):
+        d = Folder(self)
+        spec = d.write("st.yaml", "name: st\nduration: 0.05\nruns:\n  - {name: a}\n  - {name: b}\n"
+                                  "sweep: {seed: {count: 2}}\n")
+        shards = []
+        for i in range(4):
+            out = os.path.join(d.path, "s%d.h5" % i)
+            p = run([spec, "-o", out, "--shard", "%d/4" % i, "-j", "1"])
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with h5py.File(out) as f:
+                self.assertEqual(len(f["summary"]), 1)  # 4 points over 4 shards: one each
+            shards.append(out)
+        p = run([spec, "-o", os.path.join(d.path, "e.h5"), "--shard", "4/5"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("empty shard 4/5", p.stdout)
+        full = os.path.join(d.path, "full.h5")
+        self.assertEqual(run([spec, "-o", full, "-q"]).returncode, 0)
+        merged = os.path.join(d.path, "m.h5")
+        self.assertEqual(run(["merge", merged] + shards).returncode, 0)
+        Sweeps.assertSameFiles(self, merged, full)
+
+    def test_spec_without_name_is_named_after_its_file_and_results_is_created(self):
+        d = Folder(self)
+        d.write("my-test.yaml", "duration: 0.05\n")
+        p = run(["my-test.yaml", "-q"], cwd=d.path)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        out = os.path.join(d.path, "results", "my-test.h5")
+        with h5py.File(out) as f:
+            self.assertEqual(list(f), ["my-test"])
+            self.assertEqual(f.attrs["spec_name"], "my-test")
+
+
 if __name__ == "__main__":
-    BINARY, EXPERIMENTS = sys.argv[1], sys.argv[2]
+    BINARY, EXPERIMENTS = os.path.abspath(sys.argv[1]), sys.argv[2]
     unittest.main(argv=[sys.argv[0], "-v"])

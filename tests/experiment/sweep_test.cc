@@ -160,32 +160,45 @@ TEST_F(SweepTest, JobsDoNotChangeOneBit) {
   }
   ExpectSameFiles(Path("j1.h5"), Path("j2.h5"));
 
-  // The summary: one row per point, its swept values as YAML text, its
-  // metrics equal to the group's.
+  // The summary: one row per point, numeric swept values as numbers
+  // (integers as int64), its metrics and counters equal to the group's.
   const TraceReader reader(Path("j2.h5"));
   const SummaryTable summary = reader.ReadSummary();
-  const std::vector<std::string> strings = {"run", "base_run", "sensors.point_std", "seed"};
-  EXPECT_EQ(summary.string_columns, strings);
-  ASSERT_GE(summary.number_columns.size(), 2 + Metrics{}.Named().size());
-  EXPECT_EQ(summary.number_columns[0], "sweep_index");
-  EXPECT_EQ(summary.number_columns[1], "status_ok");
+  EXPECT_EQ(summary.string_columns, (std::vector<std::string>{"run", "base_run"}));
+  std::vector<std::string> order = {"run", "base_run", "sensors.point_std", "seed", "sweep_index",
+                                    "status_ok"};
+  for (const auto& [name, value] : Metrics{}.Named()) order.push_back(name);
+  for (const auto& [name, value] : IntegratorCounters{}.Named()) order.push_back(name);
+  EXPECT_EQ(summary.order, order);
+  ASSERT_EQ(summary.number_columns.size(), 1 + Metrics{}.Named().size() - 1);  // saturated_samples: int
+  EXPECT_EQ(summary.number_columns[0], "sensors.point_std");
+  ASSERT_GE(summary.integer_columns.size(), 4u);
+  EXPECT_EQ(summary.integer_columns[0], "seed");
+  EXPECT_EQ(summary.integer_columns[1], "sweep_index");
+  EXPECT_EQ(summary.integer_columns[2], "status_ok");
+  EXPECT_EQ(summary.integer_columns[3], "saturated_samples");
   ASSERT_EQ(summary.rows(), 4u);
-  const char* const point_std[] = {"0.001", "0.001", "0.01", "0.01"};
-  const char* const seed[] = {"1", "2", "1", "2"};
+  const double point_std[] = {0.001, 0.001, 0.01, 0.01};
   for (std::size_t r = 0; r < 4; ++r) {
     const std::string run = "sw/" + std::to_string(r);
-    EXPECT_EQ(summary.strings[r], (std::vector<std::string>{run, "sw", point_std[r], seed[r]}));
-    EXPECT_EQ(summary.numbers[r][0], static_cast<double>(r));
-    EXPECT_EQ(summary.numbers[r][1], 1.0);
-    for (std::size_t c = 2; c < summary.number_columns.size(); ++c) {
+    EXPECT_EQ(summary.strings[r], (std::vector<std::string>{run, "sw"}));
+    EXPECT_EQ(summary.numbers[r][0], point_std[r]);
+    EXPECT_EQ(summary.integers[r][0], static_cast<std::int64_t>(r % 2 + 1));  // seed
+    EXPECT_EQ(summary.integers[r][1], static_cast<std::int64_t>(r));
+    EXPECT_EQ(summary.integers[r][2], 1);
+    for (std::size_t c = 1; c < summary.number_columns.size(); ++c) {
       const std::string metric = run + "/metrics/" + summary.number_columns[c];
       EXPECT_TRUE(SameBits(summary.numbers[r][c], reader.ReadScalar(metric))) << metric;
+    }
+    for (std::size_t c = 3; c < summary.integer_columns.size(); ++c) {
+      const std::string metric = run + "/metrics/" + summary.integer_columns[c];
+      EXPECT_EQ(static_cast<double>(summary.integers[r][c]), reader.ReadScalar(metric)) << metric;
     }
     EXPECT_EQ(reader.ReadUint64Attribute(run, "seed"), r % 2 + 1);
   }
   // The seeds and the point noise matter: the four points differ.
-  EXPECT_NE(summary.numbers[0][2], summary.numbers[1][2]);
-  EXPECT_NE(summary.numbers[0][2], summary.numbers[2][2]);
+  EXPECT_NE(summary.numbers[0][1], summary.numbers[1][1]);
+  EXPECT_NE(summary.numbers[0][1], summary.numbers[2][1]);
 }
 
 TEST_F(SweepTest, ShardsMergeIntoTheUnshardedFile) {
@@ -202,8 +215,8 @@ TEST_F(SweepTest, ShardsMergeIntoTheUnshardedFile) {
               "sw/0\nsw/1\nsw/2\nsw/3\n");
     const SummaryTable partial = shard.ReadSummary();
     ASSERT_EQ(partial.rows(), 2u);
-    EXPECT_EQ(partial.numbers[0][0], 1.0);
-    EXPECT_EQ(partial.numbers[1][0], 3.0);
+    EXPECT_EQ(partial.integers[0][1], 1);  // sweep_index
+    EXPECT_EQ(partial.integers[1][1], 3);
   }
   // Shard order on the command line does not matter.
   const MergeOutcome merged = MergeShards(Path("merged.h5"), {Path("s1.h5"), Path("s0.h5")}, false);
@@ -212,7 +225,7 @@ TEST_F(SweepTest, ShardsMergeIntoTheUnshardedFile) {
   ExpectSameFiles(Path("merged.h5"), Path("full.h5"));
   const TraceReader reader(Path("merged.h5"));
   for (const char* mark : kShardMarks) EXPECT_FALSE(reader.HasAttribute("/", mark)) << mark;
-  EXPECT_EQ(reader.ReadSummary().numbers[2][0], 2.0);  // sweep-index order
+  EXPECT_EQ(reader.ReadSummary().integers[2][1], 2);  // sweep-index order
   // An existing output is replaced only with overwrite.
   EXPECT_THROW(MergeShards(Path("merged.h5"), {Path("s0.h5"), Path("s1.h5")}, false), OutputError);
   EXPECT_EQ(MergeShards(Path("merged.h5"), {Path("s0.h5"), Path("s1.h5")}, true).points, 4u);
@@ -261,8 +274,9 @@ TEST_F(SweepTest, FailedPointIsMarkedAndTheOthersRun) {
     const bool ok = i < 2;
     EXPECT_EQ(outcome.runs[i].status.ok, ok) << run.name;
     EXPECT_EQ(reader.ReadStringAttribute(run.name, "status"), ok ? "ok" : "failed");
-    EXPECT_EQ(summary.numbers[i][1], ok ? 1.0 : 0.0);
-    EXPECT_EQ(summary.strings[i][2], ok ? "100000" : "1");
+    EXPECT_EQ(summary.integer_columns[0], "plant.max_steps");
+    EXPECT_EQ(summary.integers[i][3], ok ? 1 : 0);  // status_ok (after max_steps, seed, index)
+    EXPECT_EQ(summary.integers[i][0], ok ? 100000 : 1);      // the swept value, an integer
     if (ok) {
       // The good points are exactly what the library computes for them alone.
       ClosedLoopResult alone;

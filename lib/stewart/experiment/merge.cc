@@ -133,6 +133,8 @@ SummaryTable MergeSummaries(const std::vector<ShardInfo>& shards,
   SummaryTable merged;
   merged.string_columns = shards.front().summary.string_columns;
   merged.number_columns = shards.front().summary.number_columns;
+  merged.integer_columns = shards.front().summary.integer_columns;
+  merged.order = shards.front().summary.order;
   const auto run_column =
       std::find(merged.string_columns.begin(), merged.string_columns.end(), "run");
   if (run_column == merged.string_columns.end()) {
@@ -142,12 +144,14 @@ SummaryTable MergeSummaries(const std::vector<ShardInfo>& shards,
   const std::size_t run_index = static_cast<std::size_t>(run_column - merged.string_columns.begin());
   merged.strings.resize(points.size());
   merged.numbers.resize(points.size());
+  if (!merged.integer_columns.empty()) merged.integers.resize(points.size());
   std::vector<char> filled(points.size(), 0);
   for (std::size_t s = 0; s < shards.size(); ++s) {
     const SummaryTable& table = shards[s].summary;
     const std::string where = "/summary of " + Quote(shards[s].path);
     if (table.string_columns != merged.string_columns ||
-        table.number_columns != merged.number_columns) {
+        table.number_columns != merged.number_columns ||
+        table.integer_columns != merged.integer_columns || table.order != merged.order) {
       throw MergeError("cannot merge: the columns of " + where + " differ from those of " +
                        Quote(shards.front().path));
     }
@@ -160,6 +164,7 @@ SummaryTable MergeSummaries(const std::vector<ShardInfo>& shards,
       }
       merged.strings[it->second] = table.strings[r];
       merged.numbers[it->second] = table.numbers[r];
+      if (!merged.integer_columns.empty()) merged.integers[it->second] = table.integers[r];
       filled[it->second] = 1;
     }
   }

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -227,6 +229,9 @@ class Scheduler {
     const RunSpec& run = *runs_[i];
     RunOutcome& ro = outcomes_[i];
     ro.name = run.name;
+    for (const auto& [key, value] : run.swept_values) {
+      ro.label += (ro.label.empty() ? "" : " ") + key + "=" + value;
+    }
     reporter_->Started();
     const Clock::time_point start = Clock::now();
     const PlatformModel model(run.config.platform);
@@ -262,28 +267,104 @@ class Scheduler {
   std::vector<End> ends_;
 };
 
-// `/summary` of a sweep: one row per point of `runs`, in their order.
+// How a swept key's values are stored in `/summary`: as integers when every
+// value of the whole experiment is an integer literal, as numbers when every
+// value is a finite number, else as their YAML text (vectors, strings).
+enum class SweptKind { kInteger, kNumber, kText };
+
+bool ParseInteger(const std::string& text, std::int64_t* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (errno != 0 || end != text.c_str() + text.size()) return false;
+  *value = v;
+  return true;
+}
+
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+const std::string* SweptValue(const RunSpec& run, const std::string& key) {
+  const auto it = std::find_if(run.swept_values.begin(), run.swept_values.end(),
+                               [&](const auto& kv) { return kv.first == key; });
+  return it == run.swept_values.end() ? nullptr : &it->second;
+}
+
+SweptKind KindOf(const ExperimentSpec& spec, const std::string& key) {
+  SweptKind kind = SweptKind::kInteger;
+  for (const RunSpec& run : spec.runs) {
+    const std::string* text = SweptValue(run, key);
+    std::int64_t i = 0;
+    double d = 0;
+    if (text == nullptr) return SweptKind::kText;
+    if (kind == SweptKind::kInteger && !ParseInteger(*text, &i)) kind = SweptKind::kNumber;
+    if (kind == SweptKind::kNumber && !ParseNumber(*text, &d)) return SweptKind::kText;
+  }
+  return kind;
+}
+
+// Metrics that count samples go into integer columns of `/summary`.
+bool IsCountMetric(const std::string& name) { return name == "saturated_samples"; }
+
+// `/summary` of a sweep: one row per point of `runs`, in their order. The
+// column types depend on the whole experiment only, so that shards agree.
 SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const RunSpec*>& runs,
                           const std::vector<RunOutcome>& outcomes) {
   SummaryTable table;
-  table.string_columns = {"run", "base_run"};
-  table.string_columns.insert(table.string_columns.end(), spec.sweep_keys.begin(),
-                              spec.sweep_keys.end());
-  table.number_columns = {"sweep_index", "status_ok"};
-  for (const auto& [name, value] : Metrics{}.Named()) table.number_columns.push_back(name);
+  auto add = [&](std::vector<std::string>* kind, const std::string& name) {
+    kind->push_back(name);
+    table.order.push_back(name);
+  };
+  add(&table.string_columns, "run");
+  add(&table.string_columns, "base_run");
+  std::vector<SweptKind> kinds;
+  for (const std::string& key : spec.sweep_keys) {
+    kinds.push_back(KindOf(spec, key));
+    add(kinds.back() == SweptKind::kText      ? &table.string_columns
+        : kinds.back() == SweptKind::kInteger ? &table.integer_columns
+                                              : &table.number_columns,
+        key);
+  }
+  add(&table.integer_columns, "sweep_index");
+  add(&table.integer_columns, "status_ok");
+  for (const auto& [name, value] : Metrics{}.Named()) {
+    add(IsCountMetric(name) ? &table.integer_columns : &table.number_columns, name);
+  }
+  for (const auto& [name, value] : IntegratorCounters{}.Named()) add(&table.integer_columns, name);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunSpec& run = *runs[i];
+    const RunOutcome& outcome = outcomes[i];
     std::vector<std::string> strings = {run.name, run.base_run};
-    for (const std::string& key : spec.sweep_keys) {
-      const auto it = std::find_if(run.swept_values.begin(), run.swept_values.end(),
-                                   [&](const auto& kv) { return kv.first == key; });
-      strings.push_back(it == run.swept_values.end() ? "" : it->second);
+    std::vector<double> numbers;
+    std::vector<std::int64_t> integers;
+    for (std::size_t k = 0; k < spec.sweep_keys.size(); ++k) {
+      const std::string* text = SweptValue(run, spec.sweep_keys[k]);
+      std::int64_t n = 0;
+      double d = 0;
+      if (kinds[k] == SweptKind::kText) strings.push_back(text == nullptr ? "" : *text);
+      if (kinds[k] == SweptKind::kInteger && ParseInteger(*text, &n)) integers.push_back(n);
+      if (kinds[k] == SweptKind::kNumber && ParseNumber(*text, &d)) numbers.push_back(d);
     }
-    std::vector<double> numbers = {static_cast<double>(run.sweep_index),
-                                   outcomes[i].status.ok ? 1.0 : 0.0};
-    for (const auto& [name, value] : outcomes[i].metrics.Named()) numbers.push_back(value);
+    integers.push_back(run.sweep_index);
+    integers.push_back(outcome.status.ok ? 1 : 0);
+    for (const auto& [name, value] : outcome.metrics.Named()) {
+      if (IsCountMetric(name)) {
+        integers.push_back(std::isfinite(value) ? static_cast<std::int64_t>(value) : -1);
+      } else {
+        numbers.push_back(value);
+      }
+    }
+    for (const auto& [name, value] : outcome.counters.Named()) integers.push_back(value);
     table.strings.push_back(std::move(strings));
     table.numbers.push_back(std::move(numbers));
+    table.integers.push_back(std::move(integers));
   }
   return table;
 }
@@ -316,9 +397,8 @@ Shard ParseShard(const std::string& text) {
   return shard;
 }
 
-bool InShard(const ExperimentSpec& spec, std::size_t position, const Shard& shard) {
-  const long key = spec.is_sweep ? spec.runs[position].sweep_index : static_cast<long>(position);
-  return key % shard.count == shard.index;
+bool InShard(const ExperimentSpec& /*spec*/, std::size_t position, const Shard& shard) {
+  return static_cast<long>(position % static_cast<std::size_t>(shard.count)) == shard.index;
 }
 
 std::string ExperimentHash(const ExperimentSpec& spec) {
@@ -343,7 +423,7 @@ std::string ExperimentHash(const ExperimentSpec& spec) {
 
 std::string FormatSummaryLine(const RunOutcome& run) {
   const Metrics& m = run.metrics;
-  std::string line = run.name + ": " + (run.status.ok ? "ok" : "FAILED") +
+  std::string line = run.name + (run.label.empty() ? "" : " (" + run.label + ")") + ": " + (run.status.ok ? "ok" : "FAILED") +
                      "  peak_z " + Fixed(m.peak_z, 4) + " m  peak_theta_y " +
                      Fixed(m.peak_theta_y, 4) + " rad  force_settle " +
                      Fixed(m.force_settle_time, 3) + " s  steady_angle " +

@@ -17,8 +17,9 @@
 namespace stewart {
 
 /// One of `count` disjoint slices of an experiment (`--shard index/count`):
-/// the sweep points whose sweep_index ≡ index (mod count) or, for a spec
-/// without a sweep, the runs whose position in the spec ≡ index (mod count).
+/// the runs and sweep points of the whole experiment (every point of every
+/// run, in spec order) whose position ≡ index (mod count), so that shards
+/// differ in size by at most one point.
 struct Shard {
   int index = 0;
   int count = 1;
@@ -67,6 +68,7 @@ struct RunnerOptions {
 /// What happened to one run.
 struct RunOutcome {
   std::string name;
+  std::string label;  // a sweep point's swept values ("sensors.point_std=0.02 seed=2"), else empty
   RunStatus status;
   Metrics metrics;
   IntegratorCounters counters;

@@ -4,6 +4,7 @@
 // spec_yaml.cc.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -49,6 +50,9 @@ struct ExperimentSpec {
   std::vector<RunSpec> runs;
   bool is_sweep = false;
   std::vector<std::string> sweep_keys;  // the swept dotted keys, in grid order
+  /// Lines to print on stderr before running: a `--set` that every run or
+  /// sweep point overrides (so it changes nothing).
+  std::vector<std::string> warnings;
 };
 
 /// Reads, overrides (`KEY=VALUE`, value parsed as YAML, key a dotted path:
@@ -61,6 +65,9 @@ ExperimentSpec LoadExperimentSpec(const std::string& path,
 /// The same from YAML text; `source` names it in error messages.
 ExperimentSpec ParseExperimentSpec(const std::string& yaml_text, const std::string& source,
                                    const std::vector<std::string>& overrides = {});
+
+/// Levenshtein distance of `a` and `b` (for "did you mean" suggestions).
+std::size_t EditDistance(const std::string& a, const std::string& b);
 
 /// One documented key of the spec: for the README table and `--help`.
 struct SpecKeyDoc {

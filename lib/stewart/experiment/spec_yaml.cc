@@ -16,6 +16,7 @@
 // default-constructed ScenarioConfig, and its resolved YAML is that config
 // serialised back, so no default number is duplicated here.
 #include "stewart/experiment/spec.h"
+#include "stewart/model/geometry_check.h"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
@@ -242,7 +243,7 @@ std::vector<KeySpec> MakeKeyTable() {
   {
     KeySpec k = Key("name", Kind::kText, "",
                     "experiment name: the output results/<name>.h5 and, without runs:, the run's "
-                    "name (non-empty, no '/')");
+                    "name (non-empty, no '/'); default: the spec file's name without extension");
     k.text = [](Resolved& r) { return &r.name; };
     t.push_back(k);
   }
@@ -451,6 +452,8 @@ const char kPointPrefix[] = "force.point.";
 // ---------------------------------------------------------------------------
 // "Did you mean": the known key nearest by edit distance.
 
+}  // namespace
+
 std::size_t EditDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -465,6 +468,8 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   }
   return row[b.size()];
 }
+
+namespace {
 
 std::string Suggest(const std::string& key, bool with_structure) {
   std::vector<std::string> candidates;
@@ -1146,6 +1151,14 @@ void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallbac
   try {
     r.config.Validate();
     const PlatformModel model(r.config.platform);  // also checks the legs at the home pose
+    if (const std::string problem = HomeConditioningProblem(model); !problem.empty()) {
+      // The joint angles given, else the home pose.
+      const char* field = leaves.count("platform.base_angles_deg") ? "platform.base_angles_deg"
+                          : leaves.count("platform.platform_angles_deg")
+                              ? "platform.platform_angles_deg"
+                              : "platform.home";
+      throw InvalidParameter(field, problem);
+    }
   } catch (const InvalidParameter& e) {
     std::string message = e.what();
     const std::string prefix = e.field() + ": ";
@@ -1315,6 +1328,37 @@ ExperimentSpec Resolve(const Document& doc) {
   return spec;
 }
 
+// Whether `key` (dotted) and a layer's key `k` set overlapping values.
+bool Overlaps(const std::string& key, const std::string& k) {
+  return k == key || k.rfind(key + ".", 0) == 0 || key.rfind(k + ".", 0) == 0;
+}
+
+// A warning when the top-level --set `argument` changes nothing because
+// every sweep point or every run sets the key itself; else empty.
+std::string OverriddenEverywhere(const Document& doc, const std::string& argument) {
+  const std::string key = argument.substr(0, argument.find('='));
+  if (key == "name" || key == "runs" || key.rfind("runs.", 0) == 0 || key == "sweep" ||
+      key.rfind("sweep.", 0) == 0) {
+    return "";
+  }
+  const std::string head = "--set " + argument + " changes nothing: ";
+  for (const SweepAxis& axis : doc.sweep) {
+    if (Overlaps(key, axis.key)) {
+      return head + "every sweep point sets " + axis.key + " (sweep." + axis.key +
+             "); use --set sweep." + axis.key + "=[…] instead";
+    }
+  }
+  if (doc.runs.empty()) return "";
+  for (const RunLayer& run : doc.runs) {
+    if (std::none_of(run.layer.begin(), run.layer.end(),
+                     [&](const auto& leaf) { return Overlaps(key, leaf.first); })) {
+      return "";
+    }
+  }
+  return head + "every run sets " + key + " itself; use --set runs.<name>." + key +
+         "=… for one run";
+}
+
 }  // namespace
 
 SpecError::SpecError(std::string file, int line, int column, std::string key,
@@ -1325,11 +1369,30 @@ SpecError::SpecError(std::string file, int line, int column, std::string key,
       column_(column),
       key_(std::move(key)) {}
 
+namespace {
+
+// ParseExperimentSpec; a spec without `name` is named `default_name` when
+// that is not empty (LoadExperimentSpec: the file's name without extension).
+ExperimentSpec Parse(const std::string& yaml_text, const std::string& source,
+                     const std::vector<std::string>& overrides, const std::string& default_name) {
+  Document doc = ReadDocument(yaml_text, source);
+  if (!default_name.empty() && doc.top.find("name") == doc.top.end()) {
+    Put(doc.top, "name", Leaf{YAML::Node(default_name), YAML::Node(), doc.source});
+  }
+  for (const std::string& argument : overrides) ApplyOverride(argument, doc);
+  ExperimentSpec spec = Resolve(doc);
+  for (const std::string& argument : overrides) {
+    const std::string warning = OverriddenEverywhere(doc, argument);
+    if (!warning.empty()) spec.warnings.push_back(warning);
+  }
+  return spec;
+}
+
+}  // namespace
+
 ExperimentSpec ParseExperimentSpec(const std::string& yaml_text, const std::string& source,
                                    const std::vector<std::string>& overrides) {
-  Document doc = ReadDocument(yaml_text, source);
-  for (const std::string& argument : overrides) ApplyOverride(argument, doc);
-  return Resolve(doc);
+  return Parse(yaml_text, source, overrides, "");
 }
 
 ExperimentSpec LoadExperimentSpec(const std::string& path,
@@ -1344,7 +1407,7 @@ ExperimentSpec LoadExperimentSpec(const std::string& path,
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw SpecError(path, 0, 0, "", "cannot read the spec: read error");
-  return ParseExperimentSpec(text.str(), path, overrides);
+  return Parse(text.str(), path, overrides, std::filesystem::path(path).stem().string());
 }
 
 std::vector<SpecKeyDoc> DocumentSpecKeys() {

@@ -216,6 +216,51 @@ void RequireFreePath(const H5::H5Location& root, const std::string& path,
   }
 }
 
+// Groups track and index the creation order of their links, so that readers
+// (h5py) list runs and datasets in the order they were written: spec order.
+// A group-creation property list saying so (RAII; the C++ API of HDF5 1.10
+// has no group-creation property list class).
+class TrackedOrder {
+ public:
+  TrackedOrder() : id_(H5Pcreate(H5P_GROUP_CREATE)) {
+    if (id_ < 0 ||
+        H5Pset_link_creation_order(id_, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0) {
+      if (id_ >= 0) H5Pclose(id_);
+      throw H5::PropListIException("H5Pset_link_creation_order", "cannot track creation order");
+    }
+  }
+  ~TrackedOrder() { H5Pclose(id_); }
+  TrackedOrder(const TrackedOrder&) = delete;
+  TrackedOrder& operator=(const TrackedOrder&) = delete;
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_;
+};
+
+// Creates the group `path` (absolute) of `file`, which must not exist and
+// whose parent must. Call with Hdf5Mutex() held.
+void CreateTrackedGroup(const H5::H5Location& file, const std::string& path) {
+  H5::LinkCreatPropList lcpl;
+  lcpl.setCharEncoding(H5T_CSET_UTF8);
+  const TrackedOrder gcpl;
+  const hid_t group = H5Gcreate2(file.getId(), path.c_str(), lcpl.getId(), gcpl.id(), H5P_DEFAULT);
+  if (group < 0) throw H5::GroupIException("H5Gcreate2", "cannot create group " + path);
+  H5Gclose(group);
+}
+
+// Creates the missing groups of `path` ("/a/b/c": "/a", "/a/b" and, when
+// `itself`, "/a/b/c"), each tracking creation order. Call with Hdf5Mutex()
+// held.
+void CreateGroups(const H5::H5Location& file, const std::string& path, bool itself) {
+  const std::vector<std::string> parts = SplitPath(path);
+  std::string prefix;
+  for (std::size_t i = 0; i + (itself ? 0 : 1) < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!file.nameExists(prefix)) CreateTrackedGroup(file, prefix);
+  }
+}
+
 H5::LinkCreatPropList IntermediateGroups() {
   H5::LinkCreatPropList lcpl;
   lcpl.setCreateIntermediateGroup(true);
@@ -405,28 +450,33 @@ class Deflater {
 
 constexpr std::size_t kCompactBytes = 16384;  // datasets up to this size are compact
 
+// One dataset of a run: its name, width, rank, units and the names of its
+// columns (the `columns` attribute; a dataset added later adds a row here).
 struct ColumnSpec {
   const char* name;
   int width;     // columns; 1 with rank1 → an N dataset
   bool rank1;
   const char* units;
+  const char* columns;  // one name per column, ", "-separated
 };
 
 const ColumnSpec kColumns[] = {
-    {"t", 1, true, "s"},
-    {"q", 6, false, "m, m, m, rad, rad, rad"},
-    {"qdot", 6, false, "m/s, m/s, m/s, rad/s, rad/s, rad/s"},
+    {"t", 1, true, "s", "t"},
+    {"q", 6, false, "m, m, m, rad, rad, rad", "x, y, z, θx, θy, θz"},
+    {"qdot", 6, false, "m/s, m/s, m/s, rad/s, rad/s, rad/s", "ẋ, ẏ, ż, ωx, ωy, ωz"},
     {"x_hat", 18, false,
-     "m, m, m, rad, rad, rad, m/s, m/s, m/s, rad/s, rad/s, rad/s, N, N, N, m, m, m"},
+     "m, m, m, rad, rad, rad, m/s, m/s, m/s, rad/s, rad/s, rad/s, N, N, N, m, m, m",
+     "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz"},
     {"P_diag", 18, false,
      "m^2, m^2, m^2, rad^2, rad^2, rad^2, (m/s)^2, (m/s)^2, (m/s)^2, "
-     "(rad/s)^2, (rad/s)^2, (rad/s)^2, N^2, N^2, N^2, m^2, m^2, m^2"},
-    {"y", 9, false, "m"},
-    {"u", 6, false, "N"},
-    {"u_ff", 6, false, "N"},
-    {"f", 3, false, "N"},
-    {"r", 3, false, "m"},
-    {"nis", 1, true, "1"},
+     "(rad/s)^2, (rad/s)^2, (rad/s)^2, N^2, N^2, N^2, m^2, m^2, m^2",
+     "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz"},
+    {"y", 9, false, "m", "l1, l2, l3, l4, l5, l6, rx, ry, rz"},
+    {"u", 6, false, "N", "u1, u2, u3, u4, u5, u6"},
+    {"u_ff", 6, false, "N", "u1, u2, u3, u4, u5, u6"},
+    {"f", 3, false, "N", "fx, fy, fz"},
+    {"r", 3, false, "m", "rx, ry, rz"},
+    {"nis", 1, true, "1", "nis"},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -721,6 +771,7 @@ void RunWriter::State::Flush() {
       c.dataset = std::make_unique<H5::DataSet>(
           group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
       SetStringAttribute(*c.dataset, "units", c.spec->units);
+      if (!c.spec->rank1) SetStringAttribute(*c.dataset, "columns", c.spec->columns);
     }
     if (rows_buffered == 0) continue;
     const hsize_t new_dims[2] = {rows_written + rows_buffered, width};
@@ -753,6 +804,10 @@ void RunWriter::State::Close() noexcept {
 
 void TraceFile::CheckWritable(const std::string& path, bool overwrite) {
   if (path.empty()) throw OutputError("output path is empty");
+  if (path == "-") {
+    throw OutputError("output path '-': an HDF5 trace cannot go to standard output (it needs a "
+                      "seekable file); name a file, e.g. -o out.h5");
+  }
   if (BasenameOf(path).empty()) {
     throw OutputError("output path " + Quote(path) + " names a folder, not a file");
   }
@@ -764,7 +819,7 @@ void TraceFile::CheckWritable(const std::string& path, bool overwrite) {
     }
     if (!overwrite) {
       throw OutputError("output file " + Quote(path) +
-                        " already exists; not replacing it without overwrite");
+                        " already exists; not replacing it without --force");
     }
   } else if (errno != ENOENT) {
     throw OutputError("cannot access output path " + Quote(path) + ": " + ErrnoText(errno));
@@ -811,8 +866,13 @@ TraceFile::TraceFile(const std::string& path, bool overwrite, const std::string&
               // sieve buffer.
               fapl.setCache(0, 521, 0, 0.75);
               fapl.setSieveBufSize(0);
-              impl.file = std::make_unique<H5::H5File>(impl.temporary_path, H5F_ACC_EXCL,
-                                                       H5::FileCreatPropList::DEFAULT, fapl);
+              H5::FileCreatPropList fcpl;  // the root group tracks creation order too
+              if (H5Pset_link_creation_order(fcpl.getId(), H5P_CRT_ORDER_TRACKED |
+                                                               H5P_CRT_ORDER_INDEXED) < 0) {
+                throw H5::PropListIException("H5Pset_link_creation_order", "root group");
+              }
+              impl.file = std::make_unique<H5::H5File>(impl.temporary_path, H5F_ACC_EXCL, fcpl,
+                                                       fapl);
               H5::Group root = impl.file->openGroup("/");
               SetStringAttribute(root, "version", version);
               SetStringAttribute(root, "spec_name", spec_name);
@@ -852,7 +912,8 @@ std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
   GuardedWrite(*impl_, "cannot start run " + Quote(group) + " in " + impl_->Describe(), [&] {
     impl_->RequireWritable("start run " + Quote(group));
     RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group), impl_->Describe());
-    state->group = std::make_unique<H5::Group>(impl_->file->createGroup(group_path, IntermediateGroups()));
+    CreateGroups(*impl_->file, group_path, /*itself=*/true);
+    state->group = std::make_unique<H5::Group>(impl_->file->openGroup(group_path));
     // On a failure below, `state` dies after the lock is released: its group
     // handle must be closed here, under the lock (another thread may be in
     // HDF5 as soon as the lock is released).
@@ -887,69 +948,108 @@ std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
 }
 
 void TraceFile::WriteSummary(const SummaryTable& table) {
+  enum Kind { kString, kNumber, kInteger };
+  struct Column {
+    std::string name;
+    Kind kind;
+    std::size_t index;  // within its kind
+    std::size_t width = 0, offset = 0;  // bytes in a row
+  };
+  std::vector<Column> columns;
+  for (std::size_t c = 0; c < table.string_columns.size(); ++c)
+    columns.push_back({table.string_columns[c], kString, c});
+  for (std::size_t c = 0; c < table.integer_columns.size(); ++c)
+    columns.push_back({table.integer_columns[c], kInteger, c});
+  for (std::size_t c = 0; c < table.number_columns.size(); ++c)
+    columns.push_back({table.number_columns[c], kNumber, c});
+  if (columns.empty()) throw std::invalid_argument("summary table has no columns");
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].name.empty()) throw std::invalid_argument("summary table: empty column name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (columns[i].name == columns[j].name) {
+        throw std::invalid_argument("summary table: repeated column " + Quote(columns[i].name));
+      }
+    }
+  }
+  if (!table.order.empty()) {
+    std::vector<Column> ordered;
+    for (const std::string& name : table.order) {
+      const auto it = std::find_if(columns.begin(), columns.end(),
+                                   [&](const Column& c) { return c.name == name; });
+      if (it == columns.end()) {
+        throw std::invalid_argument("summary table: order names an unknown column " + Quote(name));
+      }
+      ordered.push_back(*it);
+    }
+    if (ordered.size() != columns.size()) {
+      throw std::invalid_argument("summary table: order does not name every column once");
+    }
+    columns = ordered;
+  }
   const std::size_t n_strings = table.string_columns.size();
   const std::size_t n_numbers = table.number_columns.size();
-  if (n_strings + n_numbers == 0) throw std::invalid_argument("summary table has no columns");
+  const std::size_t n_integers = table.integer_columns.size();
   if (table.numbers.size() != table.strings.size()) {
     throw std::invalid_argument("summary table: " + std::to_string(table.strings.size()) +
                                 " rows of strings but " + std::to_string(table.numbers.size()) +
                                 " rows of numbers");
   }
-  std::vector<std::string> names = table.string_columns;
-  names.insert(names.end(), table.number_columns.begin(), table.number_columns.end());
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i].empty()) throw std::invalid_argument("summary table: empty column name");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (names[i] == names[j]) {
-        throw std::invalid_argument("summary table: repeated column " + Quote(names[i]));
-      }
-    }
+  if (n_integers > 0 && table.integers.size() != table.strings.size()) {
+    throw std::invalid_argument("summary table: " + std::to_string(table.strings.size()) +
+                                " rows of strings but " + std::to_string(table.integers.size()) +
+                                " rows of integers");
   }
   const std::size_t rows = table.rows();
-  std::vector<std::size_t> widths(n_strings, 1);  // bytes of each fixed-length string column
   for (std::size_t r = 0; r < rows; ++r) {
-    if (table.strings[r].size() != n_strings || table.numbers[r].size() != n_numbers) {
+    const std::size_t ints = n_integers > 0 ? table.integers[r].size() : 0;
+    if (table.strings[r].size() != n_strings || table.numbers[r].size() != n_numbers ||
+        ints != n_integers) {
       throw std::invalid_argument("summary table: row " + std::to_string(r) + " has " +
-                                  std::to_string(table.strings[r].size()) + " strings and " +
-                                  std::to_string(table.numbers[r].size()) + " numbers, expected " +
-                                  std::to_string(n_strings) + " and " + std::to_string(n_numbers));
-    }
-    for (std::size_t c = 0; c < n_strings; ++c) {
-      widths[c] = std::max(widths[c], table.strings[r][c].size());
+                                  std::to_string(table.strings[r].size()) + " strings, " +
+                                  std::to_string(table.numbers[r].size()) + " numbers and " +
+                                  std::to_string(ints) + " integers, expected " +
+                                  std::to_string(n_strings) + ", " + std::to_string(n_numbers) +
+                                  " and " + std::to_string(n_integers));
     }
   }
-  std::vector<std::size_t> offsets;
   std::size_t row_size = 0;
-  for (std::size_t c = 0; c < n_strings; ++c) {
-    offsets.push_back(row_size);
-    row_size += widths[c];
-  }
-  for (std::size_t c = 0; c < n_numbers; ++c) {
-    offsets.push_back(row_size);
-    row_size += sizeof(double);
+  for (Column& c : columns) {
+    if (c.kind == kString) {
+      c.width = 1;  // bytes of the fixed-length string
+      for (std::size_t r = 0; r < rows; ++r) c.width = std::max(c.width, table.strings[r][c.index].size());
+    } else {
+      c.width = 8;
+    }
+    c.offset = row_size;
+    row_size += c.width;
   }
   std::vector<char> buffer(rows * row_size, '\0');
   for (std::size_t r = 0; r < rows; ++r) {
     char* row = buffer.data() + r * row_size;
-    for (std::size_t c = 0; c < n_strings; ++c) {
-      std::memcpy(row + offsets[c], table.strings[r][c].data(), table.strings[r][c].size());
-    }
-    for (std::size_t c = 0; c < n_numbers; ++c) {
-      std::memcpy(row + offsets[n_strings + c], &table.numbers[r][c], sizeof(double));
+    for (const Column& c : columns) {
+      if (c.kind == kString) {
+        std::memcpy(row + c.offset, table.strings[r][c.index].data(), table.strings[r][c.index].size());
+      } else if (c.kind == kNumber) {
+        std::memcpy(row + c.offset, &table.numbers[r][c.index], sizeof(double));
+      } else {
+        std::memcpy(row + c.offset, &table.integers[r][c.index], sizeof(std::int64_t));
+      }
     }
   }
   GuardedWrite(*impl_, "cannot write /summary of " + impl_->Describe(), [&] {
     impl_->RequireWritable("write /summary");
     RequireFreePath(*impl_->file, "/summary", "cannot write /summary", impl_->Describe());
     H5::CompType type(row_size);
-    for (std::size_t c = 0; c < n_strings; ++c) {
-      H5::StrType string_type(H5::PredType::C_S1, widths[c]);
-      string_type.setStrpad(H5T_STR_NULLPAD);
-      string_type.setCset(H5T_CSET_UTF8);
-      type.insertMember(names[c], offsets[c], string_type);
-    }
-    for (std::size_t c = 0; c < n_numbers; ++c) {
-      type.insertMember(names[n_strings + c], offsets[n_strings + c], H5::PredType::NATIVE_DOUBLE);
+    for (const Column& c : columns) {
+      if (c.kind == kString) {
+        H5::StrType string_type(H5::PredType::C_S1, c.width);
+        string_type.setStrpad(H5T_STR_NULLPAD);
+        string_type.setCset(H5T_CSET_UTF8);
+        type.insertMember(c.name, c.offset, string_type);
+      } else {
+        type.insertMember(c.name, c.offset,
+                          c.kind == kNumber ? H5::PredType::NATIVE_DOUBLE : H5::PredType::NATIVE_INT64);
+      }
     }
     const hsize_t dims[1] = {rows};
     H5::DataSet dataset = impl_->file->createDataSet("/summary", type, H5::DataSpace(1, dims));
@@ -958,12 +1058,13 @@ void TraceFile::WriteSummary(const SummaryTable& table) {
 }
 
 void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
-                            const std::string& units) {
+                            const std::string& units, const std::string& columns) {
   const std::string object = NormalizeObjectPath(path, "dataset path");
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
   GuardedWrite(*impl_, "cannot write " + Quote(object) + " to " + impl_->Describe(), [&] {
     impl_->RequireWritable("write " + Quote(object));
     RequireFreePath(*impl_->file, object, "cannot write " + Quote(object), impl_->Describe());
+    CreateGroups(*impl_->file, object, /*itself=*/false);
     const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
     H5::DSetCreatPropList dcpl;
     // Small matrices (gains, tables) live in the object header.
@@ -973,7 +1074,37 @@ void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
                                                      H5::DSetAccPropList::DEFAULT, IntermediateGroups());
     if (m.size() > 0) dataset.write(row_major.data(), H5::PredType::NATIVE_DOUBLE);
     SetStringAttribute(dataset, "units", units);
+    if (!columns.empty()) SetStringAttribute(dataset, "columns", columns);
   });
+}
+
+// A scalar dataset of `file_type` at `path` holding *value (`memory_type`),
+// with `units` (WriteScalar, WriteInteger).
+template <typename T>
+void WriteScalarDataset(TraceFile::Impl& impl, const std::string& path, const H5::PredType& file_type,
+                        const H5::PredType& memory_type, T value, const std::string& units) {
+  const std::string object = NormalizeObjectPath(path, "dataset path");
+  GuardedWrite(impl, "cannot write " + Quote(object) + " to " + impl.Describe(), [&] {
+    impl.RequireWritable("write " + Quote(object));
+    RequireFreePath(*impl.file, object, "cannot write " + Quote(object), impl.Describe());
+    CreateGroups(*impl.file, object, /*itself=*/false);
+    H5::DSetCreatPropList compact;
+    compact.setLayout(H5D_COMPACT);
+    H5::DataSet dataset = impl.file->createDataSet(object, file_type, H5::DataSpace(H5S_SCALAR),
+                                                   compact);
+    dataset.write(&value, memory_type);
+    SetStringAttribute(dataset, "units", units);
+  });
+}
+
+void TraceFile::WriteScalar(const std::string& path, double value, const std::string& units) {
+  WriteScalarDataset(*impl_, path, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE, value,
+                     units);
+}
+
+void TraceFile::WriteInteger(const std::string& path, std::int64_t value, const std::string& units) {
+  WriteScalarDataset(*impl_, path, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, value,
+                     units);
 }
 
 void TraceFile::WriteString(const std::string& path, const std::string& text) {
@@ -981,6 +1112,7 @@ void TraceFile::WriteString(const std::string& path, const std::string& text) {
   GuardedWrite(*impl_, "cannot write " + Quote(object) + " to " + impl_->Describe(), [&] {
     impl_->RequireWritable("write " + Quote(object));
     RequireFreePath(*impl_->file, object, "cannot write " + Quote(object), impl_->Describe());
+    CreateGroups(*impl_->file, object, /*itself=*/false);
     const H5::StrType type = VariableString();
     H5::DataSet dataset = impl_->file->createDataSet(object, type, H5::DataSpace(H5S_SCALAR),
                                                      H5::DSetCreatPropList::DEFAULT,
@@ -1026,6 +1158,7 @@ void TraceFile::CopyFrom(const std::string& source_file, const std::string& sour
     RequireFreePath(*impl_->file, target, "cannot copy to " + Quote(target), impl_->Describe());
     H5::H5File input(source_file, H5F_ACC_RDONLY);
     if (!ObjectExists(input, source)) throw OutputError(what + ": no such object");
+    CreateGroups(*impl_->file, target, /*itself=*/false);
     const H5::LinkCreatPropList lcpl = IntermediateGroups();
     if (H5Ocopy(input.getId(), source.c_str(), impl_->file->getId(), target.c_str(), H5P_DEFAULT,
                 lcpl.getId()) < 0) {
@@ -1188,7 +1321,8 @@ void RunWriter::Finish(const Metrics& metrics, const IntegratorCounters& counter
     state_->RequireWritable("finish");
     state_->FlushOrFail();
     H5::Group& g = *state_->group;
-    H5::Group metrics_group = g.createGroup("metrics");
+    CreateTrackedGroup(g, "metrics");
+    H5::Group metrics_group = g.openGroup("metrics");
     H5::DSetCreatPropList compact;
     compact.setLayout(H5D_COMPACT);
     for (const auto& [name, value] : metrics.Named()) {
@@ -1298,7 +1432,8 @@ std::vector<std::string> TraceReader::ListRuns() const {
   });
 }
 
-std::vector<std::string> TraceReader::ListChildren(const std::string& group) const {
+std::vector<std::string> TraceReader::ListChildren(const std::string& group,
+                                                  bool creation_order) const {
   return Guarded("cannot list " + impl_->Describe(group), [&] {
     const std::string abs = Absolute(group);
     if (!ObjectExists(*impl_->file, abs) ||
@@ -1307,7 +1442,26 @@ std::vector<std::string> TraceReader::ListChildren(const std::string& group) con
     }
     H5::Group g = impl_->file->openGroup(abs);
     std::vector<std::string> names;
-    for (hsize_t i = 0; i < g.getNumObjs(); ++i) names.push_back(g.getObjnameByIdx(i));
+    unsigned tracked = 0;
+    if (creation_order) {
+      const hid_t gcpl = H5Gget_create_plist(g.getId());
+      if (gcpl < 0 || H5Pget_link_creation_order(gcpl, &tracked) < 0) tracked = 0;
+      if (gcpl >= 0) H5Pclose(gcpl);
+    }
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
+      if ((tracked & H5P_CRT_ORDER_INDEXED) == 0) {
+        names.push_back(g.getObjnameByIdx(i));
+        continue;
+      }
+      const ssize_t size = H5Lget_name_by_idx(g.getId(), ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i,
+                                              nullptr, 0, H5P_DEFAULT);
+      std::vector<char> name(size > 0 ? static_cast<std::size_t>(size) + 1 : 1, '\0');
+      if (size < 0 || H5Lget_name_by_idx(g.getId(), ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i,
+                                         name.data(), name.size(), H5P_DEFAULT) < 0) {
+        throw H5::GroupIException("H5Lget_name_by_idx", "cannot list " + impl_->Describe(group));
+      }
+      names.emplace_back(name.data());
+    }
     return names;
   });
 }
@@ -1315,6 +1469,14 @@ std::vector<std::string> TraceReader::ListChildren(const std::string& group) con
 bool TraceReader::Exists(const std::string& path) const {
   return Guarded("cannot look up " + impl_->Describe(path),
                  [&] { return ObjectExists(*impl_->file, Absolute(path)); });
+}
+
+bool TraceReader::IsDataset(const std::string& path) const {
+  return Guarded("cannot look up " + impl_->Describe(path), [&] {
+    const std::string abs = Absolute(path);
+    return abs != "/" && ObjectExists(*impl_->file, abs) &&
+           impl_->file->childObjType(abs) == H5O_TYPE_DATASET;
+  });
 }
 
 bool TraceReader::HasAttribute(const std::string& object, const std::string& name) const {
@@ -1449,10 +1611,12 @@ SummaryTable TraceReader::ReadSummary(const std::string& path) const {
     if (d.getTypeClass() != H5T_COMPOUND) throw OutputError(impl_->Describe(path) + " is not a table");
     const H5::CompType file_type = d.getCompType();
     const int members = file_type.getNmembers();
-    // A memory layout: fixed-length strings as stored, numbers as float64.
+    // A memory layout: fixed-length strings as stored, floating-point
+    // numbers as float64, integers as int64.
+    enum Kind { kString, kNumber, kInteger };
     struct Member {
       std::string name;
-      bool is_string;
+      Kind kind;
       std::size_t offset, size;
     };
     std::vector<Member> layout;
@@ -1460,15 +1624,18 @@ SummaryTable TraceReader::ReadSummary(const std::string& path) const {
     for (int i = 0; i < members; ++i) {
       const unsigned u = static_cast<unsigned>(i);
       const H5T_class_t member_class = file_type.getMemberClass(u);
-      Member m{file_type.getMemberName(u), member_class == H5T_STRING, row_size, sizeof(double)};
-      if (m.is_string) {
+      Member m{file_type.getMemberName(u), kNumber, row_size, sizeof(double)};
+      if (member_class == H5T_STRING) {
+        m.kind = kString;
         const H5::StrType s = file_type.getMemberStrType(u);
         if (s.isVariableStr()) {
           throw OutputError(impl_->Describe(path) + ": variable-length string column " +
                             Quote(m.name) + " is not supported");
         }
         m.size = s.getSize();
-      } else if (member_class != H5T_FLOAT && member_class != H5T_INTEGER) {
+      } else if (member_class == H5T_INTEGER) {
+        m.kind = kInteger;
+      } else if (member_class != H5T_FLOAT) {
         throw OutputError(impl_->Describe(path) + ": column " + Quote(m.name) +
                           " is neither a string nor a number");
       }
@@ -1477,13 +1644,15 @@ SummaryTable TraceReader::ReadSummary(const std::string& path) const {
     }
     H5::CompType memory_type(std::max<std::size_t>(row_size, 1));
     for (const Member& m : layout) {
-      if (m.is_string) {
+      if (m.kind == kString) {
         H5::StrType s(H5::PredType::C_S1, m.size);
         s.setStrpad(H5T_STR_NULLPAD);
         s.setCset(H5T_CSET_UTF8);
         memory_type.insertMember(m.name, m.offset, s);
       } else {
-        memory_type.insertMember(m.name, m.offset, H5::PredType::NATIVE_DOUBLE);
+        memory_type.insertMember(m.name, m.offset,
+                                 m.kind == kNumber ? H5::PredType::NATIVE_DOUBLE
+                                                   : H5::PredType::NATIVE_INT64);
       }
     }
     const hssize_t rows = d.getSpace().getSimpleExtentNpoints();
@@ -1491,24 +1660,33 @@ SummaryTable TraceReader::ReadSummary(const std::string& path) const {
     if (rows > 0) d.read(buffer.data(), memory_type);
     SummaryTable table;
     for (const Member& m : layout) {
-      (m.is_string ? table.string_columns : table.number_columns).push_back(m.name);
+      (m.kind == kString ? table.string_columns
+                         : m.kind == kNumber ? table.number_columns : table.integer_columns)
+          .push_back(m.name);
+      table.order.push_back(m.name);
     }
     for (hssize_t r = 0; r < rows; ++r) {
       const char* row = buffer.data() + static_cast<std::size_t>(r) * row_size;
       std::vector<std::string> strings;
       std::vector<double> numbers;
+      std::vector<std::int64_t> integers;
       for (const Member& m : layout) {
-        if (m.is_string) {
+        if (m.kind == kString) {
           const char* begin = row + m.offset;
           strings.emplace_back(begin, strnlen(begin, m.size));
-        } else {
+        } else if (m.kind == kNumber) {
           double v = 0;
           std::memcpy(&v, row + m.offset, sizeof(double));
           numbers.push_back(v);
+        } else {
+          std::int64_t v = 0;
+          std::memcpy(&v, row + m.offset, sizeof(v));
+          integers.push_back(v);
         }
       }
       table.strings.push_back(std::move(strings));
       table.numbers.push_back(std::move(numbers));
+      if (!table.integer_columns.empty()) table.integers.push_back(std::move(integers));
     }
     return table;
   });

@@ -58,15 +58,21 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The `/summary` table: one row per sweep point. Columns are written in the
-/// order string_columns then number_columns. String cells (the run name, the
-/// swept values as YAML text) become fixed-length UTF-8 strings, numbers
-/// become float64; h5py reads the table as a structured array.
+/// The `/summary` table: one row per sweep point. String cells (the run
+/// name, swept values that are not numbers) become fixed-length UTF-8
+/// strings, numbers float64, integers (sweep_index, status_ok, counters)
+/// int64; h5py reads the table as a structured array. Columns are written in
+/// the order `order` (every column name once) or, when it is empty, string,
+/// then integer, then number columns.
 struct SummaryTable {
   std::vector<std::string> string_columns;
   std::vector<std::string> number_columns;
+  std::vector<std::string> integer_columns;
   std::vector<std::vector<std::string>> strings;  // [row][string column]
   std::vector<std::vector<double>> numbers;       // [row][number column]
+  std::vector<std::vector<std::int64_t>> integers;  // [row][integer column]; may be empty
+                                                    // when there are no integer columns
+  std::vector<std::string> order;  // file order of the columns; empty: see above
 
   /// Number of rows (strings.size(), which must equal numbers.size()).
   std::size_t rows() const { return strings.size(); }
@@ -126,9 +132,18 @@ class TraceFile {
   void WriteSummary(const SummaryTable& table);
 
   /// Writes `m` as a rows×cols float64 dataset at `path` (e.g. "/analysis/K";
-  /// intermediate groups are created) with attribute `units`.
+  /// intermediate groups are created) with attribute `units` and, when
+  /// `columns` is not empty, attribute `columns` (one name per column,
+  /// ", "-separated).
   /// Throws OutputError if the object exists or HDF5 fails.
-  void WriteMatrix(const std::string& path, const Eigen::MatrixXd& m, const std::string& units);
+  void WriteMatrix(const std::string& path, const Eigen::MatrixXd& m, const std::string& units,
+                   const std::string& columns = "");
+
+  /// Writes a scalar float64 (WriteScalar) or int64 (WriteInteger) dataset at
+  /// `path` with attribute `units` (e.g. an analysis' rank). Throws
+  /// OutputError.
+  void WriteScalar(const std::string& path, double value, const std::string& units);
+  void WriteInteger(const std::string& path, std::int64_t value, const std::string& units);
 
   /// Writes `text` as a scalar variable-length UTF-8 string dataset at `path`
   /// (e.g. "/analysis/table1" holding Markdown). Throws OutputError.
@@ -223,10 +238,14 @@ class TraceReader {
   /// Group paths (without the leading '/', e.g. "circle/3") holding a `t`
   /// dataset, in name order, depth first.
   std::vector<std::string> ListRuns() const;
-  /// Names of the objects directly under group `group`, in name order.
-  std::vector<std::string> ListChildren(const std::string& group) const;
+  /// Names of the objects directly under group `group`, in name order or,
+  /// with `creation_order` and a group that tracks it (every group written
+  /// here), in the order they were created.
+  std::vector<std::string> ListChildren(const std::string& group, bool creation_order = false) const;
   /// True if `path` names an object (group or dataset).
   bool Exists(const std::string& path) const;
+  /// True if `path` names a dataset.
+  bool IsDataset(const std::string& path) const;
   /// True if `object` has an attribute `name`.
   bool HasAttribute(const std::string& object, const std::string& name) const;
 
@@ -252,7 +271,8 @@ class TraceReader {
   double ReadNumberAttribute(const std::string& object, const std::string& name) const;
 
   /// `/summary` (or another compound table written by WriteSummary): string
-  /// members go to string_columns, numeric members to number_columns.
+  /// members go to string_columns, integer members to integer_columns,
+  /// floating-point members to number_columns; `order` is the file's order.
   SummaryTable ReadSummary(const std::string& path = "/summary") const;
 
   struct Impl;

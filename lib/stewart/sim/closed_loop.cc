@@ -1,5 +1,6 @@
 #include "stewart/sim/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -43,7 +44,13 @@ RunStatus CheckPose(const PlatformModel& model, const ScenarioConfig& config, co
 }  // namespace
 
 long CountSamples(const ScenarioConfig& config) {
-  return std::lround(config.duration / config.sample_period) + 1;
+  // The last sample t_N = N·Δt may not pass the duration: N = ⌊duration/Δt⌋,
+  // the ratio rounded first when within 1e-9 of an integer (0.3/0.001 is
+  // 299.99999999999994 in floating point, yet 300 samples periods).
+  const double ratio = config.duration / config.sample_period;
+  long n = std::lround(ratio);
+  if (static_cast<double>(n) > ratio + 1e-9 * std::max(1.0, ratio)) --n;
+  return n + 1;
 }
 
 ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,

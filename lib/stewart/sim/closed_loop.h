@@ -58,7 +58,8 @@ struct ClosedLoopResult {
 };
 
 /// Runs `config` (validated first: throws InvalidParameter) from home at rest
-/// over samples k = 0 … round(duration / sample_period), delivering each to
+/// over samples k = 0 … N, N = ⌊duration / sample_period⌋ (t_N ≤ duration;
+/// a ratio within 1e-9 of an integer counts as that integer), delivering each to
 /// `sink` (may be null). Numerical failures are returned in the status. When
 /// `cancel` is non-null and becomes true, the run stops at the next sample
 /// with status quantity "interrupted".

@@ -1,0 +1,23 @@
+// `stewart-run show` and the warnings printed before a run: what a spec will
+// do, computed from the expanded spec alone (nothing is simulated).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stewart/experiment/spec.h"
+
+namespace stewart {
+
+/// The spec's warnings (spec.warnings: a --set every run overrides) and
+/// those about its values: metrics.steady_from at or past the duration
+/// (steady_angle_error is then NaN). One line each, without a prefix.
+std::vector<std::string> SpecWarnings(const ExperimentSpec& spec);
+
+/// What `stewart-run show` prints: the spec file, its name, the output path,
+/// the table of runs / sweep points (position, name, seed, samples, swept
+/// values) and the resolved YAML of each base run (of its first point, for a
+/// sweep).
+std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path);
+
+}  // namespace stewart
