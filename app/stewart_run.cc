@@ -143,10 +143,10 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
       file.WriteMatrix(g + "controllability_rank",
                        Eigen::MatrixXd::Constant(1, 1, r.controllability.rank), "1");
       file.WriteMatrix(g + "controllability_indices", indices, "1");
-      file.WriteMatrix(g + "K", r.design.K, "N/m, N/rad, N s/m, N s/rad");
       file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)");
       file.WriteMatrix(g + "observability_rank_added", ranks, "1");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
+      stewart::StoreLinearModel(file, g, r);  // A, D, K, P, unobservable directions
     }
     file.Commit();
     std::cout << "wrote " << output << "\n";

@@ -82,6 +82,23 @@ class BadInput(unittest.TestCase):
         ("name: x\nruns:\n  - {name: a}\n", "runs.b", 0, ["--set", "runs.b.seed=2"]),  # unknown run
         ("name: x\n", "sensors.point_sd", 0, ["--set", "sensors.point_sd=0.1"]),       # unknown --set key
         ("name: x\n", "duration", 0, ["--set", "duration=[1"]),                         # bad --set value
+        # issue 14: design model, sensors, actuator lag, LQR
+        ("name: x\ndesign:\n  mas: 1.6\n", "design.mas", 3, []),            # unknown design key
+        ("name: x\ndesign:\n  mass: -1\n", "design.mass", 3, []),
+        ("name: x\ndesign:\n  inertia: [1, 2]\n", "design.inertia", 3, []),  # wrong length
+        ("name: x\nsensors:\n  leg_length_resolution: -1e-6\n",
+         "sensors.leg_length_resolution", 3, []),
+        ("name: x\nsensors:\n  delay: 1.5\n", "sensors.delay", 3, []),      # non-integer delay
+        ("name: x\nsensors:\n  delay: -1\n", "sensors.delay", 3, []),
+        ("name: x\nactuator:\n  time_constant: -0.01\n", "actuator.time_constant", 3, []),
+        ("name: x\ncontroller:\n  kind: pid\n", "controller.kind", 3, []),  # unknown kind
+        ("name: x\ncontroller:\n  kind: lqr\n  lqr:\n    input_weights: [1, 1, 1]\n",
+         "controller.lqr.input_weights", 5, []),                                # wrong length
+        ("name: x\ncontroller:\n  kind: lqr\n  lqr:\n"
+         "    state_weights: [1, 1, 1, 1, 1, 1, 1, -1, 1, 1, 1, 1]\n",
+         "controller.lqr.state_weights[7]", 5, []),                             # negative weight
+        ("name: x\ncontroller:\n  kind: lqr\n  lqr:\n    input_weights: [1, 1, 0, 1, 1, 1]\n",
+         "controller.lqr.input_weights[2]", 5, []),                             # zero input weight
     ]
 
     def test_catalogue(self):
@@ -300,6 +317,40 @@ class Cli(unittest.TestCase):
         with h5py.File(out) as f:
             ranks = f["observability/analysis/observability_rank_added"][()]
             self.assertEqual(ranks.sum(axis=0).tolist(), [18, 18, 15, 17, 16, 18])
+
+    def test_analyze_stores_the_linear_model_that_scipy_confirms(self):
+        import scipy.linalg
+        d = Folder(self)
+        spec = d.write("lqr.yaml", "name: lqr\ncontroller:\n  kind: lqr\n"
+                       "  lqr: {state_weights: [50, 60, 70, 80, 90, 100, 1, 2, 3, 4, 5, 6],"
+                       " input_weights: [1, 2, 3, 1, 2, 3]}\ndesign: {mass: 1.7}\n")
+        out = os.path.join(d.path, "a.h5")
+        p = run(["analyze", spec, "-o", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("the design model (design.*)", p.stdout)
+        with h5py.File(out) as f:
+            g = f["lqr/analysis"]
+            A, D, K, P = (g[k][()] for k in ("A", "D", "K", "P"))
+            for k in ("A", "D", "K", "P"):
+                self.assertTrue(g[k].attrs["units"])
+            null_f = g["unobservable_directions/unobserved_f"][()]
+        self.assertEqual((A.shape, D.shape, K.shape, P.shape), ((12, 12), (12, 6), (6, 12), (12, 12)))
+        # Built on the design mass: each leg pushes along its unit vector, so
+        # every column of D's tdot rows has norm 1/m_design (1.7 kg, not 1.5).
+        np.testing.assert_allclose(np.linalg.norm(D[6:9], axis=0), 1 / 1.7, rtol=1e-12)
+        Q = np.diag([50, 60, 70, 80, 90, 100, 1, 2, 3, 4, 5, 6.0])
+        R = np.diag([1, 2, 3, 1, 2, 3.0])
+        P_scipy = scipy.linalg.solve_continuous_are(A, D, Q, R)
+        # Two solvers (Newton–Kleinman here, Schur in SciPy) agree to rounding
+        # of a 12-state problem (~1e-12 relative); 1e-8 leaves margin.
+        self.assertLess(np.abs(P - P_scipy).max(), 1e-8 * np.abs(P_scipy).max())
+        K_scipy = -np.linalg.solve(R, D.T @ P_scipy)
+        self.assertLess(np.abs(K - K_scipy).max(), 1e-8 * np.abs(K_scipy).max())
+        self.assertLess(np.linalg.eigvals(A + D @ K).real.max(), 0)
+        # Without the point sensor and with f != 0, only r along f is unobservable.
+        f = np.array([1, -0.5, 7.0])
+        self.assertEqual(null_f.shape, (18, 1))
+        self.assertAlmostEqual(abs(null_f[15:18, 0] @ f) / np.linalg.norm(f), 1.0, places=9)
 
 
 SWEEP = ("name: sw\nduration: 0.3\nforce: {on: 0.1, off: 0.2}\n"

@@ -8,7 +8,10 @@
 
 namespace stewart {
 
-void ControllerOptions::Validate() const { ValidatePoles(poles); }
+void ControllerOptions::Validate() const {
+  ValidatePoles(poles);
+  if (kind == Kind::kLqr) lqr.Validate();
+}
 
 namespace {
 
@@ -27,6 +30,9 @@ LinearController::LinearController(const PlatformModel& model, const ControllerO
       operating_point_(CalcOperatingPoint(model_)) {
   const PlantJacobians jac = LinearizeAtOperatingPoint(model_);
   design_ = PlacePoles(jac.A, jac.D, options_.poles);
+  if (options_.kind == ControllerOptions::Kind::kLqr) {
+    lqr_ = DesignLqr(jac.A, jac.D, options_.lqr, design_.K);
+  }
 }
 
 Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const {
@@ -47,7 +53,7 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const
     feedforward = -lu.solve(wrench);
   }
   if (u_ff != nullptr) *u_ff = feedforward;
-  return operating_point_.u0 + design_.K * delta_chi + feedforward;
+  return operating_point_.u0 + K() * delta_chi + feedforward;
 }
 
 }  // namespace stewart

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include "stewart/control/linearization.h"
+#include "stewart/control/lqr.h"
 #include "stewart/control/pole_placement.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
@@ -13,14 +15,21 @@ namespace stewart {
 
 /// User-facing controller settings.
 struct ControllerOptions {
+  /// kPolePlacement: the paper's pole placement (poles); kLqr: the LQR of
+  /// control/lqr.h (lqr weights), started from the pole-placement gain.
+  enum class Kind { kPolePlacement, kLqr };
+  Kind kind = Kind::kPolePlacement;
   /// Closed-loop poles (λ₁, λ₂) of every axis (1/s): each axis obeys
   /// q̈ − (λ₁+λ₂) q̇ + λ₁λ₂ q = wrench/inertia. The paper uses (−2, −3).
   std::array<double, 2> poles{-2.0, -3.0};
   /// Cancel the estimated external wrench with −B(q̂)⁻¹ [f̂; r̂ × f̂].
   bool feedforward = true;
+  /// Q and R of the LQR (kind kLqr only).
+  LqrWeights lqr;
 
   /// Throws InvalidParameter("controller.poles", …) unless both poles are
-  /// finite and strictly negative.
+  /// finite and strictly negative, and, for kLqr, for bad weights (see
+  /// LqrWeights::Validate).
   void Validate() const;
 };
 
@@ -42,8 +51,10 @@ class LinearController {
   /// on and B(q̂) is singular (an estimate at a singular pose).
   Vector6d Compute(const Vector18d& x_hat, Vector6d* u_ff = nullptr) const;
 
-  /// State-feedback gain (6×12).
-  const Mat<double, 6, 12>& K() const { return design_.K; }
+  /// State-feedback gain (6×12): the pole placement's, or the LQR's.
+  const Mat<double, 6, 12>& K() const { return lqr_ ? lqr_->K : design_.K; }
+  /// The LQR design (kind kLqr), else empty.
+  const std::optional<LqrDesign>& lqr() const { return lqr_; }
   /// Hover forces at home (6, N).
   const Vector6d& u0() const { return operating_point_.u0; }
   /// Reference state [q₀; 0] (12).
@@ -57,6 +68,7 @@ class LinearController {
   ControllerOptions options_;
   OperatingPoint operating_point_;
   PolePlacement design_;
+  std::optional<LqrDesign> lqr_;
 };
 
 }  // namespace stewart

@@ -76,6 +76,14 @@ void SensorOptions::Validate() const {
   if (!std::isfinite(point_std) || point_std < 0) {
     throw InvalidParameter("sensors.point_std", "must be finite and >= 0, got " + Str(point_std));
   }
+  if (!std::isfinite(leg_length_resolution) || leg_length_resolution < 0) {
+    throw InvalidParameter("sensors.leg_length_resolution",
+                           "must be finite and >= 0 (0: none), got " + Str(leg_length_resolution));
+  }
+  if (delay < 0) {
+    throw InvalidParameter("sensors.delay",
+                           "must be a whole number of samples >= 0, got " + std::to_string(delay));
+  }
 }
 
 PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps)

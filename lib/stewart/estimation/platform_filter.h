@@ -54,9 +54,17 @@ struct EstimatorOptions {
 struct SensorOptions {
   double leg_length_std = 1e-5;  // σ_l, m, each of the six leg lengths
   double point_std = 1e-3;       // σ_r, m, each coordinate of the force point
+  /// Encoder quantum (m): the truth reports res·round((l + noise)/res); 0:
+  /// none. The filter is not told (its R stays σ_l²).
+  double leg_length_resolution = 0.0;
+  /// Measurement delay in whole samples: y_k is the measurement of t_{k−d}
+  /// (the first d samples repeat y₀). The filter is not told.
+  int delay = 0;
 
-  /// Throws InvalidParameter ("sensors.leg_length_std", "sensors.point_std")
-  /// for a negative or non-finite std. Zero is allowed (a noiseless truth).
+  /// Throws InvalidParameter ("sensors.leg_length_std", "sensors.point_std",
+  /// "sensors.leg_length_resolution", "sensors.delay") for a negative or
+  /// non-finite std or resolution, or a negative delay. Zero is allowed (a
+  /// noiseless, exact, immediate truth).
   void Validate() const;
 };
 

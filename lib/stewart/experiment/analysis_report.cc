@@ -5,34 +5,75 @@
 
 #include "stewart/control/controller.h"
 #include "stewart/control/linearization.h"
+#include "stewart/io/hdf5_writer.h"
 
 namespace stewart {
+namespace {
+
+const char* const kStateNames[18] = {"x",  "y",  "z",  "θx", "θy", "θz", "ẋ",  "ẏ",  "ż",
+                                     "ωx", "ωy", "ωz", "fx", "fy", "fz", "rx", "ry", "rz"};
+
+void FormatMatrix(std::ostringstream& os, const Eigen::MatrixXd& m) {
+  char buf[32];
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) {
+      std::snprintf(buf, sizeof buf, "%11.4f", m(i, j));
+      os << buf;
+    }
+    os << "\n";
+  }
+}
+
+}  // namespace
 
 AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
   config.Validate();
-  const PlatformModel model(config.platform);
-  const PlantJacobians J = LinearizeAtOperatingPoint(model);
+  const PlatformModel model(config.DesignPlatform());
+  const LinearController controller(model, config.controller);
   AnalysisReport report;
-  report.controllability = AnalyzeControllability(J.A, J.D);
-  report.design = PlacePoles(J.A, J.D, config.controller.poles);
-  report.closed_loop_eigenvalues = report.design.closed_loop_eigenvalues;
+  report.design_differs = config.design.has_value();
+  report.linear_model = LinearizeAtOperatingPoint(model);
+  report.controllability = AnalyzeControllability(report.linear_model.A, report.linear_model.D);
+  report.design = controller.design();
+  report.lqr = controller.lqr();
+  report.K = controller.K();
+  report.closed_loop_eigenvalues = report.lqr ? report.lqr->closed_loop_eigenvalues
+                                              : report.design.closed_loop_eigenvalues;
   const Vector3d f = config.force.vector.isZero(0.0) ? Vector3d(1, -0.5, 7) : config.force.vector;
   report.observability = ReproduceTable1(model, f, config.force.point.At(0.0));
   return report;
 }
 
+std::string CaseName(const ObservabilityCase& c) {
+  std::string name;
+  switch (c.observation) {
+    case PointObservation::kObserved:
+      name = "observed";
+      break;
+    case PointObservation::kUnobserved:
+      name = "unobserved";
+      break;
+    case PointObservation::kOnlyX:
+      name = "only_rx";
+      break;
+  }
+  return name + (c.with_force ? "_f" : "_f0");
+}
+
 std::string FormatAnalysis(const AnalysisReport& r) {
   std::ostringstream os;
   char buf[128];
+  os << "Model: " << (r.design_differs ? "the design model (design.*)" : "the platform")
+     << ", the one the controller and the filter are built on\n\n";
   os << "Controllability at home (u = u0): rank " << r.controllability.rank << " of 12, indices";
   for (int mu : r.controllability.indices) os << " " << mu;
-  os << "\n\nGain K (6x12; columns t, theta, tdot, omega):\n";
-  for (int i = 0; i < 6; ++i) {
-    for (int j = 0; j < 12; ++j) {
-      std::snprintf(buf, sizeof buf, "%11.4f", r.design.K(i, j));
-      os << buf;
-    }
-    os << "\n";
+  os << "\n\nGain K (6x12; columns t, theta, tdot, omega; "
+     << (r.lqr ? "LQR" : "pole placement") << "):\n";
+  FormatMatrix(os, r.K);
+  if (r.lqr) {
+    std::snprintf(buf, sizeof buf, "%.3g", r.lqr->residual);
+    os << "\nLQR: P solves A'P + PA - PDR^-1D'P + Q = 0, residual " << buf << " (Frobenius), "
+       << r.lqr->iterations << " Newton-Kleinman iterations\n";
   }
   os << "\nClosed-loop eigenvalues of A + DK (1/s):";
   for (Eigen::Index k = 0; k < r.closed_loop_eigenvalues.size(); ++k) {
@@ -42,7 +83,42 @@ std::string FormatAnalysis(const AnalysisReport& r) {
   }
   os << "\n\nObservability (rank added by each block row; paper's Table 1):\n\n"
      << FormatTable1(r.observability);
+  os << "\nUnobservable directions (orthonormal basis of the null space of [H; HA; HA²],\n"
+        "filter state x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz;\n"
+        "entries below 1e-9 omitted):\n";
+  for (const ObservabilityCase& c : r.observability) {
+    const Eigen::MatrixXd& N = c.unobservable_directions;
+    os << "  " << CaseName(c) << ":" << (N.cols() == 0 ? " none" : "") << "\n";
+    for (Eigen::Index j = 0; j < N.cols(); ++j) {
+      os << "    [";
+      bool first = true;
+      for (int i = 0; i < 18; ++i) {
+        if (std::abs(N(i, j)) < 1e-9) continue;
+        std::snprintf(buf, sizeof buf, "%s%+.4f %s", first ? "" : ", ", N(i, j), kStateNames[i]);
+        os << buf;
+        first = false;
+      }
+      os << "]\n";
+    }
+  }
   return os.str();
+}
+
+void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisReport& r) {
+  file.WriteMatrix(group + "A", r.linear_model.A,
+                   "SI: entry (i, j) in (unit of d chi_i/dt)/(unit of chi_j); chi = t (m), theta "
+                   "(rad), tdot (m/s), omega (rad/s)");
+  file.WriteMatrix(group + "D", r.linear_model.D, "SI: 1/kg (tdot rows: m/s^2 per N), 1/(kg m) (omega rows: rad/s^2 per N), 0 elsewhere");
+  file.WriteMatrix(group + "K", r.K, "N/m, N/rad, N s/m, N s/rad");
+  if (r.lqr) {
+    file.WriteMatrix(group + "P", r.lqr->P,
+                     "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2");
+  }
+  for (const ObservabilityCase& c : r.observability) {
+    file.WriteMatrix(group + "unobservable_directions/" + CaseName(c), c.unobservable_directions,
+                     "1 (orthonormal columns; rows x, y, z, thx, thy, thz, vx, vy, vz, wx, wy, "
+                     "wz, fx, fy, fz, rx, ry, rz)");
+  }
 }
 
 }  // namespace stewart

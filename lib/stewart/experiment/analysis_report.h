@@ -1,32 +1,51 @@
 // `stewart-run analyze`: the linearisation at the operating point of a run —
 // controllability rank and indices, the gain K, the closed-loop eigenvalues
-// and the observability table of the paper's Table 1.
+// and the observability table of the paper's Table 1 — all of the run's
+// design model (design.*, by default the platform).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "stewart/control/analysis.h"
+#include "stewart/control/lqr.h"
 #include "stewart/control/pole_placement.h"
+#include "stewart/model/augmented_model.h"
 #include "stewart/sim/scenario.h"
 
 namespace stewart {
 
+class TraceFile;
+
 struct AnalysisReport {
+  bool design_differs = false;  // the run's design model is not its platform
+  PlantJacobians linear_model;  // A (12×12), D (12×6) of the design model at (χ₀, u₀)
   ControllabilityReport controllability;
-  PolePlacement design;
+  PolePlacement design;                          // the pole placement (always computed)
+  std::optional<LqrDesign> lqr;                  // controller.kind: lqr
+  Mat<double, 6, 12> K;                          // the controller's gain (LQR's or poles')
   Eigen::VectorXcd closed_loop_eigenvalues;      // eig(A + DK), 1/s
   std::vector<ObservabilityCase> observability;  // Table 1's six cases
 };
 
-/// Linearises the run's platform at home with u = u₀ and analyses it; the
-/// observability cases use the run's force vector (or the paper's when the
-/// run's is zero) at the force point at t = 0.
+/// Linearises the run's design model at home with u = u₀ and analyses it;
+/// the observability cases use the run's force vector (or the paper's when
+/// the run's is zero) at the force point at t = 0.
 AnalysisReport AnalyzeScenario(const ScenarioConfig& config);
 
 /// Readable tables of the report (plain text with Markdown tables).
 std::string FormatAnalysis(const AnalysisReport& report);
+
+/// Dataset names of the Table 1 cases under analysis/unobservable_directions/
+/// ("observed_f0", "observed_f", "unobserved_f0", …).
+std::string CaseName(const ObservabilityCase& c);
+
+/// Writes the linear model under `group` (e.g. "/run/analysis/"): A, D, K,
+/// P (LQR only) and unobservable_directions/<case> (18×k, columns of an
+/// orthonormal basis in filter-state order), each with `units`.
+void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisReport& report);
 
 }  // namespace stewart

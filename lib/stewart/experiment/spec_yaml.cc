@@ -201,6 +201,7 @@ struct KeySpec {
   int (*get_choice)(const Resolved&) = nullptr;
   void (*set_choice)(Resolved&, int) = nullptr;
   PointPath applies = PointPath::kAny;  // force.point keys of one path only
+  bool design = false;  // a design.* key: `reals` etc. address config.platform of a view (below)
 };
 
 KeySpec Key(std::string key, Kind kind, std::string unit, std::string meaning) {
@@ -275,6 +276,16 @@ std::vector<KeySpec> MakeKeyTable() {
                     [](Resolved& r) { return r.config.platform.inertia.data(); }));
   t.push_back(Real("platform.gravity", "m/s²", "gravitational acceleration, along −z",
                    [](Resolved& r) { return &r.config.platform.gravity; }));
+  // design.*: the same keys for the model of the controller and the filter.
+  for (std::size_t i = 0, n = t.size(); i < n; ++i) {
+    if (t[i].key.rfind("platform.", 0) != 0) continue;
+    KeySpec k = t[i];
+    k.key = "design." + k.key.substr(9);
+    k.meaning = "design model (controller and filter): " + k.meaning + "; missing: the run's " +
+                t[i].key;
+    k.design = true;
+    t.push_back(k);
+  }
   {
     KeySpec k = Key("plant.method", Kind::kChoice, "",
                     "CVODE method: bdf (BDF, Newton, dense Jacobian) or adams (Adams–Moulton, "
@@ -301,6 +312,23 @@ std::vector<KeySpec> MakeKeyTable() {
     k.flag = [](Resolved& r) { return &r.config.controller.feedforward; };
     t.push_back(k);
   }
+  {
+    KeySpec k = Key("controller.kind", Kind::kChoice, "",
+                    "state feedback: pole-placement (controller.poles) or lqr (controller.lqr.*, "
+                    "K = −R⁻¹DᵀP)");
+    k.choices = {"pole-placement", "lqr"};  // in the order of ControllerOptions::Kind
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.controller.kind); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.controller.kind = static_cast<ControllerOptions::Kind>(v);
+    };
+    t.push_back(k);
+  }
+  t.push_back(Reals("controller.lqr.state_weights", 12, "1/(state unit)²",
+                    "(lqr) diagonal of Q, order t, θ, ṫ, ω; pose weights > 0, velocity weights ≥ 0",
+                    [](Resolved& r) { return r.config.controller.lqr.state_weights.data(); }));
+  t.push_back(Reals("controller.lqr.input_weights", 6, "1/N²",
+                    "(lqr) diagonal of R, legs 1…6, each > 0",
+                    [](Resolved& r) { return r.config.controller.lqr.input_weights.data(); }));
   t.push_back(Real("estimator.process_std.position", "m",
                    "per-step process-noise std of the position",
                    [](Resolved& r) { return &r.config.estimator.process_std.position; }));
@@ -345,6 +373,14 @@ std::vector<KeySpec> MakeKeyTable() {
   t.push_back(Real("sensors.point_std", "m",
                    "noise std of each coordinate of the measured force point",
                    [](Resolved& r) { return &r.config.sensors.point_std; }));
+  t.push_back(Real("sensors.leg_length_resolution", "m",
+                   "encoder quantum: measured l = res·round((l + noise)/res); 0: none (the "
+                   "filter is not told)",
+                   [](Resolved& r) { return &r.config.sensors.leg_length_resolution; }));
+  t.push_back(Int("sensors.delay", "samples",
+                  "measurement delay: y_k is the measurement of t_(k−d), the first d samples "
+                  "repeat y_0 (the filter is not told)",
+                  [](Resolved& r) { return &r.config.sensors.delay; }));
   t.push_back(Reals("force.vector", 3, "N", "external force, base-frame axes",
                     [](Resolved& r) { return r.config.force.vector.data(); }));
   t.push_back(Real("force.on", "s", "time the force switches on",
@@ -400,6 +436,9 @@ std::vector<KeySpec> MakeKeyTable() {
                          "longest leg length of the stroke range; a longer leg stops the run; "
                          "null or .inf: none",
                          [](Resolved& r) { return &r.config.actuator.stroke_max; }));
+  t.push_back(Real("actuator.time_constant", "s",
+                   "first-order lag τ u̇ = u_cmd − u of each leg force, u(0) = u₀; 0: ideal",
+                   [](Resolved& r) { return &r.config.actuator.time_constant; }));
   t.push_back(Real("monitor.nis_limit", "1",
                    "NIS above which the filter counts as diverging (default 100 × the 99.9% "
                    "quantile of χ²(9))",
@@ -606,7 +645,26 @@ long long DecodeInteger(const YAML::Node& node, const std::string& key, const Lo
   return v;
 }
 
+// A design.* key reads and writes the platform of a view whose platform is
+// the run's design model (the platform until a design key is given).
+KeySpec AsPlatformKey(const KeySpec& spec) {
+  KeySpec k = spec;
+  k.design = false;
+  return k;
+}
+Resolved DesignView(const Resolved& r) {
+  Resolved view;
+  view.config.platform = r.config.DesignPlatform();
+  return view;
+}
+
 void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
+  if (spec.design) {
+    Resolved view = DesignView(r);
+    DecodeLeaf(AsPlatformKey(spec), leaf, view);
+    r.config.design = view.config.platform;
+    return;
+  }
   const YAML::Node& node = leaf.value;
   const Location loc = LocationOf(leaf);
   switch (spec.kind) {
@@ -720,6 +778,10 @@ Resolved Decode(const Layer& leaves) {
 // Resolved → YAML.
 
 YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
+  if (spec.design) {
+    Resolved view = DesignView(r);
+    return SerializeValue(AsPlatformKey(spec), view);
+  }
   switch (spec.kind) {
     case Kind::kText:
       return YAML::Node(*spec.text(r));
@@ -1146,6 +1208,16 @@ void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallbac
   try {
     r.config.Validate();
     const PlatformModel model(r.config.platform);  // also checks the legs at the home pose
+    if (r.config.controller.kind == ControllerOptions::Kind::kLqr) {
+      // The LQR design can fail only through its weights (checked above) or
+      // its accuracy: build it now, so that a failure is bad input.
+      try {
+        const LinearController controller(PlatformModel(r.config.DesignPlatform()),
+                                          r.config.controller);
+      } catch (const std::runtime_error& e) {
+        throw InvalidParameter("controller.lqr.state_weights", e.what());
+      }
+    }
   } catch (const InvalidParameter& e) {
     std::string message = e.what();
     const std::string prefix = e.field() + ": ";

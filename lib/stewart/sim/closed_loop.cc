@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "stewart/model/kinematics.h"
+#include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/sensors.h"
 
 namespace stewart {
@@ -61,14 +62,17 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   chi0.head<6>() = model.home();
   CvodePlant plant(model, config.plant, chi0, 0.0);
   SensorSimulator sensors(model, config.sensors, config.seed);
-  const LinearController controller(model, config.controller);
+  // The controller and the filter know the design model, the plant is `platform`.
+  const PlatformModel design(config.DesignPlatform());
+  const LinearController controller(design, config.controller);
+  ActuatorLag actuator(config.actuator.time_constant, controller.u0());
 
   ClosedLoopResult result;
   RunStatus& status = result.status;
   long nis_run = 0;  // consecutive samples with the NIS above its limit
   Sample s;
   s.y = sensors.Measure(chi0, load.point(0.0));
-  PlatformEkf ekf = MakePlatformEkf(model, config.estimator, config.sensors, s.y);
+  PlatformEkf ekf = MakePlatformEkf(design, config.estimator, config.sensors, s.y);
   for (long k = 0; k < n_samples; ++k) {
     s.index = k;
     s.t = static_cast<double>(k) * dt;
@@ -126,7 +130,9 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     if (sink != nullptr) sink->OnSample(s);
     ++result.samples;
     if (k + 1 < n_samples) {
-      const PlantStatus ps = plant.Advance(static_cast<double>(k + 1) * dt, s.u, load);
+      const PlantStatus ps =
+          plant.Advance(static_cast<double>(k + 1) * dt, actuator.Hold(s.u, s.t), load);
+      actuator.Advance(s.u, dt);
       if (!ps.ok) {
         status = {false, ps.time, "plant", ps.flag_name + ": " + ps.message};
         break;

@@ -373,7 +373,7 @@ struct CvodePlant::Impl {
     Vector3d f, r;
     if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
     Eigen::Map<Vector12d> chi_dot(ydot);
-    chi_dot = CalcStateDerivative(model, Vector12d(chi), u, f, r);
+    chi_dot = CalcStateDerivative(model, Vector12d(chi), lagged ? input.At(t) : u, f, r);
     return chi_dot.allFinite() ? kRhsOk : kRhsRecoverable;
   }
 
@@ -391,7 +391,8 @@ struct CvodePlant::Impl {
     if (!chi.allFinite()) return kRhsRecoverable;
     Vector3d f, r;
     if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
-    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), u, f, r).leftCols<kN>();
+    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), lagged ? input.At(t) : u, f, r)
+               .leftCols<kN>();
     return jac->allFinite() ? kRhsOk : kRhsRecoverable;
   }
 
@@ -508,6 +509,8 @@ struct CvodePlant::Impl {
   // Inputs of the current Advance call, read by the RHS. `load` points to the
   // caller's object only for the duration of the call.
   Vector6d u = Vector6d::Zero();
+  LaggedInput input;    // the lagged forces u(t) when `lagged` (u is then input.u_cmd)
+  bool lagged = false;  // τ > 0: the RHS evaluates input.At(t) instead of u
   bool u_finite = true;
   const ExternalLoad* load = nullptr;
   double piece_last = 0;  // nextafter(b, a): the last instant of the piece
@@ -533,6 +536,10 @@ CvodePlant::CvodePlant(CvodePlant&&) noexcept = default;
 CvodePlant& CvodePlant::operator=(CvodePlant&&) noexcept = default;
 
 PlantStatus CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad& load) {
+  return Advance(t1, LaggedInput{u, u, impl_->time, 0.0}, load);
+}
+
+PlantStatus CvodePlant::Advance(double t1, const LaggedInput& input, const ExternalLoad& load) {
   Impl& impl = *impl_;
   if (!(std::isfinite(t1) && t1 >= impl.time)) {
     throw std::invalid_argument("CvodePlant::Advance: t1 = " + std::to_string(t1) +
@@ -543,8 +550,10 @@ PlantStatus CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad
   }
   if (t1 == impl.time) return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", t1, {}};
 
-  impl.u = u;
-  impl.u_finite = u.allFinite();
+  impl.u = input.u_cmd;
+  impl.input = input;
+  impl.lagged = input.time_constant > 0;
+  impl.u_finite = input.u_cmd.allFinite() && (!impl.lagged || input.u_start.allFinite());
   impl.load = &load;
   // Never leave a dangling pointer to the caller's load, whatever happens.
   struct LoadReset {

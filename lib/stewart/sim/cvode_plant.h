@@ -11,6 +11,7 @@
 
 #include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
+#include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/external_load.h"
 
 namespace stewart {
@@ -113,6 +114,12 @@ class CvodePlant {
   /// Throws std::invalid_argument if t1 < time() or `load` has an empty
   /// function; rethrows an exception thrown by load.force/load.point.
   PlantStatus Advance(double t1, const Vector6d& u, const ExternalLoad& load);
+
+  /// The same under the time-varying leg forces input.At(t) of a first-order
+  /// actuator lag (sim/actuator_lag.h); input.t_start is normally time().
+  /// With input.time_constant = 0 this is Advance(t1, input.u_cmd, load),
+  /// bit for bit.
+  PlantStatus Advance(double t1, const LaggedInput& input, const ExternalLoad& load);
 
   /// Restarts from state `chi` at time `t` (s); counters keep accumulating.
   /// Throws InvalidParameter if `chi` or `t` is not finite.

@@ -60,8 +60,22 @@ ExternalLoad ForceProfile::MakeLoad(double dt) const {
   return load;
 }
 
+void ValidateDesignPlatform(const PlatformParameters& design) {
+  try {
+    const PlatformModel model(design);
+  } catch (const InvalidParameter& e) {
+    std::string field = e.field();
+    if (field.rfind("platform", 0) == 0) field.replace(0, 8, "design");
+    std::string message = e.what();
+    const std::string prefix = e.field() + ": ";
+    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+    throw InvalidParameter(field, message);
+  }
+}
+
 void ScenarioConfig::Validate() const {
   platform.Validate();
+  if (design) ValidateDesignPlatform(*design);
   plant.Validate();
   controller.Validate();
   estimator.Validate();
@@ -87,6 +101,10 @@ void ScenarioConfig::Validate() const {
     throw InvalidParameter("actuator.stroke_max", "must exceed actuator.stroke_min = " +
                                                       Str(actuator.stroke_min) + ", got " +
                                                       Str(actuator.stroke_max));
+  }
+  if (!std::isfinite(actuator.time_constant) || actuator.time_constant < 0) {
+    throw InvalidParameter("actuator.time_constant",
+                           "must be finite and >= 0 (0: ideal), got " + Str(actuator.time_constant));
   }
   RequirePositive("monitor.nis_limit", monitor.nis_limit);
   RequirePositive("monitor.nis_window", monitor.nis_window);

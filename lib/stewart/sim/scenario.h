@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ struct ActuatorLimits {
   double force_limit = std::numeric_limits<double>::infinity();  // N, |u_i| ≤ limit
   double stroke_min = 0.0;                                        // m, shortest leg length
   double stroke_max = std::numeric_limits<double>::infinity();    // m, longest leg length
+  /// First-order lag τ u̇ = u_cmd − u of every leg force (s; 0: ideal, the
+  /// command acts at once). See sim/actuator_lag.h.
+  double time_constant = 0.0;
 };
 
 /// When a run counts as numerically failed (besides integrator failures and
@@ -66,7 +70,10 @@ struct FailureMonitor {
 
 /// Everything one closed-loop run needs.
 struct ScenarioConfig {
-  PlatformParameters platform;
+  PlatformParameters platform;  // the plant (and the sensors' geometry)
+  /// The model the controller (u₀, A, D, K) and the filter are built on;
+  /// empty: the platform itself (see DesignPlatform).
+  std::optional<PlatformParameters> design;
   PlantOptions plant;
   ControllerOptions controller;
   EstimatorOptions estimator;
@@ -83,7 +90,15 @@ struct ScenarioConfig {
   /// (non-positive duration or sample period, on ≥ off, non-finite force, a
   /// circle with non-positive radius or period, and each sub-struct's own).
   void Validate() const;
+
+  /// The design model: `design` if set, else `platform`.
+  const PlatformParameters& DesignPlatform() const { return design ? *design : platform; }
 };
+
+/// Validates `design` as PlatformParameters and builds its model (legs at the
+/// home pose), rethrowing InvalidParameter with the field renamed
+/// "platform.X" → "design.X".
+void ValidateDesignPlatform(const PlatformParameters& design);
 
 /// The paper's experiments (MODEL.md "Scenarios"): "step-without-feedforward"
 /// (Fig. 6), "step-with-feedforward" (Figs. 7–9), "circle" (Figs. 10–12) and

@@ -1,5 +1,7 @@
 #include "stewart/sim/sensors.h"
 
+#include <cmath>
+
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
@@ -16,7 +18,13 @@ Vector9d SensorSimulator::Measure(const Vector12d& chi, const Vector3d& r) {
   y.segment<3>(measurement::kPoint) = r;
   for (int i = 0; i < 6; ++i) y(i) += options_.leg_length_std * normal_(generator_);
   for (int i = 6; i < 9; ++i) y(i) += options_.point_std * normal_(generator_);
-  return y;
+  if (const double res = options_.leg_length_resolution; res > 0) {
+    for (int i = 0; i < 6; ++i) y(i) = res * std::round(y(i) / res);
+  }
+  if (options_.delay == 0) return y;
+  pending_.push_back(y);
+  if (static_cast<long>(pending_.size()) > static_cast<long>(options_.delay) + 1) pending_.pop_front();
+  return pending_.front();
 }
 
 }  // namespace stewart

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <random>
 
 #include "stewart/estimation/platform_filter.h"
@@ -19,10 +20,14 @@ class SensorSimulator {
   /// a σ see the same noise, scaled.
   SensorSimulator(const PlatformModel& model, const SensorOptions& options, std::uint64_t seed);
 
-  /// y at the true plant state χ (12) with the true force point r (m, W).
+  /// y at the true plant state χ (12) with the true force point r (m, W):
+  /// the leg lengths quantised after the noise when
+  /// options.leg_length_resolution > 0, and, with options.delay = d > 0, the
+  /// measurement taken d calls earlier (the first d calls repeat the first).
   Vector9d Measure(const Vector12d& chi, const Vector3d& r);
 
  private:
+  std::deque<Vector9d> pending_;  // the last delay + 1 measurements, oldest first
   PlatformModel model_;
   SensorOptions options_;
   std::mt19937_64 generator_;
