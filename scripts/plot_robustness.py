@@ -1,0 +1,64 @@
+#!/usr/bin/python3
+"""The robustness sweeps in one figure: feedforward peak and steady error
+against each parameter (mass error, encoder resolution, delay, actuator lag).
+
+Usage: scripts/plot_robustness.py DIR -o OUT.png
+DIR holds mass-error.h5, encoder-resolution.h5, sensor-delay.h5 and
+actuator-lag.h5 (scripts/sweeps). Failed runs are drawn as red crosses at
+the top of each panel.
+"""
+import argparse
+import os
+
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+SWEEPS = [  # file, key, x label, x transform, log x
+    ("mass-error", "design.mass", "design mass error (%)", lambda m: (m / 1.5 - 1) * 100, False),
+    ("encoder-resolution", "sensors.leg_length_resolution", "encoder resolution (m)",
+     lambda x: x, True),
+    ("sensor-delay", "sensors.delay", "measurement delay (ms = samples)", lambda x: x, True),
+    ("actuator-lag", "actuator.time_constant", "actuator time constant (s)", lambda x: x, True),
+]
+METRICS = [("peak_z", "peak |z − z₀| (m)"), ("steady_angle_error", "steady angle error (rad)")]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir")
+    ap.add_argument("-o", "--out", required=True)
+    a = ap.parse_args()
+    fig, axes = plt.subplots(len(METRICS), len(SWEEPS), figsize=(13, 5.5), squeeze=False)
+    for j, (name, key, label, transform, logx) in enumerate(SWEEPS):
+        with h5py.File(os.path.join(a.dir, name + ".h5")) as f:
+            s = f["summary"][()]
+        x = transform(np.array([float(v) for v in s[key]]))
+        if logx:
+            x = np.where(x > 0, x, np.nan)  # 0 (ideal) cannot sit on a log axis
+        ok = s["status_ok"] == 1
+        for i, (metric, ylabel) in enumerate(METRICS):
+            ax = axes[i, j]
+            ax.plot(x[ok], s[metric][ok], "o-")
+            if (~ok).any():
+                top = np.nanmax(s[metric][ok]) if ok.any() else 1.0
+                ax.plot(x[~ok], np.full((~ok).sum(), top), "rx", ms=9, label="run failed")
+                ax.legend(fontsize=8)
+            ax.set_yscale("log")
+            if logx:
+                ax.set_xscale("log")
+            ax.grid(alpha=0.4)
+            if j == 0:
+                ax.set_ylabel(ylabel)
+            if i == len(METRICS) - 1:
+                ax.set_xlabel(label)
+    fig.suptitle("Step with feedforward under model error, real encoders and actuators")
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=100)
+    print(a.out)
+
+
+if __name__ == "__main__":
+    main()
