@@ -180,14 +180,13 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
       }
       file.WriteInteger(g + "controllability_rank", r.controllability.rank, "1");
       file.WriteMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
-      file.WriteMatrix(g + "K", r.design.K, "N/m, N/rad, N s/m, N s/rad",
-                       "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz");
       file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
                        "real, imaginary");
       file.WriteMatrix(g + "observability_rank_added", ranks, "1",
                        "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
                        "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
+      stewart::StoreLinearModel(file, g, r);  // A, D, K, P, unobservable directions
     }
     file.Commit();
     std::cout << "wrote " << output << "\n";
