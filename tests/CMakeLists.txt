@@ -39,6 +39,9 @@ endif()
 if(TARGET spec_yaml_test)
   target_link_libraries(spec_yaml_test PRIVATE stewart_spec)
 endif()
+if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash
+  target_link_libraries(scenario_profiles_test PRIVATE stewart_experiment)
+endif()
 
 # End to end through the installed binary: install into the build tree first.
 set(STEWART_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)

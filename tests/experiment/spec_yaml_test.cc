@@ -131,6 +131,13 @@ TEST(SpecDefaults, EmptySpecIsOneRunOfTheStructDefaults) {
   EXPECT_NE(run.resolved_yaml.find("    point: null\n"), std::string::npos) << run.resolved_yaml;
 }
 
+// The reference keys of the sinusoid and profile paths: like the circle's
+// point keys, left out while the reference holds (the default).
+bool IsSinusoidOrProfileKey(const std::string& key) {
+  return key == "reference.amplitude" || key == "reference.phase" ||
+         key == "reference.frequency" || key == "reference.profile";
+}
+
 TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
   const std::vector<SpecKeyDoc> docs = DocumentSpecKeys();
   // Setting every documented leaf to its documented default (circle keys
@@ -142,7 +149,7 @@ TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
     EXPECT_EQ(d.default_value.find('\n'), std::string::npos) << d.key;
     if (d.key == "runs" || d.key == "sweep") continue;
     if (d.key == "force.point.radius" || d.key == "force.point.period" ||
-        d.key == "force.point.phase") {
+        d.key == "force.point.phase" || IsSinusoidOrProfileKey(d.key)) {
       continue;
     }
     overrides.push_back(d.key + "=" + d.default_value);
@@ -168,7 +175,8 @@ TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
   std::vector<std::string> documented;
   for (const SpecKeyDoc& d : docs) {
     if (d.key != "force.point.radius" && d.key != "force.point.period" &&
-        d.key != "force.point.phase" && d.key != "runs" && d.key != "sweep") {
+        d.key != "force.point.phase" && d.key != "runs" && d.key != "sweep" &&
+        !IsSinusoidOrProfileKey(d.key)) {
       documented.push_back(d.key);
     }
   }

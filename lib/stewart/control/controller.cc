@@ -30,7 +30,12 @@ LinearController::LinearController(const PlatformModel& model, const ControllerO
 }
 
 Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const {
-  const Vector12d delta_chi = x_hat.head<state::kPlantSize>() - operating_point_.chi0;
+  return Compute(x_hat, operating_point_.chi0, u_ff);
+}
+
+Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_ref,
+                                   Vector6d* u_ff) const {
+  const Vector12d delta_chi = x_hat.head<state::kPlantSize>() - chi_ref;
   Vector6d feedforward = Vector6d::Zero();
   if (options_.feedforward) {
     const Vector3d f = x_hat.segment<3>(state::kForce);

@@ -18,6 +18,10 @@ struct ControllerOptions {
   std::array<double, 2> poles{-2.0, -3.0};
   /// Cancel the estimated external wrench with −B(q̂)⁻¹ [f̂; r̂ × f̂].
   bool feedforward = true;
+  /// Add the reference feedforward u_ref = B(q_ref)⁻¹ w_ref − u₀, the wrench
+  /// the reference motion needs on this controller's model
+  /// (control/reference_feedforward.h); no effect while the reference holds.
+  bool reference_feedforward = false;
 
   /// Throws InvalidParameter("controller.poles", …) unless both poles are
   /// finite and strictly negative.
@@ -41,6 +45,8 @@ class LinearController {
   /// u_ff to *u_ff when non-null. Throws std::runtime_error if feedforward is
   /// on and B(q̂) is singular (an estimate at a singular pose).
   Vector6d Compute(const Vector18d& x_hat, Vector6d* u_ff = nullptr) const;
+  /// The same tracking `chi_ref` (12) instead of the operating point.
+  Vector6d Compute(const Vector18d& x_hat, const Vector12d& chi_ref, Vector6d* u_ff) const;
 
   /// State-feedback gain (6×12).
   const Mat<double, 6, 12>& K() const { return design_.K; }
@@ -51,6 +57,8 @@ class LinearController {
   /// The full pole-placement design (canonical form, closed-loop eigenvalues).
   const PolePlacement& design() const { return design_; }
   const ControllerOptions& options() const { return options_; }
+  /// The model the controller is built on (and its reference feedforward).
+  const PlatformModel& model() const { return model_; }
 
  private:
   PlatformModel model_;  // owned copy, so the controller never refers to a dead model

@@ -17,7 +17,9 @@ std::vector<std::pair<std::string, double>> Metrics::Named() const {
           {"rms_angular_velocity_error", rms_angular_velocity_error},
           {"mean_nees", mean_nees},
           {"steady_angle_error", steady_angle_error},
-          {"saturated_samples", saturated_samples}};
+          {"saturated_samples", saturated_samples},
+          {"rms_tracking_position_error", rms_tracking_position_error},
+          {"rms_tracking_angle_error", rms_tracking_angle_error}};
 }
 
 MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold)
@@ -34,6 +36,8 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   m_.peak_angle = std::max(m_.peak_angle, dth.cwiseAbs().maxCoeff());
   sum_pos2_ += dt.squaredNorm();
   sum_ang2_ += dth.squaredNorm();
+  sum_track_pos2_ += (s.chi.segment<3>(kPosition) - s.q_ref.head<3>()).squaredNorm();
+  sum_track_ang2_ += (s.chi.segment<3>(kAngle) - s.q_ref.tail<3>()).squaredNorm();
   sum_w2_ += (s.x_hat.segment<3>(kAngularVelocity) - s.chi.segment<3>(kAngularVelocity)).squaredNorm();
   if (s.t >= steady_from_ - 1e-9) {
     ++n_steady_;
@@ -82,6 +86,8 @@ Metrics MetricsAccumulator::Result() const {
   m.rms_position_error = rms(sum_pos2_, n_);
   m.rms_angle_error = rms(sum_ang2_, n_);
   m.rms_angular_velocity_error = rms(sum_w2_, n_);
+  m.rms_tracking_position_error = rms(sum_track_pos2_, n_);
+  m.rms_tracking_angle_error = rms(sum_track_ang2_, n_);
   m.rms_force_error = rms(sum_force2_, n_force_);
   if (n_nees_ > 0) m.mean_nees = sum_nees_ / n_nees_;
   if (n_steady_ > 0) m.steady_angle_error = rms(sum_steady2_, n_steady_);

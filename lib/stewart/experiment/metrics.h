@@ -23,6 +23,8 @@ struct Metrics {
   double mean_nees = std::numeric_limits<double>::quiet_NaN();  // before the first onset
   double steady_angle_error = std::numeric_limits<double>::quiet_NaN();  // rad, t ≥ steady_from
   double saturated_samples = 0;           // samples whose u hit actuator.force_limit
+  double rms_tracking_position_error = 0;  // m, RMS of |t − t_ref| (the reference's q_ref)
+  double rms_tracking_angle_error = 0;     // rad, RMS of |θ − θ_ref|
 
   /// (name, value) in the order of the HDF5 layout.
   std::vector<std::pair<std::string, double>> Named() const;
@@ -45,6 +47,7 @@ class MetricsAccumulator : public SampleSink {
   double steady_from_, settle_hold_;
   Metrics m_;
   long n_ = 0, n_force_ = 0, n_nees_ = 0, n_steady_ = 0;
+  double sum_track_pos2_ = 0, sum_track_ang2_ = 0;
   double sum_pos2_ = 0, sum_ang2_ = 0, sum_force2_ = 0, sum_w2_ = 0, sum_nees_ = 0, sum_steady2_ = 0;
   bool force_seen_ = false;
   double onset_time_ = 0;

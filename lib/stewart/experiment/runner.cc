@@ -335,6 +335,7 @@ std::string ExperimentHash(const ExperimentSpec& spec) {
   for (const RunSpec& run : spec.runs) {
     add(run.name);
     add(run.resolved_yaml);
+    if (!run.input_digest.empty()) add(run.input_digest);  // the CSV files' contents
   }
   char buf[32];
   std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));

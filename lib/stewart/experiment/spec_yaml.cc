@@ -34,7 +34,9 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
+#include "stewart/experiment/csv_table.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {
@@ -181,7 +183,8 @@ struct Resolved {
   int output_every = 1;
 };
 
-enum class Kind { kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice };
+// kPath: a file name or null (none); kEvents: the list of force.events.
+enum class Kind { kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice, kPath, kEvents };
 enum class PointPath { kAny, kFixed, kCircle };
 
 struct KeySpec {
@@ -192,6 +195,7 @@ struct KeySpec {
   int size = 1;                               // kReal, kRealOrNull: 1; kReals: N
   double* (*reals)(Resolved&) = nullptr;      // kReal, kRealOrNull, kReals
   double null_value = 0;                      // kRealOrNull: the value null stands for
+  bool nullable = false;                      // kReals: null stands for all NaN
   bool reject_negative = false;               // kRealOrNull: a negative number is an error
   std::string* (*text)(Resolved&) = nullptr;  // kText
   bool* (*flag)(Resolved&) = nullptr;         // kBool
@@ -235,6 +239,80 @@ KeySpec Int(std::string key, std::string unit, std::string meaning, int* (*get)(
   KeySpec k = Key(std::move(key), Kind::kInt, std::move(unit), std::move(meaning));
   k.integer = get;
   return k;
+}
+
+// The keys of force profiles, the initial state and the reference
+// (doc/model.md "Force profiles, initial state, reference trajectories").
+void AddScenarioKeys(std::vector<KeySpec>& t) {
+  t.push_back(Real("force.ramp", "s",
+                   "rise and fall time of the force (and of each event without its own ramp); "
+                   "0: a step",
+                   [](Resolved& r) { return &r.config.force.ramp; }));
+  t.push_back(Reals("force.oscillation.amplitude", 3, "N",
+                    "amplitude of amplitude·sin(2π·frequency·t + phase), added to the force "
+                    "vector while it is on; zero: none",
+                    [](Resolved& r) { return r.config.force.oscillation.amplitude.data(); }));
+  t.push_back(Real("force.oscillation.frequency", "Hz", "frequency of the oscillation",
+                   [](Resolved& r) { return &r.config.force.oscillation.frequency; }));
+  t.push_back(Real("force.oscillation.phase", "rad", "phase of the oscillation at t = 0",
+                   [](Resolved& r) { return &r.config.force.oscillation.phase; }));
+  {
+    KeySpec k = Key("force.events", Kind::kEvents, "N, s, m",
+                    "list of pushes {vector, on, off (null: never), point (fixed; default "
+                    "force.point), ramp (default force.ramp)} in time order, not overlapping; "
+                    "replaces force.vector, on and off");
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Key("force.profile", Kind::kPath, "",
+                    "CSV file t,fx,fy,fz,rx,ry,rz (s, N, m; path relative to the spec): the force "
+                    "and point, linearly interpolated, zero force outside its times; replaces the "
+                    "step and events; null: none");
+    k.text = [](Resolved& r) { return &r.config.force.profile_file; };
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Reals("initial.pose", 6, "m, rad",
+                      "initial true pose [x, y, z, θx, θy, θz]; null: platform.home",
+                      [](Resolved& r) { return r.config.initial.pose.data(); });
+    k.nullable = true;
+    t.push_back(k);
+  }
+  t.push_back(Reals("initial.twist", 6, "m/s, rad/s", "initial true twist [ṫ, ω]",
+                    [](Resolved& r) { return r.config.initial.twist.data(); }));
+  {
+    KeySpec k = Key("initial.filter_from_truth", Kind::kBool, "",
+                    "start the filter from the true initial state instead of its prior (home at "
+                    "rest)");
+    k.flag = [](Resolved& r) { return &r.config.initial.filter_from_truth; };
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Key("reference.path", Kind::kChoice, "",
+                    "pose the controller tracks: hold (home), sinusoid (amplitude, phase, "
+                    "frequency) or profile (reference.profile)");
+    k.choices = {"hold", "sinusoid", "profile"};  // in the order of ReferenceOptions::Path
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.reference.path); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.reference.path = static_cast<ReferenceOptions::Path>(v);
+    };
+    t.push_back(k);
+  }
+  t.push_back(Reals("reference.amplitude", 6, "m, rad",
+                    "(sinusoid) amplitude per pose axis of home + amplitude·sin(2π·frequency·t + "
+                    "phase)",
+                    [](Resolved& r) { return r.config.reference.amplitude.data(); }));
+  t.push_back(Reals("reference.phase", 6, "rad", "(sinusoid) phase per pose axis",
+                    [](Resolved& r) { return r.config.reference.phase.data(); }));
+  t.push_back(Real("reference.frequency", "Hz", "(sinusoid) frequency",
+                   [](Resolved& r) { return &r.config.reference.frequency; }));
+  {
+    KeySpec k = Key("reference.profile", Kind::kPath, "",
+                    "(profile) CSV file t,x,y,z,theta_x,theta_y,theta_z (s, m, rad; path relative "
+                    "to the spec): cubic Hermite, continuous velocity, the end poses held outside");
+    k.text = [](Resolved& r) { return &r.config.reference.profile_file; };
+    t.push_back(k);
+  }
 }
 
 std::vector<KeySpec> MakeKeyTable() {
@@ -299,6 +377,13 @@ std::vector<KeySpec> MakeKeyTable() {
     KeySpec k = Key("controller.feedforward", Kind::kBool, "",
                     "cancel the estimated external wrench (true or false)");
     k.flag = [](Resolved& r) { return &r.config.controller.feedforward; };
+    t.push_back(k);
+  }
+  {
+    KeySpec k = Key("controller.reference_feedforward", Kind::kBool, "",
+                    "add the leg forces the reference motion needs, B(q_ref)⁻¹ w_ref − u₀ "
+                    "(true or false)");
+    k.flag = [](Resolved& r) { return &r.config.controller.reference_feedforward; };
     t.push_back(k);
   }
   t.push_back(Real("estimator.process_std.position", "m",
@@ -389,6 +474,7 @@ std::vector<KeySpec> MakeKeyTable() {
     k.applies = PointPath::kCircle;
     t.push_back(k);
   }
+  AddScenarioKeys(t);
   t.push_back(RealOrNone("actuator.force_limit", "N",
                          "leg force limit |u_i|: commands beyond it are clipped and counted "
                          "(metrics/saturated_samples); null or .inf: none",
@@ -606,6 +692,76 @@ long long DecodeInteger(const YAML::Node& node, const std::string& key, const Lo
   return v;
 }
 
+/// `size` numbers of the sequence `node` into `out`.
+void DecodeRealsInto(const YAML::Node& node, int size, const std::string& key, const Location& loc,
+                     const Source& source, double* out) {
+  const std::string expected = "a sequence of " + std::to_string(size) + " numbers";
+  if (!node.IsSequence()) Fail(loc, key, "expected " + expected + ", got " + Describe(node));
+  if (static_cast<int>(node.size()) != size) {
+    Fail(loc, key,
+         "expected " + expected + ", got " + std::to_string(node.size()) + " element" +
+             (node.size() == 1 ? "" : "s"));
+  }
+  for (int i = 0; i < size; ++i) {
+    const YAML::Node element = node[i];
+    out[i] = DecodeReal(element, key + "[" + std::to_string(i) + "]", LocationOf(element, source));
+  }
+}
+
+/// force.events: a sequence of maps {vector, on, off, point, ramp}.
+std::vector<ForceEvent> DecodeEvents(const std::string& key, const Leaf& leaf) {
+  const YAML::Node& node = leaf.value;
+  const Source& source = *leaf.source;
+  std::vector<ForceEvent> events;
+  if (node.IsNull()) return events;
+  const char kFields[] = "{vector, on, off, point, ramp}";
+  if (!node.IsSequence()) {
+    Fail(LocationOf(leaf), key,
+         std::string("expected a sequence of events ") + kFields + ", got " + Describe(node));
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node e = node[i];
+    const std::string event_key = key + "." + std::to_string(i);
+    const Location event_location = LocationOf(e, source);
+    if (!e.IsMap()) {
+      Fail(event_location, event_key, std::string("expected a map ") + kFields + ", got " +
+                                          Describe(e));
+    }
+    CheckMapKeys(e, event_key, source);
+    ForceEvent event;
+    bool has_vector = false, has_on = false;
+    for (auto it = e.begin(); it != e.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const std::string field = event_key + "." + name;
+      const YAML::Node value = it->second;
+      const Location at = LocationOf(value.IsNull() ? it->first : value, source);
+      if (name == "vector") {
+        DecodeRealsInto(value, 3, field, at, source, event.vector.data());
+        has_vector = true;
+      } else if (name == "point") {
+        DecodeRealsInto(value, 3, field, at, source, event.point.data());
+        event.has_point = true;
+      } else if (name == "on") {
+        event.on = DecodeReal(value, field, at);
+        has_on = true;
+      } else if (name == "off") {
+        event.off = value.IsNull() ? std::numeric_limits<double>::infinity()
+                                   : DecodeReal(value, field, at);
+      } else if (name == "ramp") {
+        event.ramp = DecodeReal(value, field, at);
+        if (std::isnan(event.ramp)) Fail(at, field, "must be a number >= 0, got .nan");
+      } else {
+        Fail(LocationOf(it->first, source), field,
+             "unknown key; an event has vector, on, off, point and ramp");
+      }
+    }
+    if (!has_vector) Fail(event_location, event_key + ".vector", "every event needs a vector");
+    if (!has_on) Fail(event_location, event_key + ".on", "every event needs an on time");
+    events.push_back(event);
+  }
+  return events;
+}
+
 void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
   const YAML::Node& node = leaf.value;
   const Location loc = LocationOf(leaf);
@@ -637,23 +793,25 @@ void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
         Fail(loc, spec.key, "must be > 0 (or null for the default), got " + node.Scalar());
       }
       return;
-    case Kind::kReals: {
-      const std::string expected = "a sequence of " + std::to_string(spec.size) + " numbers";
-      if (!node.IsSequence())
-        Fail(loc, spec.key, "expected " + expected + ", got " + Describe(node));
-      if (static_cast<int>(node.size()) != spec.size) {
-        Fail(loc, spec.key,
-             "expected " + expected + ", got " + std::to_string(node.size()) + " element" +
-                 (node.size() == 1 ? "" : "s"));
+    case Kind::kReals:
+      if (spec.nullable && node.IsNull()) {
+        std::fill(spec.reals(r), spec.reals(r) + spec.size,
+                  std::numeric_limits<double>::quiet_NaN());
+        return;
       }
-      double* out = spec.reals(r);
-      for (int i = 0; i < spec.size; ++i) {
-        const YAML::Node element = node[i];
-        out[i] = DecodeReal(element, spec.key + "[" + std::to_string(i) + "]",
-                            LocationOf(element, *leaf.source));
-      }
+      DecodeRealsInto(node, spec.size, spec.key, loc, *leaf.source, spec.reals(r));
       return;
-    }
+    case Kind::kPath:
+      if (node.IsNull()) {
+        spec.text(r)->clear();
+        return;
+      }
+      if (!node.IsScalar()) Fail(loc, spec.key, "expected a file name, got " + Describe(node));
+      *spec.text(r) = node.Scalar();
+      return;
+    case Kind::kEvents:
+      r.config.force.events = DecodeEvents(spec.key, leaf);
+      return;
     case Kind::kUnsigned: {
       const std::string text = node.IsScalar() ? node.Scalar() : "";
       const auto digits = text.find_first_not_of('+');
@@ -719,6 +877,29 @@ Resolved Decode(const Layer& leaves) {
 // ---------------------------------------------------------------------------
 // Resolved → YAML.
 
+YAML::Node FlowReals(const double* v, int size) {
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (int i = 0; i < size; ++i) seq.push_back(FormatReal(v[i]));
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  return seq;
+}
+
+YAML::Node SerializeEvents(const std::vector<ForceEvent>& events) {
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (const ForceEvent& e : events) {
+    YAML::Node map(YAML::NodeType::Map);
+    map["vector"] = FlowReals(e.vector.data(), 3);
+    map["on"] = FormatReal(e.on);
+    map["off"] = FormatReal(e.off);
+    if (e.has_point) map["point"] = FlowReals(e.point.data(), 3);
+    if (!std::isnan(e.ramp)) map["ramp"] = FormatReal(e.ramp);
+    map.SetStyle(YAML::EmitterStyle::Flow);
+    seq.push_back(map);
+  }
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  return seq;
+}
+
 YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
   switch (spec.kind) {
     case Kind::kText:
@@ -734,11 +915,17 @@ YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
       if (spec.reject_negative && v < 0) return YAML::Node(YAML::NodeType::Null);
       return YAML::Node(FormatReal(v));
     }
+    case Kind::kPath:
+      if (spec.text(r)->empty()) return YAML::Node(YAML::NodeType::Null);
+      return YAML::Node(*spec.text(r));
+    case Kind::kEvents:
+      return SerializeEvents(r.config.force.events);
     case Kind::kReals: {
-      YAML::Node seq(YAML::NodeType::Sequence);
-      for (int i = 0; i < spec.size; ++i) seq.push_back(FormatReal(spec.reals(r)[i]));
-      seq.SetStyle(YAML::EmitterStyle::Flow);
-      return seq;
+      const double* v = spec.reals(r);
+      if (spec.nullable && std::all_of(v, v + spec.size, [](double x) { return std::isnan(x); })) {
+        return YAML::Node(YAML::NodeType::Null);
+      }
+      return FlowReals(v, spec.size);
     }
     case Kind::kUnsigned:
       return YAML::Node(std::to_string(*spec.unsigned_value(r)));
@@ -750,8 +937,26 @@ YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
   return YAML::Node(YAML::NodeType::Null);
 }
 
-/// The value of every key (all keys, or only those of the config's point
-/// path), as YAML nodes, in file order.
+/// False for the keys a config does not use, which its resolved YAML leaves
+/// out (and CheckKeyCombinations rejects): the step's keys beside
+/// force.events or force.profile, the reference keys of another path.
+bool UsedByConfig(const std::string& key, const ScenarioConfig& c) {
+  const bool step_key = key == "force.vector" || key == "force.on" || key == "force.off";
+  if (!c.force.profile_file.empty() &&
+      (step_key || key == "force.events" || key == "force.ramp" ||
+       key.rfind("force.oscillation.", 0) == 0)) {
+    return false;
+  }
+  if (!c.force.events.empty() && step_key) return false;
+  if (key == "reference.amplitude" || key == "reference.phase" || key == "reference.frequency") {
+    return c.reference.path == ReferenceOptions::Path::kSinusoid;
+  }
+  if (key == "reference.profile") return c.reference.path == ReferenceOptions::Path::kProfile;
+  return true;
+}
+
+/// The value of every key (all keys, or only those the config uses), as YAML
+/// nodes, in file order.
 std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool all_keys) {
   const PointPath path = r.config.force.point.kind == ForcePointPath::Kind::kFixed
                              ? PointPath::kFixed
@@ -759,6 +964,7 @@ std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool al
   std::vector<std::pair<const KeySpec*, YAML::Node>> out;
   for (const KeySpec& spec : KeyTable()) {
     if (!all_keys && spec.applies != PointPath::kAny && spec.applies != path) continue;
+    if (!all_keys && !UsedByConfig(spec.key, r.config)) continue;
     out.emplace_back(&spec, SerializeValue(spec, r));
   }
   return out;
@@ -1122,6 +1328,24 @@ Location LocateField(const std::string& field, const Layer& leaves, const Locati
     }
     return LocationOf(leaf);
   }
+  // A field inside a leaf's value ("force.events.1.on"): the node it names.
+  for (auto dot = key.rfind('.'); dot != std::string::npos && dot > 0;
+       dot = key.rfind('.', dot - 1)) {
+    const auto it = leaves.find(key.substr(0, dot));
+    if (it == leaves.end()) continue;
+    YAML::Node node = it->second.value;  // a handle, only ever read below
+    for (const std::string& part : SplitKey(key.substr(dot + 1))) {
+      if (node.IsSequence() && part.find_first_not_of("0123456789") == std::string::npos &&
+          std::stoul(part) < node.size()) {
+        node.reset(node[std::stoul(part)]);
+      } else if (node.IsMap() && std::as_const(node)[part]) {
+        node.reset(std::as_const(node)[part]);
+      } else {
+        break;
+      }
+    }
+    return LocationOf(node, *it->second.source);
+  }
   if (const auto rel = RelatedKeys().find(key); rel != RelatedKeys().end()) {
     if (const auto it = leaves.find(rel->second); it != leaves.end()) return LocationOf(it->second);
   }
@@ -1135,6 +1359,105 @@ Location LocateField(const std::string& field, const Layer& leaves, const Locati
   return fallback;
 }
 
+/// Keys that contradict each other (doc/model.md "Force profiles, initial
+/// state, reference trajectories"): the step's keys beside force.events or
+/// force.profile, a reference key of another path.
+void CheckKeyCombinations(const Resolved& r, const Layer& leaves, const Location& fallback,
+                          const std::string& context) {
+  auto fail = [&](const std::string& key, const std::string& message) {
+    Location loc = LocateField(key, leaves, fallback);
+    loc.suffix = context + loc.suffix;
+    Fail(loc, key, message);
+  };
+  for (const auto& [key, leaf] : leaves) {
+    if (UsedByConfig(key, r.config)) continue;
+    if (key.rfind("reference.", 0) == 0) {
+      const KeySpec& path_spec = *FindLeaf("reference.path");
+      fail(key, "applies only to reference.path: " +
+                    std::string(key == "reference.profile" ? "profile" : "sinusoid") +
+                    ", but the path is " + path_spec.choices[path_spec.get_choice(r)]);
+    }
+    fail(key, r.config.force.profile_file.empty()
+                  ? "not used with force.events (give each event its own vector, on and off)"
+                  : "not used with force.profile (the CSV file is the whole force)");
+  }
+  if (r.config.reference.path == ReferenceOptions::Path::kProfile &&
+      r.config.reference.profile_file.empty()) {
+    fail("reference.path", "reference.path: profile needs reference.profile: FILE.csv");
+  }
+}
+
+/// The CSV files of force.profile and reference.profile, read once per
+/// resolved path.
+using ProfileCache = std::map<std::string, std::shared_ptr<const CsvTable>>;
+
+std::shared_ptr<const CsvTable> ReadProfile(const std::string& key, const std::string& file,
+                                            const std::vector<std::string>& columns,
+                                            const Layer& leaves, const std::string& spec_file,
+                                            ProfileCache& cache) {
+  std::filesystem::path path(file);
+  if (path.is_relative()) path = std::filesystem::path(spec_file).parent_path() / path;
+  const std::string resolved = path.lexically_normal().string();
+  if (const auto it = cache.find(key + "\n" + resolved); it != cache.end()) return it->second;
+  try {
+    auto table = std::make_shared<const CsvTable>(ReadNumericCsv(resolved, columns));
+    cache.emplace(key + "\n" + resolved, table);
+    return table;
+  } catch (const CsvError& e) {
+    if (e.line() == 0) {  // unreadable: point at the key that names the file
+      Fail(LocationOf(leaves.at(key)), key, "'" + resolved + "': " + e.reason());
+    }
+    throw SpecError(e.file(), e.line(), e.column(), key,
+                    (e.column_name().empty() ? "" : "column " + e.column_name() + ": ") +
+                        e.reason());
+  }
+}
+
+std::string Fnv1a(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(hash));
+  return buf;
+}
+
+/// Reads the run's profile files into its config; returns a digest of their
+/// contents for the experiment hash ("" when there are none).
+std::string LoadProfiles(Resolved& r, const Layer& leaves, const std::string& spec_file,
+                         ProfileCache& cache) {
+  std::string digest;
+  ForceProfile& force = r.config.force;
+  if (!force.profile_file.empty()) {
+    const auto csv = ReadProfile("force.profile", force.profile_file,
+                                 {"t", "fx", "fy", "fz", "rx", "ry", "rz"}, leaves, spec_file,
+                                 cache);
+    auto table = std::make_shared<ForceTable>();
+    for (const std::vector<double>& row : csv->rows) {
+      table->t.push_back(row[0]);
+      table->f.emplace_back(row[1], row[2], row[3]);
+      table->r.emplace_back(row[4], row[5], row[6]);
+    }
+    force.profile = table;
+    digest += "force.profile " + Fnv1a(csv->content) + "\n";
+  }
+  ReferenceOptions& reference = r.config.reference;
+  if (!reference.profile_file.empty() && reference.path == ReferenceOptions::Path::kProfile) {
+    const auto csv =
+        ReadProfile("reference.profile", reference.profile_file,
+                    {"t", "x", "y", "z", "theta_x", "theta_y", "theta_z"}, leaves, spec_file, cache);
+    auto table = std::make_shared<PoseTable>();
+    for (const std::vector<double>& row : csv->rows) {
+      table->t.push_back(row[0]);
+      Vector6d q;
+      q << row[1], row[2], row[3], row[4], row[5], row[6];
+      table->q.push_back(q);
+    }
+    reference.profile = table;
+    digest += "reference.profile " + Fnv1a(csv->content) + "\n";
+  }
+  return digest;
+}
+
 /// Validates a resolved run; throws SpecError at the line of the bad value.
 void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallback,
                  const std::string& context) {
@@ -1143,6 +1466,7 @@ void ValidateRun(const Resolved& r, const Layer& leaves, const Location& fallbac
     loc.suffix = context + loc.suffix;
     Fail(loc, field, message);
   };
+  CheckKeyCombinations(r, leaves, fallback, context);
   try {
     r.config.Validate();
     const PlatformModel model(r.config.platform);  // also checks the legs at the home pose
@@ -1264,12 +1588,15 @@ ExperimentSpec Resolve(const Document& doc) {
   spec.is_sweep = !doc.sweep.empty();
   for (const SweepAxis& s : doc.sweep) spec.sweep_keys.push_back(s.key);
 
+  ProfileCache profiles;
   for (const BaseRun& base : bases) {
-    const Resolved base_resolved = Decode(base.leaves);
+    Resolved base_resolved = Decode(base.leaves);
     if (!spec.is_sweep) {
+      const std::string inputs = LoadProfiles(base_resolved, base.leaves, spec.source, profiles);
       ValidateRun(base_resolved, base.leaves, base.location,
                   named_runs ? " (run '" + base.name + "')" : "");
       RunSpec run;
+      run.input_digest = inputs;
       run.name = base.name;
       run.config = base_resolved.config;
       run.output_every = base_resolved.output_every;
@@ -1304,7 +1631,8 @@ ExperimentSpec Resolve(const Document& doc) {
         Merge(leaves, axes[k].points[digit[k]]);
         run.swept_values.emplace_back(axes[k].key, axes[k].texts[digit[k]]);
       }
-      const Resolved resolved = Decode(leaves);
+      Resolved resolved = Decode(leaves);
+      run.input_digest = LoadProfiles(resolved, leaves, spec.source, profiles);
       ValidateRun(resolved, leaves, base.location, " (run '" + run.name + "')");
       run.config = resolved.config;
       run.output_every = resolved.output_every;

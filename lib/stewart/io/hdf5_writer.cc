@@ -427,6 +427,7 @@ const ColumnSpec kColumns[] = {
     {"f", 3, false, "N"},
     {"r", 3, false, "m"},
     {"nis", 1, true, "1"},
+    {"q_ref", 6, false, "m, m, m, rad, rad, rad"},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -444,6 +445,8 @@ std::string MetricUnits(const std::string& name) {
       {"mean_nees", "1"},
       {"steady_angle_error", "rad"},
       {"saturated_samples", "1"},
+      {"rms_tracking_position_error", "m"},
+      {"rms_tracking_angle_error", "rad"},
   };
   const auto it = kUnits.find(name);
   return it == kUnits.end() ? "unknown" : it->second;
@@ -683,6 +686,7 @@ void RunWriter::State::Append(const Sample& s) {
   put(columns[8], s.f);
   put(columns[9], s.r);
   columns[10].buffer.push_back(s.nis);
+  put(columns[11], s.q_ref);
   ++rows_buffered;
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "stewart/control/reference_feedforward.h"
 #include "stewart/model/kinematics.h"
 #include "stewart/sim/sensors.h"
 
@@ -53,15 +54,17 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   const double dt = config.sample_period;
   const long n_samples = CountSamples(config);
   const ExternalLoad load = config.force.MakeLoad(dt);
-  const long k_on = config.force.OnSample(dt), k_off = config.force.OffSample(dt);
   const long nis_window_samples = std::max(1L, std::lround(config.monitor.nis_window / dt));
   const double u_limit = config.actuator.force_limit;
 
   Vector12d chi0 = Vector12d::Zero();
   chi0.head<6>() = model.home();
+  if (!config.initial.pose.array().isNaN().all()) chi0.head<6>() = config.initial.pose;
+  chi0.tail<6>() = config.initial.twist;
   CvodePlant plant(model, config.plant, chi0, 0.0);
   SensorSimulator sensors(model, config.sensors, config.seed);
   const LinearController controller(model, config.controller);
+  const ReferenceTrajectory reference(config.reference, controller.chi_ref().head<6>());
 
   ClosedLoopResult result;
   RunStatus& status = result.status;
@@ -69,6 +72,11 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   Sample s;
   s.y = sensors.Measure(chi0, load.point(0.0));
   PlatformEkf ekf = MakePlatformEkf(model, config.estimator, config.sensors, s.y);
+  if (config.initial.filter_from_truth) {
+    Vector18d x = ekf.state();
+    x.head<12>() = chi0;
+    ekf.set_state(x);
+  }
   for (long k = 0; k < n_samples; ++k) {
     s.index = k;
     s.t = static_cast<double>(k) * dt;
@@ -107,8 +115,18 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
                        config.monitor.nis_limit, config.monitor.nis_window, s.nis)};
       break;
     }
+    const ReferencePoint ref = reference.At(s.t);
+    s.q_ref = ref.q;
     try {
-      s.u = controller.Compute(s.x_hat, &s.u_ff);
+      if (reference.holds()) {
+        s.u = controller.Compute(s.x_hat, &s.u_ff);
+      } else {
+        s.u = controller.Compute(s.x_hat, ref.Chi(), &s.u_ff);
+        if (config.controller.reference_feedforward) {
+          s.u += CalcReferenceFeedforward(controller.model(), controller.u0(), ref.q, ref.twist,
+                                          ref.acceleration);
+        }
+      }
     } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
       status = {false, s.t, "pose", e.what()};
       break;
@@ -122,7 +140,7 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
       s.u = s.u.cwiseMax(-u_limit).cwiseMin(u_limit);
       ++result.saturated_samples;
     }
-    s.f = (k >= k_on && k < k_off) ? config.force.vector : Vector3d::Zero();
+    s.f = load.force(s.t);  // the paper's step: the vector exactly when k_on <= k < k_off
     if (sink != nullptr) sink->OnSample(s);
     ++result.samples;
     if (k + 1 < n_samples) {

@@ -23,8 +23,11 @@ struct Sample {
   double nis = 0;          // normalised innovation squared of the update
   Vector6d u;              // leg forces applied over [t_k, t_k+1), N
   Vector6d u_ff;           // their feedforward part, N
-  Vector3d f;              // true external force over [t_k, t_k+1) (zero while off), N
+  Vector3d f;              // true external force f(t_k) (zero while off), N; a step holds
+                           // it over [t_k, t_k+1), a ramp, oscillation or CSV profile
+                           // varies within the sample (the plant integrates f(t))
   Vector3d r;              // true force point at t_k, m
+  Vector6d q_ref;          // reference pose the controller tracks at t_k (home: hold)
   bool saturated = false;  // some leg's command was clipped to actuator.force_limit
 };
 
@@ -57,7 +60,8 @@ struct ClosedLoopResult {
   IntegratorCounters counters;      // of the plant's integrator
 };
 
-/// Runs `config` (validated first: throws InvalidParameter) from home at rest
+/// Runs `config` (validated first: throws InvalidParameter) from its initial
+/// state (default: home at rest)
 /// over samples k = 0 … round(duration / sample_period), delivering each to
 /// `sink` (may be null). Numerical failures are returned in the status. When
 /// `cancel` is non-null and becomes true, the run stops at the next sample

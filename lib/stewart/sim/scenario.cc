@@ -8,14 +8,6 @@ namespace stewart {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Switching times within this fraction of a sample of a boundary snap to it,
-// so that on = 2.0 with dt = 1e-3 switches at k = 2000 despite rounding.
-constexpr double kSnap = 1e-6;
-
-long FirstSampleAtOrAfter(double time, double dt) {
-  if (std::isinf(time)) return std::numeric_limits<long>::max();
-  return static_cast<long>(std::ceil(time / dt - kSnap));
-}
 
 std::string Str(double v) {
   std::ostringstream os;
@@ -41,6 +33,14 @@ long ForceProfile::OnSample(double dt) const { return FirstSampleAtOrAfter(on, d
 long ForceProfile::OffSample(double dt) const { return FirstSampleAtOrAfter(off, dt); }
 
 ExternalLoad ForceProfile::MakeLoad(double dt) const {
+  if (profile) return MakeTableLoad(profile);
+  if (!events.empty() || ramp > 0 || oscillation.active()) {
+    std::vector<ForceEvent> list = events;
+    if (list.empty()) list.push_back(ForceEvent{vector, on, off, false, Vector3d::Zero(), ramp});
+    const ForcePointPath path = point;
+    return MakeEventsLoad(list, ramp, oscillation, [path](double t) { return path.At(t); }, dt);
+  }
+  // The paper's single step, exactly as it always was.
   const long k_on = OnSample(dt), k_off = OffSample(dt);
   // The same products k·dt as the closed loop's sample times, so that the
   // switch falls exactly on a sample boundary.
@@ -102,6 +102,19 @@ void ScenarioConfig::Validate() const {
     throw InvalidParameter("force.off", "must be later than force.on = " + Str(force.on) +
                                             ", got " + Str(force.off));
   }
+  ValidateForceEvents(force.events, force.ramp, force.oscillation);
+  if (force.events.empty() && 2 * force.ramp > force.off - force.on) {
+    throw InvalidParameter("force.ramp", "rise and fall of " + Str(force.ramp) +
+                                             " s do not fit between force.on and force.off");
+  }
+  if (!force.profile_file.empty() && !force.profile) {
+    throw InvalidParameter("force.profile", "the file has not been read");
+  }
+  if (!initial.pose.array().isNaN().all() && !initial.pose.allFinite()) {
+    throw InvalidParameter("initial.pose", "must be finite (or null: home)");
+  }
+  if (!initial.twist.allFinite()) throw InvalidParameter("initial.twist", "must be finite");
+  reference.Validate();
   if (force.point.kind == ForcePointPath::Kind::kFixed) {
     if (!force.point.position.allFinite()) {
       throw InvalidParameter("force.point.position", "must be finite");

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/external_load.h"
+#include "stewart/sim/force_events.h"
+#include "stewart/sim/reference.h"
 
 namespace stewart {
 
@@ -36,6 +39,14 @@ struct ForceProfile {
   double on = 2.0;                  // s
   double off = 4.0;                 // s; +infinity for "until the end"
   ForcePointPath point;
+  /// Beyond the paper (force_events.h): rise and fall time of each event;
+  /// an oscillation added while on; a list of events replacing the single
+  /// step (vector, on, off); a force history from a CSV file replacing both.
+  double ramp = 0.0;  // s; 0: a step
+  ForceOscillation oscillation;
+  std::vector<ForceEvent> events;
+  std::string profile_file;                   // the CSV as given in the spec; "": none
+  std::shared_ptr<const ForceTable> profile;  // its contents (read by the spec loader)
 
   /// First sample index k with t_k = k·dt ≥ on (and likewise for off).
   long OnSample(double dt) const;
@@ -64,6 +75,17 @@ struct FailureMonitor {
   double min_leg_length = 1e-6;  // m: a shorter true leg is a degenerate pose
 };
 
+/// The initial true state and where the filter starts (doc/model.md "Force
+/// profiles, initial state, reference trajectories").
+struct InitialState {
+  /// Pose [t; θ] (m, rad); NaN (the default): the platform's home.
+  Vector6d pose = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector6d twist = Vector6d::Zero();  // [ṫ; ω] (m/s, rad/s)
+  /// false: the filter starts from its own prior (home at rest); true: from
+  /// the true initial pose and twist.
+  bool filter_from_truth = false;
+};
+
 /// Everything one closed-loop run needs.
 struct ScenarioConfig {
   PlatformParameters platform;
@@ -78,6 +100,8 @@ struct ScenarioConfig {
   double steady_from = 4.0;      // s, start of the window of steady_angle_error
   ActuatorLimits actuator;
   FailureMonitor monitor;
+  InitialState initial;
+  ReferenceOptions reference;
 
   /// Throws InvalidParameter naming the field of the first invalid value
   /// (non-positive duration or sample period, on ≥ off, non-finite force, a
