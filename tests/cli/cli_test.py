@@ -82,6 +82,14 @@ class BadInput(unittest.TestCase):
         ("name: x\nruns:\n  - {name: a}\n", "runs.b", 0, ["--set", "runs.b.seed=2"]),  # unknown run
         ("name: x\n", "sensors.point_sd", 0, ["--set", "sensors.point_sd=0.1"]),       # unknown --set key
         ("name: x\n", "duration", 0, ["--set", "duration=[1"]),                         # bad --set value
+        # Force profiles, initial state, reference (doc/model.md, "Force profiles, ...").
+        ("name: x\nforce:\n  events:\n    - {vector: [0, 0, 1], on: 1, off: 3}\n"
+         "    - {vector: [0, 0, 1], on: 2, off: 4}\n", "force.events.1.on", 5, []),  # overlap
+        ("name: x\nforce:\n  ramp: -1\n", "force.ramp", 3, []),
+        ("name: x\nforce:\n  profile: missing.csv\n", "force.profile", 3, []),   # unreadable
+        ("name: x\ninitial:\n  pose: [0, 0, 1]\n", "initial.pose", 3, []),
+        ("name: x\nreference:\n  path: circle\n", "reference.path", 3, []),
+        ("name: x\nreference:\n  phase: [0, 0, 1, 0, 0, 0]\n", "reference.phase", 3, []),
     ]
 
     def test_catalogue(self):
