@@ -190,6 +190,20 @@ TEST_F(ScenarioFiles, CsvProfileIsReproducedAtItsKnotsAndZeroOutside) {
   EXPECT_EQ(yaml.find("  on: "), std::string::npos) << yaml;
 }
 
+TEST_F(ScenarioFiles, ReferenceProfileIsTrackedThroughItsKnots) {
+  Write("path.csv",
+        "t,x,y,z,theta_x,theta_y,theta_z\n"
+        "0.0, 0, 0, 1.0, 0, 0, 0\n"
+        "0.3, 0.002, 0, 1.004, 0.01, 0, 0\n"
+        "0.6, 0, -0.001, 1.0, 0, 0.005, 0\n");
+  const ExperimentSpec spec =
+      Load("duration: 0.8\nreference: {path: profile, profile: path.csv}\n");
+  const std::vector<Sample> s = RunTrace(spec.runs.at(0).config);
+  EXPECT_LT((s[300].q_ref - (Vector6d() << 0.002, 0, 1.004, 0.01, 0, 0).finished()).norm(), 1e-15);
+  EXPECT_LT((s[700].q_ref - (Vector6d() << 0, -0.001, 1.0, 0, 0.005, 0).finished()).norm(), 1e-15);
+  EXPECT_EQ(s[0].q_ref, (Vector6d() << 0, 0, 1.0, 0, 0, 0).finished());
+}
+
 TEST_F(ScenarioFiles, TheSpecHashCoversTheCsvContent) {
   const std::string text = "duration: 1\nforce: {profile: push.csv}\n";
   Write("push.csv", "t,fx,fy,fz,rx,ry,rz\n0,0,0,1,0,0,0\n1,0,0,2,0,0,0\n");

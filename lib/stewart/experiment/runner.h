@@ -32,9 +32,10 @@ Shard ParseShard(const std::string& text);
 bool InShard(const ExperimentSpec& spec, std::size_t position, const Shard& shard);
 
 /// A hash of the whole expanded experiment (the spec's name, then every
-/// run's name and resolved YAML, in spec order), as "fnv1a64:<16 hex
-/// digits>": equal for the shards of one experiment, different as soon as a
-/// value (e.g. a --set) differs.
+/// run's name and resolved YAML, and the digest of the CSV files it reads,
+/// in spec order), as "fnv1a64:<16 hex digits>": equal for the shards of one
+/// experiment, different as soon as a value (e.g. a --set) or a profile
+/// file's content differs.
 std::string ExperimentHash(const ExperimentSpec& spec);
 
 /// Names of the root attributes RunExperiment writes besides `version` and
