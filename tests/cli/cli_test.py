@@ -103,6 +103,14 @@ class BadInput(unittest.TestCase):
          "controller.lqr.state_weights[7]", 5, []),                             # negative weight
         ("name: x\ncontroller:\n  kind: lqr\n  lqr:\n    input_weights: [1, 1, 0, 1, 1, 1]\n",
          "controller.lqr.input_weights[2]", 5, []),                             # zero input weight
+        # Force profiles, initial state, reference (doc/model.md, "Force profiles, ...").
+        ("name: x\nforce:\n  events:\n    - {vector: [0, 0, 1], on: 1, off: 3}\n"
+         "    - {vector: [0, 0, 1], on: 2, off: 4}\n", "force.events.1.on", 5, []),  # overlap
+        ("name: x\nforce:\n  ramp: -1\n", "force.ramp", 3, []),
+        ("name: x\nforce:\n  profile: missing.csv\n", "force.profile", 3, []),   # unreadable
+        ("name: x\ninitial:\n  pose: [0, 0, 1]\n", "initial.pose", 3, []),
+        ("name: x\nreference:\n  path: circle\n", "reference.path", 3, []),
+        ("name: x\nreference:\n  phase: [0, 0, 1, 0, 0, 0]\n", "reference.phase", 3, []),
     ]
 
     def test_catalogue(self):
