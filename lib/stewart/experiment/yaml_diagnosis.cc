@@ -134,7 +134,9 @@ std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_lin
   YamlDiagnosis d;
   d.line = outer->mark.line + 1;
   d.column = outer->mark.column + 1;
-  d.key = outer->path;
+  // A flow inside a complex key ("? [a, b" — and yaml-cpp also reads a bare
+  // '{' at the root so) has no dotted key to name.
+  d.key = outer->path.find('?') == std::string::npos ? outer->path : "";
   d.message = "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) +
               " is never closed: ";
   if (inner == outer) {
@@ -152,12 +154,13 @@ std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_lin
 
 std::optional<YamlDiagnosis> DiagnoseYamlError(const std::string& text, int error_line,
                                                int error_column, const std::string& error) {
-  if (auto tab = FindTabInIndentation(text, error_line)) return tab;
+  // An open flow first: inside a flow a tab may lead a line (it is no
+  // indentation there).
   if (error == YAML::ErrorMsg::FLOW_END || error == YAML::ErrorMsg::END_OF_MAP_FLOW ||
       error == YAML::ErrorMsg::END_OF_SEQ_FLOW) {
-    return FindOpenFlow(text, error_line, error_column, error);
+    if (auto flow = FindOpenFlow(text, error_line, error_column, error)) return flow;
   }
-  return std::nullopt;
+  return FindTabInIndentation(text, error_line);
 }
 
 }  // namespace stewart

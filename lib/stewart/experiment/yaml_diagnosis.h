@@ -21,11 +21,11 @@ struct YamlDiagnosis {
 /// yaml-cpp failed to parse `text` at (`error_line`, `error_column`), 1-based
 /// (0: unknown), with its message `error`. Returns the mistake behind it
 /// when it is one of:
-/// - a tab in the leading whitespace of a line up to the error's (YAML
-///   indents with spaces only): that line and the tab's column;
 /// - a flow collection still open where the parser stopped ("illegal flow
 ///   end", "end of … flow not found"): the key whose value it is, and where
-///   its '{' or '[' opened.
+///   its '{' or '[' opened;
+/// - otherwise, a tab in the leading whitespace of a line up to the error's
+///   (YAML indents with spaces only): that line and the tab's column.
 /// Returns nullopt for any other error. Never throws for any input.
 std::optional<YamlDiagnosis> DiagnoseYamlError(const std::string& text, int error_line,
                                                int error_column, const std::string& error);
