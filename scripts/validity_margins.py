@@ -7,9 +7,9 @@ Runs each spec into a temporary folder and prints, per run: the least
 distance of the true and estimated θy from ±π/2 (rad), the least height of a
 platform joint or the origin above the base plane (m) and the least
 σ_min/σ_max of the true B(q). The geometry is read from each run's resolved
-spec (the trace's `spec` attribute), so any platform is measured. Runs under
-/usr/bin/python3 (h5py, numpy, PyYAML-free: the resolved spec is parsed
-for the few platform keys it needs).
+spec (the trace's `spec` attribute), so any platform is measured; extra
+`--set` arguments apply to every spec. Runs under /usr/bin/python3 (h5py,
+numpy); tests/cli/validity_test.py imports its geometry.
 """
 import os
 import re
@@ -51,7 +51,7 @@ def margins(q, x_hat, base, plat):
     s = S / np.linalg.norm(S, axis=2, keepdims=True)
     B = np.concatenate([s, np.cross(Rp, s)], 2)             # rows: legs (Bᵀ)
     sv = np.linalg.svd(B, compute_uv=False)
-    chart = lambda th: np.abs(np.remainder(th - np.pi / 2 + np.pi / 2, np.pi) - np.pi / 2)
+    chart = lambda th: np.abs(np.mod(th, np.pi) - np.pi / 2)  # distance to the nearest π/2 + kπ
     return {"chart_true": chart(q[:, 4]).min(), "chart_estimate": chart(x_hat[:, 4]).min(),
             "joint_height": heights.min(), "conditioning": (sv[:, -1] / sv[:, 0]).min()}
 
