@@ -392,6 +392,20 @@ class Sweeps(unittest.TestCase):
         self.assertEqual(run(["merge", merged, s0, s1, "--force"]).returncode, 0)
         self.assertSameFiles(merged, full)
 
+    def test_merge_refuses_shards_run_from_different_profile_files(self):
+        # The spec hash covers the CSV's content (doc/model.md, "Force profiles, ...").
+        d = Folder(self)
+        d.write("sw.yaml", "name: sw\nduration: 0.3\nforce: {profile: push.csv}\n"
+                "sweep:\n  seed: {count: 2}\n")
+        d.write("push.csv", "t,fx,fy,fz,rx,ry,rz\n0.1,0,0,1,0.1,0,0\n0.2,0,0,2,0.1,0,0\n")
+        s0 = self.sweep(d, "s0.h5", "--shard", "0/2")
+        d.write("push.csv", "t,fx,fy,fz,rx,ry,rz\n0.1,0,0,1,0.1,0,0\n0.2,0,0,3,0.1,0,0\n")
+        s1 = self.sweep(d, "s1.h5", "--shard", "1/2")
+        p = run(["merge", os.path.join(d.path, "m.h5"), s0, s1])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("spec_hash", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+
     def test_merge_names_missing_and_duplicate_points(self):
         d = Folder(self)
         d.write("sw.yaml", SWEEP)

@@ -286,6 +286,8 @@ TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
        "not used with force.profile"},
       {"profile file missing", "force:\n  profile: nothere.csv\n", "", "spec.yaml", 2,
        "force.profile", "cannot read"},
+      {"profile a device", "force:\n  profile: /dev/zero\n", "", "spec.yaml", 2, "force.profile",
+       "not a regular file"},
       {"profile missing a column", "force: {profile: data.csv}\n",
        "t,fx,fy,fz,rx,ry\n0,0,0,0,0,0\n1,0,0,0,0,0\n", "data.csv", 1, "force.profile",
        "column rz: missing from the header"},

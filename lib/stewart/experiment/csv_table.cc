@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -140,6 +141,14 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CsvError(path, 0, 0, "", std::string("cannot read: ") + std::strerror(errno));
+  // Not a device or a pipe (/dev/zero would never end), and not huge.
+  constexpr std::uintmax_t kMaxBytes = std::uintmax_t{1} << 30;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw CsvError(path, 0, 0, "", "cannot read: not a regular file");
+  }
+  if (std::filesystem::file_size(path, ec) > kMaxBytes) {
+    throw CsvError(path, 0, 0, "", "cannot read: larger than 1 GiB");
+  }
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw CsvError(path, 0, 0, "", "cannot read: read error");

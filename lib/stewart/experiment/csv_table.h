@@ -41,7 +41,7 @@ struct CsvTable {
 /// with the first of `names` strictly increasing. Empty lines and lines
 /// starting with '#' are skipped; CR-LF line ends are accepted. Returns the
 /// columns in the order of `names`. Throws CsvError (line 0 for an unreadable
-/// file).
+/// file, a directory, a device or pipe, or a file over 1 GiB).
 CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>& names);
 
 /// The same from text; `file` names it in errors.
