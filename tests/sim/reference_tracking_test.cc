@@ -189,8 +189,11 @@ TEST(ReferenceTracking, ErrorAmplitudeIsTheClosedLoopsTransferFunction) {
 }
 
 // With the reference feedforward and a start on the reference, a 1 cm,
-// 0.5 Hz sinusoid in z is followed within 1 % RMS (what is left: the zero-
-// order hold, about ωΔt/2 of the amplitude, and the filter's noise).
+// 0.5 Hz sinusoid in z is followed within 1 % RMS (measured 0.86 %). What is
+// left is mostly not z (0.08 %: the zero-order hold, ωΔt/2 ≈ 0.16 % at its
+// peak, and the filter's noise) but x and y, pushed by the load feedforward
+// while the force estimate leaves its broad prior (1 N std) in the first
+// 0.2 s.
 TEST(ReferenceTracking, FeedforwardFollowsACentimetreSinusoidWithinOnePercent) {
   ScenarioConfig c = QuietConfig();
   c.duration = 6;
@@ -204,8 +207,26 @@ TEST(ReferenceTracking, FeedforwardFollowsACentimetreSinusoidWithinOnePercent) {
   c.initial.twist = start.twist;
   c.initial.filter_from_truth = true;
   MetricsAccumulator metrics(model.home(), c.steady_from);
-  ASSERT_TRUE(RunClosedLoop(c, &metrics).status.ok);
+  struct ZError : SampleSink {
+    void OnSample(const Sample& s) override {
+      sum2 += std::pow(s.q_ref(2) - s.chi(2), 2);
+      ++n;
+    }
+    double sum2 = 0;
+    long n = 0;
+  } z_error;
+  struct Tee : SampleSink {
+    SampleSink *a, *b;
+    void OnSample(const Sample& s) override {
+      a->OnSample(s);
+      b->OnSample(s);
+    }
+  } tee;
+  tee.a = &metrics;
+  tee.b = &z_error;
+  ASSERT_TRUE(RunClosedLoop(c, &tee).status.ok);
   EXPECT_LE(metrics.Result().rms_tracking_position_error, 0.01 * 0.01);
+  EXPECT_LE(std::sqrt(z_error.sum2 / z_error.n), 0.002 * 0.01);
 
   // Without it the error is the transfer function's (~60 % at 0.5 Hz).
   c.controller.reference_feedforward = false;
