@@ -20,7 +20,7 @@ EXPERIMENTS = None
 
 DATASETS = {  # name -> columns (None: a vector of N)
     "t": None, "q": 6, "qdot": 6, "x_hat": 18, "P_diag": 18, "y": 9,
-    "u": 6, "u_ff": 6, "f": 3, "r": 3,
+    "u": 6, "u_ff": 6, "f": 3, "r": 3, "nis": None, "q_ref": 6,
 }
 METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
            "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",
@@ -725,7 +725,7 @@ class Analysable(unittest.TestCase):
                 rows = list(csv.reader(c))
             header = rows[0]
             g = f["sw/2"]
-            width = sum(1 if cols is None else cols for cols in DATASETS.values()) + 1  # + nis
+            width = sum(1 if cols is None else cols for cols in DATASETS.values())
             self.assertEqual(len(header), width)
             self.assertEqual(header[0], "t [s]")
             self.assertIn("q.θy [rad]", header)

@@ -105,19 +105,31 @@ std::string FormatAnalysis(const AnalysisReport& r) {
 }
 
 void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisReport& r) {
+  // Columns of A, K and P are the 12 plant states; those of D are the legs.
+  const char* kStateColumns = "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz";
   file.WriteMatrix(group + "A", r.linear_model.A,
                    "SI: entry (i, j) in (unit of d chi_i/dt)/(unit of chi_j); chi = t (m), theta "
-                   "(rad), tdot (m/s), omega (rad/s)");
-  file.WriteMatrix(group + "D", r.linear_model.D, "SI: 1/kg (tdot rows: m/s^2 per N), 1/(kg m) (omega rows: rad/s^2 per N), 0 elsewhere");
-  file.WriteMatrix(group + "K", r.K, "N/m, N/rad, N s/m, N s/rad");
+                   "(rad), tdot (m/s), omega (rad/s)",
+                   kStateColumns);
+  file.WriteMatrix(group + "D", r.linear_model.D,
+                   "SI: 1/kg (tdot rows: m/s^2 per N), 1/(kg m) (omega rows: rad/s^2 per N), 0 "
+                   "elsewhere",
+                   "u1, u2, u3, u4, u5, u6");
+  file.WriteMatrix(group + "K", r.K, "N/m, N/rad, N s/m, N s/rad", kStateColumns);
   if (r.lqr) {
     file.WriteMatrix(group + "P", r.lqr->P,
-                     "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2");
+                     "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",
+                     kStateColumns);
   }
   for (const ObservabilityCase& c : r.observability) {
+    std::string columns;  // one unobservable direction per column
+    for (Eigen::Index j = 0; j < c.unobservable_directions.cols(); ++j) {
+      columns += (j > 0 ? ", d" : "d") + std::to_string(j + 1);
+    }
     file.WriteMatrix(group + "unobservable_directions/" + CaseName(c), c.unobservable_directions,
                      "1 (orthonormal columns; rows x, y, z, thx, thy, thz, vx, vy, vz, wx, wy, "
-                     "wz, fx, fy, fz, rx, ry, rz)");
+                     "wz, fx, fy, fz, rx, ry, rz)",
+                     columns);
   }
 }
 
