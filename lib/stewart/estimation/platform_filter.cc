@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace stewart {
 namespace {
@@ -66,6 +67,20 @@ void EstimatorOptions::Validate() const {
     throw InvalidParameter("estimator.prediction_substeps",
                            "must be >= 1, got " + std::to_string(prediction_substeps));
   }
+  auto positive = [](const char* field, double v) {
+    if (!std::isfinite(v) || !(v > 0)) {
+      throw InvalidParameter(field, "must be finite and > 0, got " + Str(v));
+    }
+  };
+  positive("estimator.unmeasured_point_std", unmeasured_point_std);
+  positive("estimator.mh.onset_force_std", mh.onset_force_std);
+  for (const auto& [field, rate] : {std::pair<const char*, double>{"estimator.mh.onset_rate", mh.onset_rate},
+                                    {"estimator.mh.release_rate", mh.release_rate},
+                                    {"estimator.mh.onset_lag", mh.onset_lag}}) {
+    if (!std::isfinite(rate) || rate < 0) {
+      throw InvalidParameter(field, "must be finite and >= 0, got " + Str(rate));
+    }
+  }
 }
 
 void SensorOptions::Validate() const {
@@ -78,8 +93,12 @@ void SensorOptions::Validate() const {
   }
 }
 
-PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps)
-    : model_(model), substeps_(prediction_substeps) {
+PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps,
+                                         std::array<bool, 3> point_axes)
+    : model_(model),
+      substeps_(prediction_substeps),
+      point_axes_(point_axes),
+      all_axes_(point_axes[0] && point_axes[1] && point_axes[2]) {
   if (prediction_substeps < 1) {
     throw InvalidParameter("estimator.prediction_substeps",
                            "must be >= 1, got " + std::to_string(prediction_substeps));
@@ -124,7 +143,27 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
 
 Vector9d PlatformFilterModel::Measure(const Vector18d& x, Matrix9x18d* H) const {
   if (H != nullptr) *H = CalcMeasurementJacobian(model_, x);
-  return CalcMeasurement(model_, x);
+  Vector9d y = CalcMeasurement(model_, x);
+  if (!all_axes_) {
+    for (int a = 0; a < 3; ++a) {
+      if (point_axes_[a]) continue;
+      y(measurement::kPoint + a) = 0;
+      if (H != nullptr) H->row(measurement::kPoint + a).setZero();
+    }
+  }
+  return y;
+}
+
+Vector9d FilterInput(const Vector9d& y, const std::array<bool, 3>& point_axes) {
+  Vector9d out = y;
+  for (int a = 0; a < 3; ++a) {
+    if (!point_axes[a]) out(measurement::kPoint + a) = 0;
+  }
+  return out;
+}
+
+bool MeasuredFinite(const Vector9d& y, const std::array<bool, 3>& point_axes) {
+  return FilterInput(y, point_axes).allFinite();
 }
 
 Matrix18d CalcProcessNoiseCovariance(const EstimatorOptions& estimator) {
@@ -134,7 +173,13 @@ Matrix18d CalcProcessNoiseCovariance(const EstimatorOptions& estimator) {
 Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorOptions& sensors) {
   NoiseStd initial = estimator.initial_std;
   if (initial.point < 0) initial.point = FilterSensorStd(sensors.point_std);
-  return DiagonalFromStd(initial);
+  Matrix18d P0 = DiagonalFromStd(initial);
+  for (int a = 0; a < 3; ++a) {
+    if (!sensors.point_axes[a]) {
+      P0(state::kPoint + a, state::kPoint + a) = std::pow(estimator.unmeasured_point_std, 2);
+    }
+  }
+  return P0;
 }
 
 Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors) {
@@ -149,13 +194,15 @@ PlatformEkf MakePlatformEkf(const PlatformModel& model, const EstimatorOptions& 
                             const SensorOptions& sensors, const Vector9d& first_measurement) {
   estimator.Validate();
   sensors.Validate();
-  if (!first_measurement.allFinite()) {
+  if (!MeasuredFinite(first_measurement, sensors.point_axes)) {
     throw InvalidParameter("first_measurement", "must be finite");
   }
   Vector18d x0 = Vector18d::Zero();
   x0.segment<6>(state::kPose) = model.home();
-  x0.segment<3>(state::kPoint) = first_measurement.segment<3>(measurement::kPoint);
-  return PlatformEkf(PlatformFilterModel(model, estimator.prediction_substeps), x0,
+  x0.segment<3>(state::kPoint) =
+      FilterInput(first_measurement, sensors.point_axes).segment<3>(measurement::kPoint);
+  return PlatformEkf(
+      PlatformFilterModel(model, estimator.prediction_substeps, sensors.point_axes), x0,
                      CalcInitialCovariance(estimator, sensors),
                      CalcProcessNoiseCovariance(estimator),
                      CalcMeasurementNoiseCovariance(sensors));

@@ -39,12 +39,37 @@ struct EstimatorOptions {
   /// Classical RK4 steps per prediction interval Δt (≥ 1). One suffices at
   /// Δt = 1 ms, far below the dynamics' time constants.
   int prediction_substeps = 1;
+  /// Prior std (m) of a force-point coordinate that is not measured
+  /// (sensors.point_axes): its prior mean is 0, the platform origin, and its
+  /// variance is bounded by this std² (doc/model.md "Unmeasured point axes").
+  double unmeasured_point_std = 0.5;
+
+  /// Which estimator runs the loop: the paper's EKF or the two-hypothesis
+  /// filter of doc/model.md "Multiple hypotheses" (estimation/mh_ekf.h).
+  enum class Kind { kEkf, kMhEkf };
+  Kind kind = Kind::kEkf;
+  /// Settings of the multiple-hypothesis filter (estimator.mh.*).
+  struct MultipleHypothesis {
+    double onset_rate = 0.1;        // 1/s: P(no force → force) per sample = rate·Δt
+    double release_rate = 0.1;      // 1/s: P(force → no force) per sample = rate·Δt
+    double onset_force_std = 10.0;  // N: std of the force prior when H1 is seeded from H0
+    /// s: how long the force of a seed may already have acted unnoticed by
+    /// H0 (the seed correlates f with the motion it would have caused).
+    double onset_lag = 0.003;
+    /// prune: keep the most probable history per hypothesis (sequence
+    /// pruning); imm: textbook IMM moment mixing (the trap of doc/model.md).
+    enum class Mixing { kPrune, kImm };
+    Mixing mixing = Mixing::kPrune;
+  };
+  MultipleHypothesis mh;
 
   /// Throws InvalidParameter naming the field ("estimator.process_std.force",
   /// "estimator.initial_std.angle", "estimator.prediction_substeps", …) for a
   /// non-finite or negative process std (zero is allowed), a non-finite or
   /// non-positive initial std (except a negative initial_std.point, the
-  /// sentinel above), or prediction_substeps < 1.
+  /// sentinel above), prediction_substeps < 1, a non-finite or non-positive
+  /// unmeasured_point_std or onset_force_std, or a negative or non-finite
+  /// rate (estimator.mh.onset_rate, …).
   void Validate() const;
 };
 
@@ -54,6 +79,9 @@ struct EstimatorOptions {
 struct SensorOptions {
   double leg_length_std = 1e-5;  // σ_l, m, each of the six leg lengths
   double point_std = 1e-3;       // σ_r, m, each coordinate of the force point
+  /// Which coordinates (x, y, z) of the force point are measured; an
+  /// unmeasured one is NaN in y and left out of the filter's update.
+  std::array<bool, 3> point_axes{true, true, true};
 
   /// Throws InvalidParameter ("sensors.leg_length_std", "sensors.point_std")
   /// for a negative or non-finite std. Zero is allowed (a noiseless truth).
@@ -84,7 +112,8 @@ class PlatformFilterModel {
 
   /// Throws InvalidParameter("estimator.prediction_substeps") if
   /// prediction_substeps < 1.
-  explicit PlatformFilterModel(const PlatformModel& model, int prediction_substeps = 1);
+  explicit PlatformFilterModel(const PlatformModel& model, int prediction_substeps = 1,
+                               std::array<bool, 3> point_axes = {true, true, true});
 
   /// x⁻ = x + ∫₀^Δt ẋ dt (18) with ẋ = CalcAugmentedStateDerivative(x, u) and
   /// u held, by `prediction_substeps` classical RK4 steps of Δt/n.
@@ -97,15 +126,22 @@ class PlatformFilterModel {
   Vector18d Predict(const Vector18d& x, const Vector6d& u, double dt, Matrix18d* Phi) const;
 
   /// y = h(x) (9, m) = CalcMeasurement; if H is not null it receives
-  /// ∂h/∂x (9×18) = CalcMeasurementJacobian.
+  /// ∂h/∂x (9×18) = CalcMeasurementJacobian. A point axis that is not
+  /// measured has h = 0 and a zero row of H: fed y = 0 there (FilterInput),
+  /// its innovation is 0, S is block-diagonal in it and its gain column is 0,
+  /// so the update is exactly that of the measured rows alone.
+
   Vector9d Measure(const Vector18d& x, Matrix9x18d* H) const;
 
   const PlatformModel& platform() const { return model_; }
   int prediction_substeps() const { return substeps_; }
+  const std::array<bool, 3>& point_axes() const { return point_axes_; }
 
  private:
   PlatformModel model_;
   int substeps_;
+  std::array<bool, 3> point_axes_;
+  bool all_axes_;
 };
 
 using PlatformEkf = ExtendedKalmanFilter<PlatformFilterModel>;
@@ -122,11 +158,18 @@ Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorO
 /// Does not validate.
 Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors);
 
+/// y as the filter takes it: the unmeasured point axes (NaN in y) set to 0.
+Vector9d FilterInput(const Vector9d& y, const std::array<bool, 3>& point_axes);
+
+/// True when every entry of y that `point_axes` says is measured is finite.
+bool MeasuredFinite(const Vector9d& y, const std::array<bool, 3>& point_axes);
+
 /// The filter at sample 0, before its first update: x̂₀ = [home pose; 0; 0;
-/// f̂ = 0; r̂ = y₀'s force point], P₀, Q, R as above. The caller then calls
+/// f̂ = 0; r̂ = y₀'s force point (0 on an unmeasured axis, with std
+/// estimator.unmeasured_point_std)], P₀, Q, R as above. The caller then calls
 /// Update(first_measurement). Validates both options (InvalidParameter, see
-/// their Validate) and throws InvalidParameter("first_measurement") if y₀
-/// is not finite.
+/// their Validate) and throws InvalidParameter("first_measurement") if y₀'s
+/// measured entries are not finite.
 PlatformEkf MakePlatformEkf(const PlatformModel& model, const EstimatorOptions& estimator,
                             const SensorOptions& sensors, const Vector9d& first_measurement);
 

@@ -1,6 +1,8 @@
 #include "stewart/experiment/metrics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
@@ -17,7 +19,10 @@ std::vector<std::pair<std::string, double>> Metrics::Named() const {
           {"rms_angular_velocity_error", rms_angular_velocity_error},
           {"mean_nees", mean_nees},
           {"steady_angle_error", steady_angle_error},
-          {"saturated_samples", saturated_samples}};
+          {"saturated_samples", saturated_samples},
+          {"detection_delay", detection_delay},
+          {"false_alarms", false_alarms},
+          {"steady_force_error", steady_force_error}};
 }
 
 MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold)
@@ -59,6 +64,7 @@ void MetricsAccumulator::OnSample(const Sample& s) {
     ++n_force_;
     sum_force2_ += err * err;
   }
+  OnEvents(s, force_on);
   // Settling: the first sample from which |f̂ − f| < 0.1 |f| holds for the next
   // settle_hold seconds, measured against the force at its first onset.
   if (force_seen_ && !settled_) {
@@ -76,6 +82,48 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   }
 }
 
+void MetricsAccumulator::OnEvents(const Sample& s, bool force_on) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double f_hat = s.x_hat.segment<3>(state::kForce).norm();
+  const bool has_modes = std::isfinite(s.mode_probability(1));
+  if (s.index == 0 && has_modes) m_.false_alarms = 0;
+  if (force_on != previous_on_) {  // an onset or a release at t_k
+    if (pending_) m_.detection_delay = inf;  // the previous one was never detected
+    event_force_ = force_on ? s.f.norm() : event_force_;
+    has_event_ = pending_ = true;
+    event_is_onset_ = force_on;
+    event_time_ = s.t;
+    event_index_ = s.index;
+    if (std::isnan(m_.detection_delay)) m_.detection_delay = 0;
+  }
+  // Which hypothesis the estimator holds: the force one when its
+  // probability exceeds 0.5; for ekf when |f̂| exceeds half the force of
+  // the latest onset (undefined before any onset).
+  bool in_force = false;
+  bool defined = true;
+  if (has_modes) {
+    in_force = s.mode_probability(1) > 0.5;
+  } else if (event_force_ > 0) {
+    in_force = f_hat > 0.5 * event_force_;
+  } else {
+    defined = false;
+  }
+  if (pending_ && defined && s.index > event_index_ && in_force == event_is_onset_) {
+    m_.detection_delay = std::max(m_.detection_delay, s.t - event_time_);
+    pending_ = false;
+  }
+  if (has_modes && !force_on && !previous_on_ && s.index > 0 && in_force &&
+      !(previous_force_prob_ > 0.5)) {
+    m_.false_alarms += 1;
+  }
+  if (has_event_ && s.t >= event_time_ + 0.5 - 1e-9) {
+    ++n_steady_force_;
+    sum_steady_force2_ += (s.x_hat.segment<3>(state::kForce) - s.f).squaredNorm();
+  }
+  previous_force_prob_ = s.mode_probability(1);
+  previous_on_ = force_on;
+}
+
 Metrics MetricsAccumulator::Result() const {
   Metrics m = m_;
   auto rms = [](double sum, long n) { return n > 0 ? std::sqrt(sum / n) : 0.0; };
@@ -85,6 +133,8 @@ Metrics MetricsAccumulator::Result() const {
   m.rms_force_error = rms(sum_force2_, n_force_);
   if (n_nees_ > 0) m.mean_nees = sum_nees_ / n_nees_;
   if (n_steady_ > 0) m.steady_angle_error = rms(sum_steady2_, n_steady_);
+  if (n_steady_force_ > 0) m.steady_force_error = rms(sum_steady_force2_, n_steady_force_);
+  if (pending_) m.detection_delay = std::numeric_limits<double>::infinity();
   return m;
 }
 

@@ -23,6 +23,18 @@ struct Metrics {
   double mean_nees = std::numeric_limits<double>::quiet_NaN();  // before the first onset
   double steady_angle_error = std::numeric_limits<double>::quiet_NaN();  // rad, t ≥ steady_from
   double saturated_samples = 0;           // samples whose u hit actuator.force_limit
+  /// s, the largest over the onsets and releases of the delay from the event
+  /// to the first later sample where the right hypothesis holds: mode
+  /// probability > 0.5 (mh-ekf); for ekf |f̂| above (onset) or below
+  /// (release) half the force's magnitude. +inf if an event is never
+  /// detected before the next one or the end; NaN without events.
+  double detection_delay = std::numeric_limits<double>::quiet_NaN();
+  /// Entries of the force hypothesis (probability rising above 0.5) at a
+  /// sample where no force acted since the previous one (mh-ekf; NaN for ekf).
+  double false_alarms = std::numeric_limits<double>::quiet_NaN();
+  /// N, RMS of |f̂ − f| over the samples from 0.5 s after each onset or
+  /// release to the next one; NaN if there are none.
+  double steady_force_error = std::numeric_limits<double>::quiet_NaN();
 
   /// (name, value) in the order of the HDF5 layout.
   std::vector<std::pair<std::string, double>> Named() const;
@@ -50,6 +62,15 @@ class MetricsAccumulator : public SampleSink {
   double onset_time_ = 0;
   double candidate_ = -1;  // start of the current run of settled samples; < 0: none
   bool settled_ = false;
+  void OnEvents(const Sample& s, bool force_on);
+  // Events (onsets and releases) for detection_delay and steady_force_error.
+  bool previous_on_ = false;
+  bool has_event_ = false, pending_ = false, event_is_onset_ = false;
+  long event_index_ = 0;
+  double event_time_ = 0, event_force_ = 0;  // s, N (|f| of the onset / before the release)
+  double previous_force_prob_ = std::numeric_limits<double>::quiet_NaN();
+  long n_steady_force_ = 0;
+  double sum_steady_force2_ = 0;
 };
 
 /// Metrics of a whole run of `config`: runs it (no trace kept).

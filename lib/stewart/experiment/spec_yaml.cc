@@ -22,6 +22,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -181,7 +182,7 @@ struct Resolved {
   int output_every = 1;
 };
 
-enum class Kind { kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice };
+enum class Kind { kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice, kAxes };
 enum class PointPath { kAny, kFixed, kCircle };
 
 struct KeySpec {
@@ -201,6 +202,7 @@ struct KeySpec {
   int (*get_choice)(const Resolved&) = nullptr;
   void (*set_choice)(Resolved&, int) = nullptr;
   PointPath applies = PointPath::kAny;  // force.point keys of one path only
+  std::array<bool, 3>* (*axes)(Resolved&) = nullptr;  // kAxes: a subset of [x, y, z]
 };
 
 KeySpec Key(std::string key, Kind kind, std::string unit, std::string meaning) {
@@ -301,6 +303,45 @@ std::vector<KeySpec> MakeKeyTable() {
     k.flag = [](Resolved& r) { return &r.config.controller.feedforward; };
     t.push_back(k);
   }
+  {
+    KeySpec k = Key("estimator.kind", Kind::kChoice, "",
+                    "ekf (the paper's 18-state EKF) or mh-ekf (two hypotheses, no force / force, "
+                    "doc/model.md \"Multiple hypotheses\")");
+    k.choices = {"ekf", "mh-ekf"};  // in the order of EstimatorOptions::Kind
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.estimator.kind); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.estimator.kind = static_cast<EstimatorOptions::Kind>(v);
+    };
+    t.push_back(k);
+  }
+  t.push_back(Real("estimator.mh.onset_rate", "1/s",
+                   "(mh-ekf) rate of force onsets: P(no force → force) per sample = rate × "
+                   "sample_period",
+                   [](Resolved& r) { return &r.config.estimator.mh.onset_rate; }));
+  t.push_back(Real("estimator.mh.release_rate", "1/s",
+                   "(mh-ekf) rate of force releases: P(force → no force) per sample = rate × "
+                   "sample_period",
+                   [](Resolved& r) { return &r.config.estimator.mh.release_rate; }));
+  t.push_back(Real("estimator.mh.onset_force_std", "N",
+                   "(mh-ekf) std of the force prior when the force hypothesis is seeded from the "
+                   "no-force one",
+                   [](Resolved& r) { return &r.config.estimator.mh.onset_force_std; }));
+  t.push_back(Real("estimator.mh.onset_lag", "s",
+                   "(mh-ekf) how long a seeded force may already have acted: the seed "
+                   "correlates it with the motion it caused",
+                   [](Resolved& r) { return &r.config.estimator.mh.onset_lag; }));
+  {
+    KeySpec k = Key("estimator.mh.mixing", Kind::kChoice, "",
+                    "(mh-ekf) prune (one surviving history per hypothesis, Eriksson & Isaksson "
+                    "1996) or imm (textbook IMM moment mixing: noisy steady force, see "
+                    "doc/model.md)");
+    k.choices = {"prune", "imm"};  // in the order of EstimatorOptions::MultipleHypothesis::Mixing
+    k.get_choice = [](const Resolved& r) { return static_cast<int>(r.config.estimator.mh.mixing); };
+    k.set_choice = [](Resolved& r, int v) {
+      r.config.estimator.mh.mixing = static_cast<EstimatorOptions::MultipleHypothesis::Mixing>(v);
+    };
+    t.push_back(k);
+  }
   t.push_back(Real("estimator.process_std.position", "m",
                    "per-step process-noise std of the position",
                    [](Resolved& r) { return &r.config.estimator.process_std.position; }));
@@ -340,11 +381,22 @@ std::vector<KeySpec> MakeKeyTable() {
   }
   t.push_back(Int("estimator.prediction_substeps", "", "RK4 steps per prediction interval",
                   [](Resolved& r) { return &r.config.estimator.prediction_substeps; }));
+  t.push_back(Real("estimator.unmeasured_point_std", "m",
+                   "prior std of a force-point coordinate that is not measured (mean 0) and "
+                   "bound on its estimate's std",
+                   [](Resolved& r) { return &r.config.estimator.unmeasured_point_std; }));
   t.push_back(Real("sensors.leg_length_std", "m", "noise std of each measured leg length",
                    [](Resolved& r) { return &r.config.sensors.leg_length_std; }));
   t.push_back(Real("sensors.point_std", "m",
                    "noise std of each coordinate of the measured force point",
                    [](Resolved& r) { return &r.config.sensors.point_std; }));
+  {
+    KeySpec k = Key("sensors.point_axes", Kind::kAxes, "",
+                    "measured coordinates of the force point: any subset of [x, y, z] ([] = no "
+                    "point sensor); unmeasured ones are NaN in y");
+    k.axes = [](Resolved& r) { return &r.config.sensors.point_axes; };
+    t.push_back(k);
+  }
   t.push_back(Reals("force.vector", 3, "N", "external force, base-frame axes",
                     [](Resolved& r) { return r.config.force.vector.data(); }));
   t.push_back(Real("force.on", "s", "time the force switches on",
@@ -678,6 +730,25 @@ void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
       *spec.integer(r) = static_cast<int>(v);
       return;
     }
+    case Kind::kAxes: {
+      if (!node.IsSequence()) {
+        Fail(loc, spec.key, "expected a sequence of axes (a subset of [x, y, z]), got " +
+                                Describe(node));
+      }
+      std::array<bool, 3> axes{false, false, false};
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        const YAML::Node element = node[i];
+        const std::string key = spec.key + "[" + std::to_string(i) + "]";
+        const Location at = LocationOf(element, *leaf.source);
+        const std::string name = element.IsScalar() && element.Tag() != "!" ? element.Scalar() : "";
+        const int a = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
+        if (a < 0) Fail(at, key, "unknown axis " + Describe(element) + "; expected x, y or z");
+        if (axes[static_cast<std::size_t>(a)]) Fail(at, key, "axis " + name + " given twice");
+        axes[static_cast<std::size_t>(a)] = true;
+      }
+      *spec.axes(r) = axes;
+      return;
+    }
     case Kind::kChoice: {
       for (std::size_t i = 0; i < spec.choices.size(); ++i) {
         if (node.IsScalar() && node.Tag() != "!" && node.Scalar() == spec.choices[i]) {
@@ -746,6 +817,15 @@ YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
       return YAML::Node(std::to_string(*spec.integer(r)));
     case Kind::kChoice:
       return YAML::Node(spec.choices[spec.get_choice(r)]);
+    case Kind::kAxes: {
+      YAML::Node seq(YAML::NodeType::Sequence);
+      const std::array<bool, 3>& axes = *spec.axes(r);
+      for (int a = 0; a < 3; ++a) {
+        if (axes[static_cast<std::size_t>(a)]) seq.push_back(std::string(1, static_cast<char>('x' + a)));
+      }
+      seq.SetStyle(YAML::EmitterStyle::Flow);
+      return seq;
+    }
   }
   return YAML::Node(YAML::NodeType::Null);
 }

@@ -410,6 +410,10 @@ struct ColumnSpec {
   int width;     // columns; 1 with rank1 → an N dataset
   bool rank1;
   const char* units;
+  // Optional columns are written only when the run's first sample has them
+  // finite (mode_probability: mh-ekf only); `columns` names their columns.
+  bool optional = false;
+  const char* columns = nullptr;
 };
 
 const ColumnSpec kColumns[] = {
@@ -427,6 +431,7 @@ const ColumnSpec kColumns[] = {
     {"f", 3, false, "N"},
     {"r", 3, false, "m"},
     {"nis", 1, true, "1"},
+    {"mode_probability", 2, false, "1", true, "no_force, force"},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
@@ -444,6 +449,9 @@ std::string MetricUnits(const std::string& name) {
       {"mean_nees", "1"},
       {"steady_angle_error", "rad"},
       {"saturated_samples", "1"},
+      {"detection_delay", "s"},
+      {"false_alarms", "1"},
+      {"steady_force_error", "N"},
   };
   const auto it = kUnits.find(name);
   return it == kUnits.end() ? "unknown" : it->second;
@@ -534,6 +542,7 @@ struct RunWriter::State {
     std::vector<unsigned char> shuffled;    // CompressChunk's scratch
     std::vector<unsigned char> compressed;  // the buffered rows as one filtered chunk
     std::unique_ptr<H5::DataSet> dataset;
+    bool enabled = true;  // false: an optional column this run does not write
   };
 
   std::shared_ptr<TraceFile::Impl> file;
@@ -683,6 +692,10 @@ void RunWriter::State::Append(const Sample& s) {
   put(columns[8], s.f);
   put(columns[9], s.r);
   columns[10].buffer.push_back(s.nis);
+  if (rows_written == 0 && rows_buffered == 0) {
+    for (Column& c : columns) c.enabled = !c.spec->optional || s.mode_probability.allFinite();
+  }
+  if (columns[11].enabled) put(columns[11], s.mode_probability);
   ++rows_buffered;
 }
 
@@ -696,6 +709,7 @@ void RunWriter::State::Compress() {
   if (chunk_rows == 0) chunk_rows = std::min(kChunkRows, rows_buffered);
   if (!deflater) deflater = std::make_unique<Deflater>();
   for (Column& c : columns) {
+    if (!c.enabled) continue;
     const std::size_t width = static_cast<std::size_t>(c.spec->width);
     c.buffer.resize(static_cast<std::size_t>(chunk_rows) * width, 0.0);
     deflater->CompressChunk(c.buffer.data(), c.buffer.size(), &c.shuffled, &c.compressed);
@@ -707,6 +721,7 @@ void RunWriter::State::Flush() {
   if (columns[0].dataset && rows_buffered == 0) return;
   Compress();
   for (Column& c : columns) {
+    if (!c.enabled) continue;
     const hsize_t width = static_cast<hsize_t>(c.spec->width);
     const int rank = c.spec->rank1 ? 1 : 2;
     if (!c.dataset) {
@@ -721,6 +736,7 @@ void RunWriter::State::Flush() {
       c.dataset = std::make_unique<H5::DataSet>(
           group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
       SetStringAttribute(*c.dataset, "units", c.spec->units);
+      if (c.spec->columns != nullptr) SetStringAttribute(*c.dataset, "columns", c.spec->columns);
     }
     if (rows_buffered == 0) continue;
     const hsize_t new_dims[2] = {rows_written + rows_buffered, width};

@@ -15,6 +15,8 @@
 //     t (N), q, qdot (N×6), x_hat, P_diag (N×18), y (N×9), u, u_ff (N×6),
 //     f, r (N×3), nis (N): float64, chunked, shuffled and deflated (level 1),
 //     rows = kept samples, each with a string attribute `units`.
+//     mode_probability (N×2, mh-ekf runs only): the hypothesis
+//     probabilities, attribute `columns` = "no_force, force".
 //     metrics/        one scalar float64 dataset per Metrics::Named() entry
 //                     and one scalar int64 dataset per integrator counter,
 //                     each with `units`.

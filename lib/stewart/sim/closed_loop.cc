@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "stewart/estimation/estimator.h"
 #include "stewart/model/kinematics.h"
 #include "stewart/sim/sensors.h"
 
@@ -68,7 +69,7 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   long nis_run = 0;  // consecutive samples with the NIS above its limit
   Sample s;
   s.y = sensors.Measure(chi0, load.point(0.0));
-  PlatformEkf ekf = MakePlatformEkf(model, config.estimator, config.sensors, s.y);
+  const auto estimator = MakeEstimator(model, config.estimator, config.sensors, s.y, dt);
   for (long k = 0; k < n_samples; ++k) {
     s.index = k;
     s.t = static_cast<double>(k) * dt;
@@ -81,23 +82,18 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     if (status = CheckPose(model, config, s.chi, s.t); !status.ok) break;
     if (k > 0) {
       s.y = sensors.Measure(s.chi, s.r);
-      if (!ekf.Predict(s.u, dt)) {  // with the u held over the last sample
+      if (!estimator->Predict(s.u, dt)) {  // with the u held over the last sample
         status = {false, s.t, "filter", "the filter prediction became non-finite"};
         break;
       }
     }
-    const auto update = ekf.Update(s.y);
-    if (!update.ok) {
-      status = {false, s.t, "filter",
-                "the filter update failed (innovation covariance not positive definite or "
-                "non-finite values)"};
-      break;
-    }
-    s.x_hat = ekf.state();
-    s.P = ekf.covariance();
+    const EstimatorUpdate update = estimator->Update(s.y);
+    s.x_hat = estimator->estimate();
+    s.P = estimator->covariance();
     s.nis = update.nis;
-    if (Eigen::LLT<Matrix18d>(s.P).info() != Eigen::Success) {
-      status = {false, s.t, "filter", "the filter covariance lost positive definiteness"};
+    s.mode_probability = estimator->diagnostics().mode_probability;
+    if (!update.ok) {
+      status = {false, s.t, "filter", update.failure};
       break;
     }
     nis_run = s.nis > config.monitor.nis_limit ? nis_run + 1 : 0;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 #include <string>
 
 #include "stewart/sim/scenario.h"
@@ -21,6 +22,10 @@ struct Sample {
   Vector18d x_hat;         // filter estimate after the update at t_k
   Matrix18d P;             // filter covariance after the update
   double nis = 0;          // normalised innovation squared of the update
+  /// Hypothesis probabilities [no force, force] after the update (mh-ekf);
+  /// NaN for the ekf.
+  Eigen::Vector2d mode_probability{std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::quiet_NaN()};
   Vector6d u;              // leg forces applied over [t_k, t_k+1), N
   Vector6d u_ff;           // their feedforward part, N
   Vector3d f;              // true external force over [t_k, t_k+1) (zero while off), N

@@ -1,5 +1,7 @@
 #include "stewart/sim/scenario.h"
 
+#include <utility>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -68,6 +70,15 @@ void ScenarioConfig::Validate() const {
   sensors.Validate();
   RequirePositive("duration", duration);
   RequirePositive("sample_period", sample_period);
+  if (estimator.kind == EstimatorOptions::Kind::kMhEkf) {  // per-sample switch probabilities
+    for (const auto& [field, rate] : {std::pair<const char*, double>{"estimator.mh.onset_rate",
+                                                                     estimator.mh.onset_rate},
+                                      {"estimator.mh.release_rate", estimator.mh.release_rate}}) {
+      if (rate * sample_period > 1) {
+        throw InvalidParameter(field, "times sample_period must be <= 1, got " + Str(rate));
+      }
+    }
+  }
   if (sample_period > duration) {
     throw InvalidParameter("sample_period", "must not exceed the duration " + Str(duration) +
                                                 ", got " + Str(sample_period));

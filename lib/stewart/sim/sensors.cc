@@ -1,5 +1,7 @@
 #include "stewart/sim/sensors.h"
 
+#include <limits>
+
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
@@ -16,6 +18,11 @@ Vector9d SensorSimulator::Measure(const Vector12d& chi, const Vector3d& r) {
   y.segment<3>(measurement::kPoint) = r;
   for (int i = 0; i < 6; ++i) y(i) += options_.leg_length_std * normal_(generator_);
   for (int i = 6; i < 9; ++i) y(i) += options_.point_std * normal_(generator_);
+  // An unmeasured point axis reads NaN (its draw is still taken, so the noise
+  // of the other channels does not depend on sensors.point_axes).
+  for (int a = 0; a < 3; ++a) {
+    if (!options_.point_axes[a]) y(measurement::kPoint + a) = std::numeric_limits<double>::quiet_NaN();
+  }
   return y;
 }
 

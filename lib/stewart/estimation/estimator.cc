@@ -1,0 +1,74 @@
+#include "stewart/estimation/estimator.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "stewart/estimation/mh_ekf.h"
+
+namespace stewart {
+
+bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P) {
+  bool changed = false;
+  const double bound = std_bound * std_bound;
+  for (int a = 0; a < 3; ++a) {
+    const int i = state::kPoint + a;
+    if (point_axes[a] || !((*P)(i, i) > bound)) continue;
+    const double s = std_bound / std::sqrt((*P)(i, i));
+    P->row(i) *= s;
+    P->col(i) *= s;
+    (*P)(i, i) = bound;
+    changed = true;
+  }
+  return changed;
+}
+
+EkfEstimator::EkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
+                           const SensorOptions& sensors, const Vector9d& y0)
+    : ekf_(MakePlatformEkf(model, estimator, sensors, y0)),
+      point_axes_(sensors.point_axes),
+      point_bound_(estimator.unmeasured_point_std) {}
+
+bool EkfEstimator::Predict(const Vector6d& u, double dt) {
+  if (!ekf_.Predict(u, dt)) return false;
+  Matrix18d P = ekf_.covariance();
+  if (BoundUnmeasuredPoint(point_axes_, point_bound_, &P)) ekf_.set_covariance(P);
+  return true;
+}
+
+EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
+                                           PlatformEkf::UpdateResult* result) {
+  EstimatorUpdate out;
+  const auto update = ekf->Update(FilterInput(y, ekf->model().point_axes()));
+  if (result != nullptr) *result = update;
+  if (!update.ok) {
+    out.ok = false;
+    out.failure =
+        "the filter update failed (innovation covariance not positive definite or "
+        "non-finite values)";
+    return out;
+  }
+  out.nis = update.nis;
+  if (Eigen::LLT<Matrix18d>(ekf->covariance()).info() != Eigen::Success) {
+    out.ok = false;
+    out.failure = "the filter covariance lost positive definiteness";
+  }
+  return out;
+}
+
+EstimatorUpdate EkfEstimator::Update(const Vector9d& y) { return UpdateFilter(&ekf_, y); }
+
+std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
+                                         const EstimatorOptions& estimator,
+                                         const SensorOptions& sensors, const Vector9d& y0,
+                                         double sample_period) {
+  switch (estimator.kind) {
+    case EstimatorOptions::Kind::kMhEkf:
+      return std::make_unique<MhEkfEstimator>(model, estimator, sensors, y0, sample_period);
+    case EstimatorOptions::Kind::kEkf:
+      break;
+  }
+  return std::make_unique<EkfEstimator>(model, estimator, sensors, y0);
+}
+
+}  // namespace stewart

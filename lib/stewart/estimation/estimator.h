@@ -1,0 +1,93 @@
+// The estimator the closed loop runs (doc/model.md "Multiple hypotheses"):
+// one small interface — predict, update, estimate, covariance, diagnostics —
+// behind which sit the paper's EKF (`estimator.kind: ekf`) and the
+// two-hypothesis filter (`mh-ekf`, estimation/mh_ekf.h).
+#pragma once
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "stewart/estimation/platform_filter.h"
+
+namespace stewart {
+
+/// The outcome of one estimator update.
+struct EstimatorUpdate {
+  bool ok = true;
+  /// Why the update failed (the closed loop stops the run with it); empty when ok.
+  std::string failure;
+  /// Normalised innovation squared of the update (of the most probable
+  /// hypothesis for mh-ekf), over the measured rows. NaN when !ok.
+  double nis = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// What an estimator tells besides its estimate.
+struct EstimatorDiagnostics {
+  /// Probabilities of [no force, force]; NaN for a single filter (ekf).
+  Eigen::Vector2d mode_probability{std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::quiet_NaN()};
+};
+
+/// A filter of the 18-state x = [q; q̇; f; r] from y = [l₁ … l₆; r].
+/// Within a sample k the caller measures y_k, calls Predict(u_{k−1}, Δt)
+/// (skipped at k = 0), then Update(y_k).
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  /// Time update with the leg forces u (N) held over dt (s). False when the
+  /// prediction became non-finite (the state is then left unchanged).
+  virtual bool Predict(const Vector6d& u, double dt) = 0;
+  /// Measurement update with y (9, m): NaN on the point axes that are not
+  /// measured (sensors.point_axes). Also fails when the covariance the
+  /// controller would be handed lost positive definiteness.
+  virtual EstimatorUpdate Update(const Vector9d& y) = 0;
+  /// x̂ (18) handed to the controller and the feedforward.
+  virtual const Vector18d& estimate() const = 0;
+  /// Its covariance (18×18, symmetric positive semi-definite).
+  virtual const Matrix18d& covariance() const = 0;
+  virtual EstimatorDiagnostics diagnostics() const = 0;
+};
+
+/// The estimator of `estimator.kind` at sample 0, before its first update
+/// with y0 (see MakePlatformEkf). `sample_period` (s) scales the switching
+/// rates of mh-ekf. Throws InvalidParameter for bad options.
+std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
+                                         const EstimatorOptions& estimator,
+                                         const SensorOptions& sensors, const Vector9d& y0,
+                                         double sample_period);
+
+/// Bounds the variance of each unmeasured point coordinate of the 18-state
+/// covariance P by σ² (estimator.unmeasured_point_std): row and column i
+/// are scaled by σ/√P_ii when P_ii > σ², i.e. P ← D P D with D diagonal
+/// positive, which keeps P symmetric positive semi-definite and the
+/// correlations unchanged. Returns true if P changed.
+bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P);
+
+/// The paper's EKF behind the interface; with every point axis measured,
+/// exactly MakePlatformEkf's filter (the same operations, the same numbers).
+class EkfEstimator : public Estimator {
+ public:
+  EkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
+               const SensorOptions& sensors, const Vector9d& y0);
+  bool Predict(const Vector6d& u, double dt) override;
+  EstimatorUpdate Update(const Vector9d& y) override;
+  const Vector18d& estimate() const override { return ekf_.state(); }
+  const Matrix18d& covariance() const override { return ekf_.covariance(); }
+  EstimatorDiagnostics diagnostics() const override { return {}; }
+  const PlatformEkf& filter() const { return ekf_; }
+
+  /// The update of a PlatformEkf with y (NaN where unmeasured), the checks
+  /// of the closed loop (a failed update, a covariance that lost positive
+  /// definiteness) turned into EstimatorUpdate. Shared with mh-ekf's H1.
+  static EstimatorUpdate UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
+                                      PlatformEkf::UpdateResult* result = nullptr);
+
+ private:
+  PlatformEkf ekf_;
+  std::array<bool, 3> point_axes_;
+  double point_bound_;
+};
+
+}  // namespace stewart

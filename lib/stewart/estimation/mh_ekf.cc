@@ -1,0 +1,356 @@
+#include "stewart/estimation/mh_ekf.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "stewart/control/linearization.h"
+#include "stewart/model/augmented_model.h"
+#include "stewart/model/kinematics.h"
+
+namespace stewart {
+namespace {
+
+constexpr int kMotion = state::kPlantSize;  // 12
+constexpr int kFull = state::kFilterSize;   // 18
+
+HypothesisMoments EmptyMoments() {
+  HypothesisMoments m;
+  m.x = Eigen::VectorXd::Zero(kFull);
+  m.P = Eigen::MatrixXd::Zero(kFull, kFull);
+  m.carried = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(kFull, false);
+  return m;
+}
+
+// G = ∂χ/∂f of a force held over the last τ seconds, at (χ, u, r):
+// ∫₀^τ e^{As} ds ∂χ̇/∂f ≈ (τ + Aτ²/2 + A²τ³/6) ∂χ̇/∂f, A = ∂χ̇/∂χ.
+Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, const Vector12d& chi,
+                                                 const Vector6d& u, const Vector3d& r, double tau) {
+  const Matrix12x18d J = CalcStateDerivativeJacobian(model, chi, u, Vector3d::Zero(), r);
+  const Matrix12d A = J.leftCols<kMotion>();
+  const Matrix12d integral =
+      tau * Matrix12d::Identity() + A * (tau * tau / 2) + A * A * (tau * tau * tau / 6);
+  return integral * J.middleCols<3>(state::kForce);
+}
+
+// H0: no force. Carries the motion states only.
+class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
+ public:
+  NoForceHypothesis(MotionEkf ekf, const PlatformModel& model, double lag)
+      : ekf_(std::move(ekf)), model_(model), lag_(lag), last_u_(CalcOperatingPoint(model).u0) {}
+
+  bool Predict(const Vector6d& u, double dt) override {
+    last_u_ = u;
+    return ekf_.Predict(u, dt);
+  }
+
+  HypothesisUpdate Update(const Vector9d& y) override {
+    const auto result = ekf_.Update(y.head<kLegs>());
+    nis_ = result.nis;
+    HypothesisUpdate out;
+    out.ok = result.ok;
+    if (result.ok) out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
+    return out;
+  }
+
+  HypothesisMoments Moments() const override {
+    HypothesisMoments m = EmptyMoments();
+    m.x.head<kMotion>() = ekf_.state();
+    m.P.topLeftCorner<kMotion, kMotion>() = ekf_.covariance();
+    m.carried.head<kMotion>().setConstant(true);
+    return m;
+  }
+
+  // The motion block of any source: H0 carries nothing the source could
+  // lack. From a source with a force, the release jump: had the force
+  // stopped τ = onset_lag ago, the motion would differ by −G f, so
+  // χ' = χ − G f (a linear map of the source's Gaussian, doc/model.md).
+  HypothesisMoments Augment(const HypothesisMoments& source) const override {
+    HypothesisMoments m = EmptyMoments();
+    m.x.head<kMotion>() = source.x.head<kMotion>();
+    m.P.topLeftCorner<kMotion, kMotion>() = source.P.topLeftCorner<kMotion, kMotion>();
+    if (source.carried.segment<3>(state::kForce).all() && lag_ > 0) {
+      const Eigen::Matrix<double, kMotion, 3> G =
+          LagSensitivity(model_, source.x.head<kMotion>(), last_u_,
+                         source.x.segment<3>(state::kPoint), lag_);
+      const Eigen::Matrix<double, kMotion, 3> P_xf = source.P.block<kMotion, 3>(0, state::kForce);
+      const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
+      m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
+      Matrix12d P = source.P.topLeftCorner<kMotion, kMotion>();
+      P += -G * P_xf.transpose() - P_xf * G.transpose() + G * P_ff * G.transpose();
+      m.P.topLeftCorner<kMotion, kMotion>() = 0.5 * (P + P.transpose());
+    }
+    m.carried.head<kMotion>().setConstant(true);
+    return m;
+  }
+
+  void Reset(const HypothesisMoments& m) override {
+    ekf_.set_state(m.x.head<kMotion>());
+    ekf_.set_covariance(m.P.topLeftCorner<kMotion, kMotion>());
+  }
+
+  const MotionEkf& filter() const { return ekf_; }
+  double nis() const { return nis_; }
+
+ private:
+  MotionEkf ekf_;
+  PlatformModel model_;
+  double lag_;
+  Vector6d last_u_;
+  double nis_ = 0;
+};
+
+// H1: force. The paper's 18 states; seeded with f ~ N(0, σ_on²) and r from
+// the latest measured point (its prior on an unmeasured axis).
+class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
+ public:
+  ForceHypothesis(PlatformEkf ekf, const EstimatorOptions& estimator, const SensorOptions& sensors,
+                  const Vector9d& y0)
+      : ekf_(std::move(ekf)),
+        point_axes_(sensors.point_axes),
+        point_bound_(estimator.unmeasured_point_std),
+        onset_std_(estimator.mh.onset_force_std),
+        onset_lag_(estimator.mh.onset_lag),
+        point_var_(CalcMeasurementNoiseCovariance(sensors)(measurement::kPoint, measurement::kPoint)),
+        last_point_(FilterInput(y0, sensors.point_axes).segment<3>(measurement::kPoint)),
+        last_u_(CalcOperatingPoint(ekf_.model().platform()).u0) {}
+
+  bool Predict(const Vector6d& u, double dt) override {
+    last_u_ = u;
+    if (!ekf_.Predict(u, dt)) return false;
+    Matrix18d P = ekf_.covariance();
+    if (BoundUnmeasuredPoint(point_axes_, point_bound_, &P)) ekf_.set_covariance(P);
+    return true;
+  }
+
+  HypothesisUpdate Update(const Vector9d& y) override {
+    PlatformEkf::UpdateResult result;
+    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result);
+    const Vector3d point = FilterInput(y, point_axes_).segment<3>(measurement::kPoint);
+    if (point.allFinite()) last_point_ = point;
+    HypothesisUpdate out;
+    out.ok = result.ok;
+    // Compared on the leg lengths: the point reading says nothing about
+    // whether a force acts, and H0 has no point state (doc/model.md).
+    if (result.ok) {
+      out.log_likelihood = LogGaussian<kLegs>(
+          result.innovation.head<kLegs>(),
+          result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
+    }
+    return out;
+  }
+
+  HypothesisMoments Moments() const override {
+    HypothesisMoments m;
+    m.x = ekf_.state();
+    m.P = ekf_.covariance();
+    m.carried = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(kFull, true);
+    return m;
+  }
+
+  HypothesisMoments Augment(const HypothesisMoments& source) const override {
+    HypothesisMoments m = source;
+    for (int i = 0; i < kFull; ++i) {
+      if (source.carried(i)) continue;
+      m.x(i) = 0;
+      m.P.row(i).setZero();
+      m.P.col(i).setZero();
+      if (i >= state::kForce && i < state::kForce + 3) {
+        m.P(i, i) = onset_std_ * onset_std_;
+      } else {
+        const int a = i - state::kPoint;
+        m.x(i) = point_axes_[a] ? last_point_(a) : 0.0;
+        m.P(i, i) = point_axes_[a] ? point_var_ : point_bound_ * point_bound_;
+      }
+    }
+    m.carried.setConstant(true);
+    if (!source.carried.segment<3>(state::kForce).any() && onset_lag_ > 0) {
+      // The jump prior: a force f ~ N(0, σ_on²) that started τ = onset_lag
+      // ago has moved the motion states by G f, G = ∫₀^τ e^{As} ds ∂χ̇/∂f
+      // ≈ (τ + Aτ²/2 + A²τ³/6) ∂χ̇/∂f, which the source (no force) did not
+      // follow: P_χχ += G σ² Gᵀ, P_χf = G σ² (doc/model.md).
+      const Eigen::Matrix<double, kMotion, 3> G =
+          LagSensitivity(ekf_.model().platform(), m.x.head<kMotion>(), last_u_,
+                         m.x.segment<3>(state::kPoint), onset_lag_);
+      const double var = onset_std_ * onset_std_;
+      m.P.topLeftCorner<kMotion, kMotion>() += var * G * G.transpose();
+      m.P.block<kMotion, 3>(0, state::kForce) = var * G;
+      m.P.block<3, kMotion>(state::kForce, 0) = var * G.transpose();
+    }
+    return m;
+  }
+
+  void Reset(const HypothesisMoments& m) override {
+    ekf_.set_state(m.x);
+    ekf_.set_covariance(m.P);
+  }
+
+  const PlatformEkf& filter() const { return ekf_; }
+  const EstimatorUpdate& last_update() const { return last_update_; }
+
+ private:
+  PlatformEkf ekf_;
+  std::array<bool, 3> point_axes_;
+  double point_bound_, onset_std_, onset_lag_, point_var_;
+  Vector3d last_point_;
+  Vector6d last_u_;
+  EstimatorUpdate last_update_;
+};
+
+double SwitchProbability(const char* field, double rate, double dt) {
+  const double p = rate * dt;
+  if (!(p <= 1)) {
+    throw InvalidParameter(field, "times the sample period must be <= 1, got " + std::to_string(p));
+  }
+  return p;
+}
+
+MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
+                                                 const EstimatorOptions& estimator,
+                                                 const SensorOptions& sensors, const Vector9d& y0,
+                                                 double dt) {
+  estimator.Validate();
+  const double p_on = SwitchProbability("estimator.mh.onset_rate", estimator.mh.onset_rate, dt);
+  const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
+  auto h0 = std::make_unique<NoForceHypothesis>(MakeMotionEkf(model, estimator, sensors), model,
+                                                estimator.mh.onset_lag);
+  auto h1 = std::make_unique<ForceHypothesis>(MakePlatformEkf(model, estimator, sensors, y0),
+                                              estimator, sensors, y0);
+  h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
+  std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
+  bank.push_back(std::move(h0));
+  bank.push_back(std::move(h1));
+  Eigen::Matrix2d transition;
+  transition << 1 - p_on, p_on, p_off, 1 - p_off;
+  const Eigen::Vector2d initial(1 - p_on, p_on);
+  const Mixing mixing = estimator.mh.mixing == EstimatorOptions::MultipleHypothesis::Mixing::kImm
+                            ? Mixing::kImm
+                            : Mixing::kPrune;
+  return MultipleModelFilter<Vector6d, Vector9d>(std::move(bank), transition, initial, mixing);
+}
+
+}  // namespace
+
+MotionFilterModel::MotionFilterModel(const PlatformModel& model, int prediction_substeps)
+    : model_(model), substeps_(prediction_substeps) {
+  if (prediction_substeps < 1) {
+    throw InvalidParameter("estimator.prediction_substeps",
+                           "must be >= 1, got " + std::to_string(prediction_substeps));
+  }
+}
+
+Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, double dt,
+                                     Matrix12d* Phi) const {
+  if (!std::isfinite(dt) || !(dt > 0)) {
+    throw std::invalid_argument("MotionFilterModel::Predict: dt must be finite and > 0");
+  }
+  // The 18-state derivative with f = r = 0: the same evaluation as the EKF's.
+  auto derivative = [&](const Vector12d& chi) {
+    Vector18d x18 = Vector18d::Zero();
+    x18.head<kMotion>() = chi;
+    return Vector12d(CalcAugmentedStateDerivative(model_, x18, u).head<kMotion>());
+  };
+  if (Phi != nullptr) {
+    const Matrix12d M11 =
+        CalcStateDerivativeJacobian(model_, x, u, Vector3d::Zero(), Vector3d::Zero())
+            .leftCols<kMotion>() *
+        dt;
+    const Matrix12d I = Matrix12d::Identity();
+    const Matrix12d series = I + M11.lazyProduct(0.5 * I + M11 / 6.0);
+    Phi->setIdentity();
+    Phi->noalias() += series.lazyProduct(M11);
+  }
+  const double h = dt / substeps_;
+  Vector12d x_end = x;
+  for (int n = 0; n < substeps_; ++n) {
+    const Vector12d k1 = derivative(x_end);
+    const Vector12d k2 = derivative(x_end + 0.5 * h * k1);
+    const Vector12d k3 = derivative(x_end + 0.5 * h * k2);
+    const Vector12d k4 = derivative(x_end + h * k3);
+    x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return x_end;
+}
+
+Vector6d MotionFilterModel::Measure(const Vector12d& x, Matrix6x12d* H) const {
+  if (H != nullptr) {
+    H->setZero();
+    H->leftCols<6>() = CalcLegLengthJacobian(model_, x.head<6>());
+  }
+  return CalcLegLengths(model_, x.head<6>());
+}
+
+MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& estimator,
+                        const SensorOptions& sensors) {
+  estimator.Validate();
+  sensors.Validate();
+  Vector12d x0 = Vector12d::Zero();
+  x0.head<6>() = model.home();
+  return MotionEkf(MotionFilterModel(model, estimator.prediction_substeps), x0,
+                   CalcInitialCovariance(estimator, sensors).topLeftCorner<kMotion, kMotion>(),
+                   CalcProcessNoiseCovariance(estimator).topLeftCorner<kMotion, kMotion>(),
+                   CalcMeasurementNoiseCovariance(sensors).topLeftCorner<kLegs, kLegs>());
+}
+
+MhEkfEstimator::MhEkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
+                               const SensorOptions& sensors, const Vector9d& y0,
+                               double sample_period)
+    : bank_(MakeBank(model, estimator, sensors, y0, sample_period)) {
+  Compose();
+}
+
+bool MhEkfEstimator::Predict(const Vector6d& u, double dt) {
+  if (!bank_.Predict(u, dt)) return false;
+  Compose();
+  return true;
+}
+
+EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
+  EstimatorUpdate out;
+  if (!bank_.Update(y)) {
+    out.ok = false;
+    out.failure =
+        "the filter update failed (innovation covariance not positive definite or "
+        "non-finite values)";
+    return out;
+  }
+  const int best = bank_.most_probable();
+  if (best == kForce) {
+    out = static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).last_update();
+  } else {
+    const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
+    out.nis = h0.nis();
+    if (Eigen::LLT<Matrix12d>(h0.filter().covariance()).info() != Eigen::Success) {
+      out.ok = false;
+      out.failure = "the filter covariance lost positive definiteness";
+    }
+  }
+  Compose();
+  return out;
+}
+
+void MhEkfEstimator::Compose() {
+  const auto& h1 = static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).filter();
+  if (bank_.most_probable() == kForce) {
+    x_ = h1.state();
+    P_ = h1.covariance();
+    return;
+  }
+  const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
+  x_.setZero();
+  P_.setZero();
+  x_.head<kMotion>() = h0.state();
+  P_.topLeftCorner<kMotion, kMotion>() = h0.covariance();
+  x_.segment<3>(state::kPoint) = h1.state().segment<3>(state::kPoint);
+  P_.block<3, 3>(state::kPoint, state::kPoint) =
+      h1.covariance().block<3, 3>(state::kPoint, state::kPoint);
+}
+
+EstimatorDiagnostics MhEkfEstimator::diagnostics() const {
+  EstimatorDiagnostics d;
+  d.mode_probability = bank_.probabilities();
+  return d;
+}
+
+}  // namespace stewart
