@@ -25,12 +25,17 @@ HypothesisMoments EmptyMoments() {
 
 // G = ∂χ/∂f of a force held over the last τ seconds, at (χ, u, r):
 // ∫₀^τ e^{As} ds ∂χ̇/∂f ≈ (τ + Aτ²/2 + A²τ³/6) ∂χ̇/∂f, A = ∂χ̇/∂χ.
+// With `rate`, the derivative dG/dτ = e^{Aτ} ∂χ̇/∂f ≈ (I + Aτ + A²τ²/2) ∂χ̇/∂f.
 Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, const Vector12d& chi,
-                                                 const Vector6d& u, const Vector3d& r, double tau) {
+                                                 const Vector6d& u, const Vector3d& r, double tau,
+                                                 Eigen::Matrix<double, kMotion, 3>* rate = nullptr) {
   const Matrix12x18d J = CalcStateDerivativeJacobian(model, chi, u, Vector3d::Zero(), r);
   const Matrix12d A = J.leftCols<kMotion>();
   const Matrix12d integral =
       tau * Matrix12d::Identity() + A * (tau * tau / 2) + A * A * (tau * tau * tau / 6);
+  if (rate != nullptr) {
+    *rate = (Matrix12d::Identity() + A * tau + A * A * (tau * tau / 2)) * J.middleCols<3>(state::kForce);
+  }
   return integral * J.middleCols<3>(state::kForce);
 }
 
@@ -71,14 +76,18 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     m.x.head<kMotion>() = source.x.head<kMotion>();
     m.P.topLeftCorner<kMotion, kMotion>() = source.P.topLeftCorner<kMotion, kMotion>();
     if (source.carried.segment<3>(state::kForce).all() && lag_ > 0) {
+      Eigen::Matrix<double, kMotion, 3> dG;
       const Eigen::Matrix<double, kMotion, 3> G =
           LagSensitivity(model_, source.x.head<kMotion>(), last_u_,
-                         source.x.segment<3>(state::kPoint), lag_);
+                         source.x.segment<3>(state::kPoint), lag_, &dG);
       const Eigen::Matrix<double, kMotion, 3> P_xf = source.P.block<kMotion, 3>(0, state::kForce);
       const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
       m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
       Matrix12d P = source.P.topLeftCorner<kMotion, kMotion>();
       P += -G * P_xf.transpose() - P_xf * G.transpose() + G * P_ff * G.transpose();
+      // The release time is known to about τ: χ' varies by dG/dτ f δτ.
+      const Vector12d spread = dG * source.x.segment<3>(state::kForce) * lag_;
+      P += spread * spread.transpose();
       m.P.topLeftCorner<kMotion, kMotion>() = 0.5 * (P + P.transpose());
     }
     m.carried.head<kMotion>().setConstant(true);
