@@ -82,6 +82,10 @@ class BadInput(unittest.TestCase):
         ("name: x\nruns:\n  - {name: a}\n", "runs.b", 0, ["--set", "runs.b.seed=2"]),  # unknown run
         ("name: x\n", "sensors.point_sd", 0, ["--set", "sensors.point_sd=0.1"]),       # unknown --set key
         ("name: x\n", "duration", 0, ["--set", "duration=[1"]),                         # bad --set value
+        ("name: x\nestimator:\n  kind: kalman\n", "estimator.kind", 3, []),            # unknown kind
+        ("name: x\nsensors:\n  point_axes: [w]\n", "sensors.point_axes[0]", 3, []),    # unknown axis
+        ("name: x\nsensors:\n  point_axes: [x, y, x]\n", "sensors.point_axes[2]", 3, []),  # repeated
+        ("name: x\nestimator:\n  mh: {release_rate: -1}\n", "estimator.mh.release_rate", 3, []),
     ]
 
     def test_catalogue(self):

@@ -119,10 +119,17 @@ inline Interaction Interact(const Eigen::VectorXd& log_mu, const Eigen::MatrixXd
 /// log L = −∞ or NaN gets μ = 0; if every one does, the prior is kept.
 inline Eigen::VectorXd PosteriorLogProbabilities(const Eigen::VectorXd& log_prior,
                                                  const Eigen::VectorXd& log_likelihood) {
+  // Likelihoods relative to the largest finite one first: at |log L| ~ 1e300
+  // a sum with the log prior would round the prior away.
+  double l_max = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < log_likelihood.size(); ++j) {
+    const double l = log_likelihood(j);
+    if (std::isfinite(l) && l > l_max) l_max = l;
+  }
   Eigen::VectorXd joint = log_prior;
   for (Eigen::Index j = 0; j < joint.size(); ++j) {
     const double l = log_likelihood(j);
-    joint(j) = std::isnan(l) ? -std::numeric_limits<double>::infinity() : joint(j) + l;
+    joint(j) = std::isfinite(l) ? joint(j) + (l - l_max) : -std::numeric_limits<double>::infinity();
   }
   double norm = LogSumExp(joint);
   if (!(norm > -std::numeric_limits<double>::infinity())) {
