@@ -248,8 +248,33 @@ class Traces(unittest.TestCase):
             self.assertTrue(np.all(f_true[:2000] == 0))
             self.assertTrue(np.all(f_true[2000:4000] == [1, -0.5, 7]))
 
+    def test_mode_probability_and_unmeasured_axes(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "mh.h5")
+        p = run([os.path.join(EXPERIMENTS, "mh-step.yaml"), "-o", out, "-q",
+                 "--set", "duration=0.3", "--set", "output.every=10"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out) as f:
+            for axes, nan_columns in (("xyz", []), ("x", [7, 8]), ("none", [6, 7, 8])):
+                for kind in ("ekf", "mh-ekf"):
+                    g = f["%s-%s" % (kind, axes)]
+                    y = g["y"][()]
+                    self.assertEqual(y.shape, (31, 9))
+                    for c in range(9):  # NaN exactly on the unmeasured point axes
+                        self.assertEqual(bool(np.isnan(y[:, c]).all()), c in nan_columns, (kind, axes, c))
+                        self.assertFalse(np.isnan(y[:, c]).any() and c not in nan_columns)
+                    if kind == "ekf":
+                        self.assertNotIn("mode_probability", g)
+                        continue
+                    mp = g["mode_probability"][()]
+                    self.assertEqual(mp.shape, (31, 2))
+                    self.assertEqual(g["mode_probability"].attrs["columns"], "no_force, force")
+                    self.assertTrue(np.allclose(mp.sum(axis=1), 1.0, atol=1e-12))
+                    for m in ["detection_delay", "false_alarms", "steady_force_error"]:
+                        self.assertIn(m, g["metrics"])
+
     def test_every_experiment_holds_the_layout(self):
-        for name in ["step", "circle", "circle-noisy"]:
+        for name in ["step", "circle", "circle-noisy", "mh-step", "fewer-sensors"]:
             with self.subTest(name=name):
                 d = Folder(self)
                 out = os.path.join(d.path, name + ".h5")
