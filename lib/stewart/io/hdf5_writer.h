@@ -14,11 +14,15 @@
 //                     (string), `status_time` (float64, s).
 //     t (N), q, qdot (N×6), x_hat, P_diag (N×18), y (N×9), u, u_ff (N×6),
 //     f, r (N×3), nis (N): float64, chunked, shuffled and deflated (level 1),
-//     rows = kept samples, each with a string attribute `units`.
+//     rows = kept samples, each with a string attribute `units` and, the
+//     N×k ones, `columns` (one name per column, ", "-separated).
+//     Every group tracks and indexes the creation order of its links (runs
+//     and datasets are listed in the order written: spec order).
 //     metrics/        one scalar float64 dataset per Metrics::Named() entry
 //                     and one scalar int64 dataset per integrator counter,
 //                     each with `units`.
-//   /summary          optional compound table, one row per sweep point.
+//   /summary          optional compound table, one row per sweep point
+//                     (string, float64 and int64 columns: SummaryTable).
 //
 // Write failures (a full disk, an I/O error) throw OutputError and never
 // crash or print. A failure that leaves the file unable to flush makes it
