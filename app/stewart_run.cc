@@ -75,6 +75,7 @@ struct RunArguments {
   bool quiet = false;
   std::string jobs;   // a positive integer; empty: the number of cores
   std::string shard;  // "I/N"; empty: the whole experiment
+  bool resume = false;
 };
 
 // `--jobs`: a positive integer. Throws std::invalid_argument otherwise.
@@ -122,6 +123,7 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
   options.version = VersionLine();
   options.jobs = jobs;
   options.shard = shard;
+  if (args.resume) options.resume_dir = stewart::ResumeFolder(args.output);
   const stewart::ExperimentOutcome outcome = stewart::RunExperiment(spec, options, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
   std::size_t failed = 0;
@@ -336,7 +338,7 @@ int main(int argc, char** argv) {
   CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
                          "closed-loop eigenvalues and the observability table (Table 1)"
                        : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
-                         "  stewart-run SPEC.yaml [options]\n"
+                         "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] [--resume]\n"
                          "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force]\n"
                          "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]   (runs nothing)\n"
                          "  stewart-run export OUT.h5 [--run RUN] --csv DIR\n"
@@ -361,6 +363,9 @@ int main(int argc, char** argv) {
     app.add_option("--shard", args.shard,
                    "I/N: run only the runs and sweep points whose position in the whole "
                    "experiment is I mod N, into a shard file for `stewart-run merge`");
+    app.add_flag("--resume", args.resume,
+                 "keep each finished point in a folder next to the output (.OUT.h5.resume); "
+                 "rerun with --resume after an interruption to simulate only the rest");
   }
   if (const std::optional<int> done = Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
     return *done;

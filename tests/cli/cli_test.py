@@ -705,6 +705,35 @@ class DryRunAndShards(unittest.TestCase):
         self.assertEqual(run(["merge", merged] + shards).returncode, 0)
         Sweeps.assertSameFiles(self, merged, full)
 
+    def test_resume_after_sigint_gives_the_uninterrupted_file(self):
+        # Six points of 6 s (about 0.3 s each): interrupted early, midway and late.
+        text = ("name: rs\nduration: 6.0\nmetrics: {steady_from: 0.5}\nforce: {on: 0.2, off: 0.6}\n"
+                "sweep: {sensors.point_std: [0.001, 0.01, 0.02], seed: {count: 2}}\n")
+        d = Folder(self)
+        spec = d.write("rs.yaml", text)
+        full = os.path.join(d.path, "full.h5")
+        self.assertEqual(run([spec, "-o", full, "-q", "-j", "1"]).returncode, 0)
+        for delay in [0.3, 0.8, 1.3]:
+            with self.subTest(delay=delay):
+                out = os.path.join(d.path, "r%.1f.h5" % delay)
+                side = os.path.join(d.path, "." + os.path.basename(out) + ".resume")
+                proc = subprocess.Popen([BINARY, spec, "-o", out, "--resume", "-j", "1", "-q"],
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                time.sleep(delay)
+                proc.send_signal(signal.SIGINT)
+                proc.wait(timeout=30)
+                self.assertEqual(proc.returncode, 130)
+                self.assertFalse(os.path.exists(out))
+                kept = sorted(os.listdir(side))  # the finished points, no temporaries
+                self.assertTrue(all(k.endswith(".h5") and not k.startswith(".") for k in kept), kept)
+                self.assertLess(len(kept), 6)
+                p = run([spec, "-o", out, "--resume", "-j", "2"])
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertEqual(p.stdout.count("kept from the interrupted run"), len(kept))
+                self.assertEqual(p.stdout.count("): ok"), 6 - len(kept))  # only the rest ran
+                self.assertFalse(os.path.exists(side))
+                Sweeps.assertSameFiles(self, out, full)
+
     def test_spec_without_name_is_named_after_its_file_and_results_is_created(self):
         d = Folder(self)
         d.write("my-test.yaml", "duration: 0.05\n")

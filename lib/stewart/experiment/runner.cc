@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -182,10 +183,17 @@ class Scheduler {
  public:
   enum class End { kNotStarted, kCompleted, kStopped };
 
+  // `file`: the trace of every run; or, when `point_paths` is given (one per
+  // run: --resume), each run goes to its own file there, committed when the
+  // run completes and removed otherwise.
   Scheduler(const std::vector<const RunSpec*>& runs, TraceFile* file, Reporter* reporter,
-            bool stop_on_failure, const std::atomic<bool>* cancel)
+            bool stop_on_failure, const std::atomic<bool>* cancel,
+            const std::vector<std::string>* point_paths = nullptr,
+            const std::string* spec_hash = nullptr, const std::string* version = nullptr,
+            const std::string* spec_name = nullptr)
       : runs_(runs), file_(file), reporter_(reporter), stop_on_failure_(stop_on_failure),
-        cancel_(cancel), outcomes_(runs.size()), ends_(runs.size(), End::kNotStarted) {}
+        cancel_(cancel), point_paths_(point_paths), spec_hash_(spec_hash), version_(version),
+        spec_name_(spec_name), outcomes_(runs.size()), ends_(runs.size(), End::kNotStarted) {}
 
   // Runs everything on `jobs` threads (the calling one when jobs is 1), then
   // rethrows the first exception of any run.
@@ -208,15 +216,26 @@ class Scheduler {
     try {
       while (true) {
         std::size_t i = 0;
+        std::unique_ptr<TraceFile> point_file;
         std::unique_ptr<RunWriter> writer;
         {
           std::lock_guard<std::mutex> lock(dispatch_mutex_);
           if (stop_.load() || next_ == runs_.size()) return;
           i = next_++;
           const RunSpec& run = *runs_[i];
-          writer = file_->BeginRun(run.name, run.resolved_yaml, run.config.seed, run.output_every);
+          TraceFile* file = file_;
+          if (point_paths_ != nullptr) {
+            point_file = std::make_unique<TraceFile>((*point_paths_)[i], true, *spec_name_, *version_);
+            point_file->WriteStringAttribute("/", root_attribute::kSpecHash, *spec_hash_);
+            file = point_file.get();
+          }
+          writer = file->BeginRun(run.name, run.resolved_yaml, run.config.seed, run.output_every);
         }
         RunOne(i, writer.get());
+        if (point_file && ends_[i] == End::kCompleted) {
+          writer.reset();
+          point_file->Commit();
+        }
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(dispatch_mutex_);
@@ -259,6 +278,8 @@ class Scheduler {
   Reporter* reporter_;
   const bool stop_on_failure_;
   const std::atomic<bool>* cancel_;
+  const std::vector<std::string>* point_paths_;
+  const std::string *spec_hash_, *version_, *spec_name_;
   std::atomic<bool> stop_{false};  // the runs in flight stop at their next sample
   std::mutex dispatch_mutex_;      // guards next_, error_ and the group creation
   std::size_t next_ = 0;
@@ -354,14 +375,19 @@ SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const Ru
     }
     integers.push_back(run.sweep_index);
     integers.push_back(outcome.status.ok ? 1 : 0);
-    for (const auto& [name, value] : outcome.metrics.Named()) {
+    const auto named = outcome.stored_metrics.empty() ? outcome.metrics.Named() : outcome.stored_metrics;
+    for (const auto& [name, value] : named) {
       if (IsCountMetric(name)) {
         integers.push_back(std::isfinite(value) ? static_cast<std::int64_t>(value) : -1);
       } else {
         numbers.push_back(value);
       }
     }
-    for (const auto& [name, value] : outcome.counters.Named()) integers.push_back(value);
+    if (outcome.stored_counters.empty()) {
+      for (const auto& [name, value] : outcome.counters.Named()) integers.push_back(value);
+    } else {
+      for (const auto& [name, value] : outcome.stored_counters) integers.push_back(value);
+    }
     table.strings.push_back(std::move(strings));
     table.numbers.push_back(std::move(numbers));
     table.integers.push_back(std::move(integers));
@@ -434,6 +460,117 @@ std::string FormatSummaryLine(const RunOutcome& run) {
   return line;
 }
 
+namespace {
+
+// The outcome of a point kept in its resume file, read back.
+RunOutcome ReadKeptPoint(const std::string& path, const RunSpec& run, const std::string& hash) {
+  const TraceReader reader(path);
+  if (reader.ReadStringAttribute("/", root_attribute::kSpecHash) != hash || !reader.Exists(run.name)) {
+    throw OutputError("cannot resume: " + path + " holds a point of another experiment (the spec "
+                      "or a --set changed); remove its folder to start afresh");
+  }
+  RunOutcome o;
+  o.name = run.name;
+  for (const auto& [key, value] : run.swept_values) o.label += (o.label.empty() ? "" : " ") + key + "=" + value;
+  o.resumed = true;
+  o.status.ok = reader.ReadStringAttribute(run.name, "status") == "ok";
+  o.status.message = reader.ReadStringAttribute(run.name, "message");
+  o.status.quantity = reader.ReadStringAttribute(run.name, "status_quantity");
+  o.status.time = reader.ReadNumberAttribute(run.name, "status_time");
+  for (const auto& [name, value] : Metrics{}.Named()) {
+    o.stored_metrics.emplace_back(name, reader.ReadScalar(run.name + "/metrics/" + name));
+  }
+  for (const auto& [name, value] : IntegratorCounters{}.Named()) {
+    o.stored_counters.emplace_back(name, static_cast<long>(reader.ReadInteger(run.name + "/metrics/" + name)));
+  }
+  o.samples = static_cast<long>(reader.ReadShape(run.name + "/t").at(0));
+  return o;
+}
+
+// RunExperiment with options.resume_dir: every point into its own file of
+// the folder, the output assembled from them at the end.
+ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& options,
+                               const std::vector<std::size_t>& positions, int jobs,
+                               const std::atomic<bool>* cancel) {
+  const std::string& dir = options.resume_dir;
+  TraceFile::CheckWritable(options.output_path, options.overwrite);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir)) {
+    throw OutputError("cannot create the resume folder '" + dir + "'");
+  }
+  const std::string hash = ExperimentHash(spec);
+  std::vector<RunOutcome> outcomes(positions.size());
+  std::vector<std::string> paths;
+  std::vector<const RunSpec*> todo;
+  std::vector<std::string> todo_paths;
+  std::vector<std::size_t> todo_index;
+  long total_samples = 0;
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const RunSpec& run = spec.runs[positions[k]];
+    paths.push_back(dir + "/" + std::to_string(positions[k]) + ".h5");
+    if (std::filesystem::exists(paths.back(), ec)) {
+      outcomes[k] = ReadKeptPoint(paths.back(), run, hash);
+      if (options.out != nullptr) *options.out << run.name << ": kept from the interrupted run\n";
+      continue;
+    }
+    todo.push_back(&run);
+    todo_paths.push_back(paths.back());
+    todo_index.push_back(k);
+    total_samples += CountSamples(run.config);
+  }
+  const int used = std::max(1, std::min(jobs, static_cast<int>(todo.size())));
+  Reporter reporter(options.out, options.progress, used > 1, todo.size(), total_samples);
+  Scheduler scheduler(todo, nullptr, &reporter, /*stop_on_failure=*/false, cancel, &todo_paths,
+                      &hash, &options.version, &spec.name);
+  try {
+    scheduler.Run(used);
+  } catch (...) {
+    reporter.Clear();
+    throw;
+  }
+  reporter.Clear();
+  ExperimentOutcome outcome;
+  const bool signalled = cancel != nullptr && cancel->load();
+  bool all_completed = true;
+  for (std::size_t j = 0; j < todo.size(); ++j) {
+    const Scheduler::End end = scheduler.ends()[j];
+    all_completed = all_completed && end == Scheduler::End::kCompleted;
+    outcomes[todo_index[j]] = scheduler.outcomes()[j];
+  }
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if (!outcomes[k].name.empty()) outcome.runs.push_back(outcomes[k]);
+  }
+  outcome.interrupted = signalled && !all_completed;
+  if (!all_completed) return outcome;  // the finished points stay in the folder
+  std::vector<const RunSpec*> runs;
+  for (std::size_t p : positions) runs.push_back(&spec.runs[p]);
+  TraceFile file(options.output_path, options.overwrite, spec.name, options.version);
+  WriteRootAttributes(spec, options.shard, &file);
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if (cancel != nullptr && cancel->load()) {
+      outcome.interrupted = true;
+      return outcome;  // the points stay; the file's destructor removes the temporary
+    }
+    file.CopyFrom(paths[k], runs[k]->name, runs[k]->name);
+  }
+  if (spec.is_sweep) file.WriteSummary(SweepSummary(spec, runs, outcomes));
+  file.Commit();
+  outcome.committed = true;
+  for (const std::string& path : paths) std::filesystem::remove(path, ec);
+  std::filesystem::remove(dir, ec);  // only when empty
+  return outcome;
+}
+
+}  // namespace
+
+std::string ResumeFolder(const std::string& output_path) {
+  const std::size_t slash = output_path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "" : output_path.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? output_path : output_path.substr(slash + 1);
+  return folder + "." + base + ".resume";
+}
+
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,
                                 const std::atomic<bool>* cancel) {
   const Shard shard = options.shard.value_or(Shard{});
@@ -442,13 +579,18 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
                                 std::to_string(shard.count) + ": expected I/N with 0 <= I < N");
   }
   std::vector<const RunSpec*> runs;
+  std::vector<std::size_t> positions;
   long total_samples = 0;
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
     if (!InShard(spec, i, shard)) continue;
     runs.push_back(&spec.runs[i]);
+    positions.push_back(i);
     total_samples += CountSamples(spec.runs[i].config);
   }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!options.resume_dir.empty()) {
+    return RunResumable(spec, options, positions, options.jobs > 0 ? options.jobs : cores, cancel);
+  }
   const int jobs = std::max(1, std::min(options.jobs > 0 ? options.jobs : cores,
                                         static_cast<int>(runs.size())));
 

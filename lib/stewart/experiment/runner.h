@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stewart/experiment/metrics.h"
@@ -63,7 +64,16 @@ struct RunnerOptions {
   int jobs = 0;
   /// Run only this slice of the runs, and mark the file as that shard.
   std::optional<Shard> shard;
+  /// --resume: when not empty, the folder of finished points (one file per
+  /// point, "<position>.h5", each committed as its run ends). Points found
+  /// there (of the same experiment: same spec_hash) are not simulated again;
+  /// once every point is there the output is assembled from them (the same
+  /// datasets as an uninterrupted run) and the folder is removed.
+  std::string resume_dir;
 };
+
+/// The resume folder of `output_path`: "<folder>/.<basename>.resume".
+std::string ResumeFolder(const std::string& output_path);
 
 /// What happened to one run.
 struct RunOutcome {
@@ -74,6 +84,13 @@ struct RunOutcome {
   IntegratorCounters counters;
   long samples = 0;
   double wall_seconds = 0;
+  /// A point kept from an earlier, interrupted run (--resume): its metrics
+  /// and counters as read back from its file (then `metrics` and `counters`
+  /// are not set), in the order of Metrics::Named() and
+  /// IntegratorCounters::Named().
+  bool resumed = false;
+  std::vector<std::pair<std::string, double>> stored_metrics;
+  std::vector<std::pair<std::string, long>> stored_counters;
 };
 
 struct ExperimentOutcome {
