@@ -724,7 +724,9 @@ class DryRunAndShards(unittest.TestCase):
                 proc.wait(timeout=30)
                 self.assertEqual(proc.returncode, 130)
                 self.assertFalse(os.path.exists(out))
-                kept = sorted(os.listdir(side))  # the finished points, no temporaries
+                # The finished points, no temporaries (no folder yet when the signal
+                # came before the spec was read, on a loaded machine).
+                kept = sorted(os.listdir(side)) if os.path.exists(side) else []
                 self.assertTrue(all(k.endswith(".h5") and not k.startswith(".") for k in kept), kept)
                 self.assertLess(len(kept), 6)
                 p = run([spec, "-o", out, "--resume", "-j", "2"])
