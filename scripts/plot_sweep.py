@@ -18,8 +18,11 @@ UNITS = {"peak_z": "m", "peak_theta_y": "rad", "peak_angle": "rad", "rms_positio
          "rms_angular_velocity_error": "rad/s", "mean_nees": "1", "steady_angle_error": "rad"}
 
 
-def first_number(text):
-    text = text.decode() if isinstance(text, bytes) else text
+def first_number(value):
+    """A /summary cell as a number: numeric columns as they are, a list's text by its first entry."""
+    if not isinstance(value, (bytes, str)):
+        return float(value)
+    text = value.decode() if isinstance(value, bytes) else value
     return float(text.strip().strip("[]").split(",")[0])
 
 

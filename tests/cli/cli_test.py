@@ -76,6 +76,9 @@ class BadInput(unittest.TestCase):
         ("name: x\ncontroller:\n  poles: [-2, 3]\n", "controller.poles", 3, []),  # RHP pole
         ("name: x\ncontroller:\n  poles: [-2, -3, -4]\n", "controller.poles", 3, []),
         ("name: x\nplatform:\n  home: [0, 0, 0, 0, 0, 0]\n", "platform.home", 3, []),  # degenerate legs
+        # joint angles in radians: B(q0) nearly singular (issue 17)
+        ("name: x\nplatform:\n  platform_angles_deg: [-0.87, 0.87, 1.22, 2.97, 3.32, 5.06]\n",
+         "platform.platform_angles_deg", 3, []),
         ("name: x\nplant:\n  method: euler\n", "plant.method", 3, []),
         ("name: x\nforce:\n  point: {path: square}\n", "force.point.path", 3, []),
         ("name: x\nestimator:\n  process_std: {force: -1}\n", "estimator.process_std.force", 3, []),
