@@ -216,11 +216,18 @@ namespace {
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   app.set_version_flag("--version", VersionLine());
   app.get_formatter()->column_width(34);
+  app.allow_extras();  // reported below in command-line order (CLI11 lists them reversed)
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: on stdout
     std::cerr << "stewart-run: " << e.what() << " (see --help)\n";
+    return kBadInput;
+  }
+  if (const std::vector<std::string> extra = app.remaining(); !extra.empty()) {
+    std::cerr << "stewart-run: unexpected argument" << (extra.size() == 1 ? "" : "s") << ":";
+    for (const std::string& a : extra) std::cerr << " " << a;
+    std::cerr << " (see --help)\n";
     return kBadInput;
   }
   return std::nullopt;

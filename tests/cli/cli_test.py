@@ -555,6 +555,10 @@ class Reporting(unittest.TestCase):
                 self.assertEqual(p.returncode, 2)
                 self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
                 self.assertIn("did you mean '%s'?" % command, p.stderr)
+        d = Folder(self)
+        p = run([d.write("s.yaml", SHORT), "a", "b"])  # extra arguments, in their order
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(p.stderr, "stewart-run: unexpected arguments: a b (see --help)\n")
 
     def test_one_point_is_singular_and_help_lists_force(self):
         d = Folder(self)
@@ -715,10 +719,14 @@ class DryRunAndShards(unittest.TestCase):
         d = Folder(self)
         spec = d.write("rs.yaml", text)
         full = os.path.join(d.path, "full.h5")
+        t0 = time.time()
         self.assertEqual(run([spec, "-o", full, "-q", "-j", "1"]).returncode, 0)
-        for delay in [0.3, 0.8, 1.3]:
+        wall = time.time() - t0
+        # Early, midway and late, relative to the uninterrupted run's wall time
+        # (so the points hold on a fast and on a loaded machine alike).
+        for delay in [0.15 * wall, 0.45 * wall, 0.75 * wall]:
             with self.subTest(delay=delay):
-                out = os.path.join(d.path, "r%.1f.h5" % delay)
+                out = os.path.join(d.path, "r%.3f.h5" % delay)
                 side = os.path.join(d.path, "." + os.path.basename(out) + ".resume")
                 proc = subprocess.Popen([BINARY, spec, "-o", out, "--resume", "-j", "1", "-q"],
                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
