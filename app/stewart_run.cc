@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <atomic>
 #include <csignal>
@@ -169,9 +170,10 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
     for (std::size_t i = 0; i < reports.size(); ++i) {
       const stewart::AnalysisReport& r = reports[i];
       const std::string g = "/" + spec.runs[i].name + "/analysis/";
-      Eigen::MatrixXd indices(1, 6), ranks(3, 6), eig(12, 2);
-      // The rank is an int64 scalar; the tables of counts (indices, ranks
-      // added: rows H, HA, HA²) stay float64 matrices with named columns.
+      Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic> indices(1, 6), ranks(3, 6);
+      Eigen::MatrixXd eig(12, 2);
+      // Counts are int64: the rank a scalar, the indices and the ranks
+      // added (rows H, HA, HA²) matrices with named columns.
       for (int k = 0; k < 6; ++k) indices(0, k) = r.controllability.indices[k];
       for (int c = 0; c < 6; ++c) {
         for (int k = 0; k < 3; ++k) ranks(k, c) = r.observability[c].rank_added[k];
@@ -181,12 +183,12 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
         eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
       }
       file.WriteInteger(g + "controllability_rank", r.controllability.rank, "1");
-      file.WriteMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
+      file.WriteIntegerMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
       file.WriteMatrix(g + "K", r.design.K, "N/m, N/rad, N s/m, N s/rad",
                        "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz");
       file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
                        "real, imaginary");
-      file.WriteMatrix(g + "observability_rank_added", ranks, "1",
+      file.WriteIntegerMatrix(g + "observability_rank_added", ranks, "1",
                        "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
                        "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));

@@ -633,6 +633,8 @@ class Analysable(unittest.TestCase):
             self.assertEqual(rank.shape, ())
             self.assertEqual(rank.dtype, np.int64)
             self.assertEqual(rank[()], 12)
+            for counts in ["controllability_indices", "observability_rank_added"]:
+                self.assertEqual(f["observability/analysis"][counts].dtype, np.int64, counts)
             k = f["observability/analysis/K"]
             self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
 

@@ -1057,25 +1057,42 @@ void TraceFile::WriteSummary(const SummaryTable& table) {
   });
 }
 
-void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
-                            const std::string& units, const std::string& columns) {
+// A rows×cols dataset of `file_type` at `path` holding `m` (WriteMatrix,
+// WriteIntegerMatrix), with `units` and, when not empty, `columns`.
+template <typename T>
+void WriteMatrixDataset(TraceFile::Impl& impl, const std::string& path,
+                        const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& m,
+                        const H5::PredType& file_type, const H5::PredType& memory_type,
+                        const std::string& units, const std::string& columns) {
   const std::string object = NormalizeObjectPath(path, "dataset path");
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
-  GuardedWrite(*impl_, "cannot write " + Quote(object) + " to " + impl_->Describe(), [&] {
-    impl_->RequireWritable("write " + Quote(object));
-    RequireFreePath(*impl_->file, object, "cannot write " + Quote(object), impl_->Describe());
-    CreateGroups(*impl_->file, object, /*itself=*/false);
+  const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+  GuardedWrite(impl, "cannot write " + Quote(object) + " to " + impl.Describe(), [&] {
+    impl.RequireWritable("write " + Quote(object));
+    RequireFreePath(*impl.file, object, "cannot write " + Quote(object), impl.Describe());
+    CreateGroups(*impl.file, object, /*itself=*/false);
     const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
     H5::DSetCreatPropList dcpl;
     // Small matrices (gains, tables) live in the object header.
-    if (static_cast<std::size_t>(m.size()) * sizeof(double) <= kCompactBytes) dcpl.setLayout(H5D_COMPACT);
-    H5::DataSet dataset = impl_->file->createDataSet(object, H5::PredType::IEEE_F64LE,
-                                                     H5::DataSpace(2, dims), dcpl,
-                                                     H5::DSetAccPropList::DEFAULT, IntermediateGroups());
-    if (m.size() > 0) dataset.write(row_major.data(), H5::PredType::NATIVE_DOUBLE);
+    if (static_cast<std::size_t>(m.size()) * sizeof(T) <= kCompactBytes) dcpl.setLayout(H5D_COMPACT);
+    H5::DataSet dataset = impl.file->createDataSet(object, file_type, H5::DataSpace(2, dims), dcpl,
+                                                   H5::DSetAccPropList::DEFAULT, IntermediateGroups());
+    if (m.size() > 0) dataset.write(row_major.data(), memory_type);
     SetStringAttribute(dataset, "units", units);
     if (!columns.empty()) SetStringAttribute(dataset, "columns", columns);
   });
+}
+
+void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
+                            const std::string& units, const std::string& columns) {
+  WriteMatrixDataset<double>(*impl_, path, m, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
+                             units, columns);
+}
+
+void TraceFile::WriteIntegerMatrix(const std::string& path,
+                                   const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic>& m,
+                                   const std::string& units, const std::string& columns) {
+  WriteMatrixDataset<std::int64_t>(*impl_, path, m, H5::PredType::STD_I64LE,
+                                   H5::PredType::NATIVE_INT64, units, columns);
 }
 
 // A scalar dataset of `file_type` at `path` holding *value (`memory_type`),

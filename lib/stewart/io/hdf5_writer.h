@@ -142,6 +142,10 @@ class TraceFile {
   /// Throws OutputError if the object exists or HDF5 fails.
   void WriteMatrix(const std::string& path, const Eigen::MatrixXd& m, const std::string& units,
                    const std::string& columns = "");
+  /// The same as int64 (tables of counts, e.g. ranks).
+  void WriteIntegerMatrix(const std::string& path,
+                          const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic>& m,
+                          const std::string& units, const std::string& columns = "");
 
   /// Writes a scalar float64 (WriteScalar) or int64 (WriteInteger) dataset at
   /// `path` with attribute `units` (e.g. an analysis' rank). Throws
