@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <atomic>
 #include <csignal>
@@ -75,6 +76,7 @@ struct RunArguments {
   bool quiet = false;
   std::string jobs;   // a positive integer; empty: the number of cores
   std::string shard;  // "I/N"; empty: the whole experiment
+  bool resume = false;
 };
 
 // `--jobs`: a positive integer. Throws std::invalid_argument otherwise.
@@ -122,6 +124,7 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
   options.version = VersionLine();
   options.jobs = jobs;
   options.shard = shard;
+  if (args.resume) options.resume_dir = stewart::ResumeFolder(args.output);
   const stewart::ExperimentOutcome outcome = stewart::RunExperiment(spec, options, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
   std::size_t failed = 0;
@@ -167,9 +170,10 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
     for (std::size_t i = 0; i < reports.size(); ++i) {
       const stewart::AnalysisReport& r = reports[i];
       const std::string g = "/" + spec.runs[i].name + "/analysis/";
-      Eigen::MatrixXd indices(1, 6), ranks(3, 6), eig(12, 2);
-      // The rank is an int64 scalar; the tables of counts (indices, ranks
-      // added: rows H, HA, HA²) stay float64 matrices with named columns.
+      Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic> indices(1, 6), ranks(3, 6);
+      Eigen::MatrixXd eig(12, 2);
+      // Counts are int64: the rank a scalar, the indices and the ranks
+      // added (rows H, HA, HA²) matrices with named columns.
       for (int k = 0; k < 6; ++k) indices(0, k) = r.controllability.indices[k];
       for (int c = 0; c < 6; ++c) {
         for (int k = 0; k < 3; ++k) ranks(k, c) = r.observability[c].rank_added[k];
@@ -179,10 +183,10 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
         eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
       }
       file.WriteInteger(g + "controllability_rank", r.controllability.rank, "1");
-      file.WriteMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
+      file.WriteIntegerMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
       file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
                        "real, imaginary");
-      file.WriteMatrix(g + "observability_rank_added", ranks, "1",
+      file.WriteIntegerMatrix(g + "observability_rank_added", ranks, "1",
                        "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
                        "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
@@ -213,11 +217,18 @@ namespace {
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   app.set_version_flag("--version", VersionLine());
   app.get_formatter()->column_width(34);
+  app.allow_extras();  // reported below in command-line order (CLI11 lists them reversed)
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: on stdout
     std::cerr << "stewart-run: " << e.what() << " (see --help)\n";
+    return kBadInput;
+  }
+  if (const std::vector<std::string> extra = app.remaining(); !extra.empty()) {
+    std::cerr << "stewart-run: unexpected argument" << (extra.size() == 1 ? "" : "s") << ":";
+    for (const std::string& a : extra) std::cerr << " " << a;
+    std::cerr << " (see --help)\n";
     return kBadInput;
   }
   return std::nullopt;
@@ -335,7 +346,7 @@ int main(int argc, char** argv) {
   CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
                          "closed-loop eigenvalues and the observability table (Table 1)"
                        : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
-                         "  stewart-run SPEC.yaml [options]\n"
+                         "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] [--resume]\n"
                          "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force]\n"
                          "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]   (runs nothing)\n"
                          "  stewart-run export OUT.h5 [--run RUN] --csv DIR\n"
@@ -360,6 +371,9 @@ int main(int argc, char** argv) {
     app.add_option("--shard", args.shard,
                    "I/N: run only the runs and sweep points whose position in the whole "
                    "experiment is I mod N, into a shard file for `stewart-run merge`");
+    app.add_flag("--resume", args.resume,
+                 "keep each finished point in a folder next to the output (.OUT.h5.resume); "
+                 "rerun with --resume after an interruption to simulate only the rest");
   }
   if (const std::optional<int> done = Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
     return *done;

@@ -78,6 +78,9 @@ class BadInput(unittest.TestCase):
         ("name: x\ncontroller:\n  poles: [-2, 3]\n", "controller.poles", 3, []),  # RHP pole
         ("name: x\ncontroller:\n  poles: [-2, -3, -4]\n", "controller.poles", 3, []),
         ("name: x\nplatform:\n  home: [0, 0, 0, 0, 0, 0]\n", "platform.home", 3, []),  # degenerate legs
+        # joint angles in radians: B(q0) nearly singular (issue 17)
+        ("name: x\nplatform:\n  platform_angles_deg: [-0.87, 0.87, 1.22, 2.97, 3.32, 5.06]\n",
+         "platform.platform_angles_deg", 3, []),
         ("name: x\nplant:\n  method: euler\n", "plant.method", 3, []),
         ("name: x\nforce:\n  point: {path: square}\n", "force.point.path", 3, []),
         ("name: x\nestimator:\n  process_std: {force: -1}\n", "estimator.process_std.force", 3, []),
@@ -656,6 +659,10 @@ class Reporting(unittest.TestCase):
                 self.assertEqual(p.returncode, 2)
                 self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
                 self.assertIn("did you mean '%s'?" % command, p.stderr)
+        d = Folder(self)
+        p = run([d.write("s.yaml", SHORT), "a", "b"])  # extra arguments, in their order
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(p.stderr, "stewart-run: unexpected arguments: a b (see --help)\n")
 
     def test_one_point_is_singular_and_help_lists_force(self):
         d = Folder(self)
@@ -730,6 +737,8 @@ class Analysable(unittest.TestCase):
             self.assertEqual(rank.shape, ())
             self.assertEqual(rank.dtype, np.int64)
             self.assertEqual(rank[()], 12)
+            for counts in ["controllability_indices", "observability_rank_added"]:
+                self.assertEqual(f["observability/analysis"][counts].dtype, np.int64, counts)
             k = f["observability/analysis/K"]
             self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
 
@@ -808,6 +817,41 @@ class DryRunAndShards(unittest.TestCase):
         merged = os.path.join(d.path, "m.h5")
         self.assertEqual(run(["merge", merged] + shards).returncode, 0)
         Sweeps.assertSameFiles(self, merged, full)
+
+    def test_resume_after_sigint_gives_the_uninterrupted_file(self):
+        # Six points of 6 s (about 0.3 s each): interrupted early, midway and late.
+        text = ("name: rs\nduration: 6.0\nmetrics: {steady_from: 0.5}\nforce: {on: 0.2, off: 0.6}\n"
+                "sweep: {sensors.point_std: [0.001, 0.01, 0.02], seed: {count: 2}}\n")
+        d = Folder(self)
+        spec = d.write("rs.yaml", text)
+        full = os.path.join(d.path, "full.h5")
+        t0 = time.time()
+        self.assertEqual(run([spec, "-o", full, "-q", "-j", "1"]).returncode, 0)
+        wall = time.time() - t0
+        # Early, midway and late, relative to the uninterrupted run's wall time
+        # (so the points hold on a fast and on a loaded machine alike).
+        for delay in [0.15 * wall, 0.45 * wall, 0.75 * wall]:
+            with self.subTest(delay=delay):
+                out = os.path.join(d.path, "r%.3f.h5" % delay)
+                side = os.path.join(d.path, "." + os.path.basename(out) + ".resume")
+                proc = subprocess.Popen([BINARY, spec, "-o", out, "--resume", "-j", "1", "-q"],
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                time.sleep(delay)
+                proc.send_signal(signal.SIGINT)
+                proc.wait(timeout=30)
+                self.assertEqual(proc.returncode, 130)
+                self.assertFalse(os.path.exists(out))
+                # The finished points, no temporaries (no folder yet when the signal
+                # came before the spec was read, on a loaded machine).
+                kept = sorted(os.listdir(side)) if os.path.exists(side) else []
+                self.assertTrue(all(k.endswith(".h5") and not k.startswith(".") for k in kept), kept)
+                self.assertLess(len(kept), 6)
+                p = run([spec, "-o", out, "--resume", "-j", "2"])
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertEqual(p.stdout.count("kept from the interrupted run"), len(kept))
+                self.assertEqual(p.stdout.count("): ok"), 6 - len(kept))  # only the rest ran
+                self.assertFalse(os.path.exists(side))
+                Sweeps.assertSameFiles(self, out, full)
 
     def test_spec_without_name_is_named_after_its_file_and_results_is_created(self):
         d = Folder(self)

@@ -14,13 +14,17 @@
 //                     (string), `status_time` (float64, s).
 //     t (N), q, qdot (N×6), x_hat, P_diag (N×18), y (N×9), u, u_ff (N×6),
 //     f, r (N×3), nis (N): float64, chunked, shuffled and deflated (level 1),
-//     rows = kept samples, each with a string attribute `units`.
+//     rows = kept samples, each with a string attribute `units` and, the
+//     N×k ones, `columns` (one name per column, ", "-separated).
+//     Every group tracks and indexes the creation order of its links (runs
+//     and datasets are listed in the order written: spec order).
 //     mode_probability (N×2, mh-ekf runs only): the hypothesis
-//     probabilities, attribute `columns` = "no_force, force".
+//     probabilities, columns "no_force, force".
 //     metrics/        one scalar float64 dataset per Metrics::Named() entry
 //                     and one scalar int64 dataset per integrator counter,
 //                     each with `units`.
-//   /summary          optional compound table, one row per sweep point.
+//   /summary          optional compound table, one row per sweep point
+//                     (string, float64 and int64 columns: SummaryTable).
 //
 // Write failures (a full disk, an I/O error) throw OutputError and never
 // crash or print. A failure that leaves the file unable to flush makes it
@@ -140,6 +144,10 @@ class TraceFile {
   /// Throws OutputError if the object exists or HDF5 fails.
   void WriteMatrix(const std::string& path, const Eigen::MatrixXd& m, const std::string& units,
                    const std::string& columns = "");
+  /// The same as int64 (tables of counts, e.g. ranks).
+  void WriteIntegerMatrix(const std::string& path,
+                          const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic>& m,
+                          const std::string& units, const std::string& columns = "");
 
   /// Writes a scalar float64 (WriteScalar) or int64 (WriteInteger) dataset at
   /// `path` with attribute `units` (e.g. an analysis' rank). Throws
