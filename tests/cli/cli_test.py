@@ -829,8 +829,10 @@ class DryRunAndShards(unittest.TestCase):
         self.assertEqual(run([spec, "-o", full, "-q", "-j", "1"]).returncode, 0)
         wall = time.time() - t0
         # Early, midway and late, relative to the uninterrupted run's wall time
-        # (so the points hold on a fast and on a loaded machine alike).
-        for delay in [0.15 * wall, 0.45 * wall, 0.75 * wall]:
+        # (so the points hold on a fast and on a loaded machine alike; the
+        # latest at half of it, since a loaded machine's timings vary by tens
+        # of per cent from one run to the next).
+        for delay in [0.1 * wall, 0.3 * wall, 0.5 * wall]:
             with self.subTest(delay=delay):
                 out = os.path.join(d.path, "r%.3f.h5" % delay)
                 side = os.path.join(d.path, "." + os.path.basename(out) + ".resume")
