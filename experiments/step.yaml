@@ -1,4 +1,4 @@
-# The paper's first experiment (section 6.2, MODEL.md "Scenarios"): the platform
+# The paper's first experiment (section 6.2, doc/model.md "Scenarios"): the platform
 # starts at home and the force f = (1, -0.5, 7) N acts at r = (0.1, 0, 0) m
 # for 2 s (2 s <= t < 4 s). Every other number is a default of the program.
 #

@@ -1,4 +1,4 @@
-// Scenario checks of the closed loop (MODEL.md "Scenarios", "Metrics"), each
+// Scenario checks of the closed loop (doc/model.md "Scenarios", "Metrics"), each
 // band written beside it with its reason.
 #include "stewart/sim/closed_loop.h"
 
@@ -74,7 +74,7 @@ void ExpectHealthy(const ScenarioRun& run, long expected_samples) {
   // positive definite (Cholesky succeeds) at every sample.
   EXPECT_EQ(run.recorder.not_positive_definite, 0);
   EXPECT_LE(run.recorder.max_asymmetry, 0.0);
-  // Consistent or cautious, never overconfident (MODEL.md mean_nees: ≈ 12
+  // Consistent or cautious, never overconfident (doc/model.md mean_nees: ≈ 12
   // for a consistent filter of the 12 motion states, less when cautious).
   EXPECT_GE(run.metrics.mean_nees, 1.0);
   EXPECT_LE(run.metrics.mean_nees, 20.0);

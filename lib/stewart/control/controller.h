@@ -1,5 +1,5 @@
 // The linear state-feedback controller with load feedforward: the pole
-// placement of paper eqs 22–28 about the hover point (MODEL.md "Controller").
+// placement of paper eqs 22–28 about the hover point (doc/model.md "Controller").
 #pragma once
 
 #include <array>

@@ -1,6 +1,6 @@
 // The operating point of the linear controller and the plant linearised
 // there, the starting point of the pole placement of paper eqs 22–28
-// (MODEL.md "Controller"): the platform at rest at its home pose, held by the
+// (doc/model.md "Controller"): the platform at rest at its home pose, held by the
 // hover leg forces, with no external load.
 #pragma once
 

@@ -1,4 +1,4 @@
-// A generic discrete-time extended Kalman filter (MODEL.md "Extended Kalman
+// A generic discrete-time extended Kalman filter (doc/model.md "Extended Kalman
 // filter", paper eqs 29–37), templated on its model so that the algebra can
 // be tested on a linear model apart from the platform.
 //

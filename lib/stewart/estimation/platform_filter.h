@@ -1,4 +1,4 @@
-// The extended Kalman filter of the platform (MODEL.md "Extended Kalman
+// The extended Kalman filter of the platform (doc/model.md "Extended Kalman
 // filter", paper eqs 29–37): the 18-state model x = [t; θ; ṫ; ω; f; r] with
 // ḟ = ṙ = 0, measured through y = [l₁ … l₆; r], its tuning, and the factory
 // that starts the filter from the first measurement.
@@ -27,7 +27,7 @@ struct NoiseStd {
   double point;
 };
 
-/// Tuning of the filter (MODEL.md "Extended Kalman filter", tuning table).
+/// Tuning of the filter (doc/model.md "Extended Kalman filter", tuning table).
 struct EstimatorOptions {
   /// Per-step process-noise std σ: Q = diag(σ²) is added once per prediction
   /// step (a per-step covariance, not a density, so it depends on Δt).

@@ -55,7 +55,7 @@ void MetricsAccumulator::OnSample(const Sample& s) {
     onset_time_ = s.t;
   }
   if (!force_seen_) {
-    // NEES of the 12 motion states, before the first onset (MODEL.md).
+    // NEES of the 12 motion states, before the first onset (doc/model.md).
     const Vector12d e = s.x_hat.head<12>() - s.chi;
     const Eigen::LLT<Matrix12d> llt(s.P.topLeftCorner<12, 12>());
     if (llt.info() == Eigen::Success) {

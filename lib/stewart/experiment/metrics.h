@@ -1,4 +1,4 @@
-// The metrics of a run (MODEL.md "Metrics"; names as in the HDF5 `metrics`
+// The metrics of a run (doc/model.md "Metrics"; names as in the HDF5 `metrics`
 // group), accumulated sample by sample so that memory stays flat.
 #pragma once
 
@@ -47,7 +47,7 @@ class MetricsAccumulator : public SampleSink {
  public:
   /// `home`: the home pose q₀; `steady_from` (s): start of the window of
   /// steady_angle_error; `settle_hold` (s): how long |f̂ − f| < 0.1|f| must
-  /// hold for the force to count as settled (0.2 s in MODEL.md).
+  /// hold for the force to count as settled (0.2 s in doc/model.md).
   MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold = 0.2);
 
   void OnSample(const Sample& s) override;

@@ -1,4 +1,4 @@
-// The 18-state model the filter estimates (MODEL.md "Extended Kalman filter",
+// The 18-state model the filter estimates (doc/model.md "Extended Kalman filter",
 // paper eqs 29–37): x = [q; q̇; f; r] with ḟ = 0, ṙ = 0, and the measurement
 // y = [l₁ … l₆; r]. Also the exact Jacobians of the plant dynamics: in closed
 // form for the state (the filter and the integrator need them every sample),
@@ -26,7 +26,7 @@ Matrix12x18d CalcStateDerivativeJacobian(const PlatformModel& model, const Vecto
                                          const Vector6d& u, const Vector3d& f, const Vector3d& r);
 
 /// A = ∂ẋ/∂x (18×18) at (x, u), exact: [CalcStateDerivativeJacobian; 0]
-/// (replaces the paper's eqs 32–35, see MODEL.md errata 4–5 for the
+/// (replaces the paper's eqs 32–35, see doc/model.md errata 4–5 for the
 /// corrected signs).
 Matrix18d CalcAugmentedStateJacobian(const PlatformModel& model, const Vector18d& x,
                                      const Vector6d& u);

@@ -1,4 +1,4 @@
-// Rigid-body dynamics of the platform (paper eqs 7–16 with MODEL.md's errata):
+// Rigid-body dynamics of the platform (paper eqs 7–16 with doc/model.md's errata):
 //   m ẗ = B_s u + f − m g_c e_z
 //   I' ω̇ + ω × (I' ω) = B_M u + r × f,   I' = R I Rᵀ
 //   θ̇ = E(θ)⁻¹ ω
@@ -42,7 +42,7 @@ Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, 
                               const Vector3d& f, const Vector3d& r);
 
 /// u₀ = B(q₀)⁻¹ [0, 0, m g_c, 0, 0, 0]ᵀ: the leg forces that hold the platform
-/// still at pose q0 against gravity alone (MODEL.md "Controller").
+/// still at pose q0 against gravity alone (doc/model.md "Controller").
 Vector6d CalcHoverForces(const PlatformModel& model, const Vector6d& q0);
 
 /// Kinetic energy ½ m |ṫ|² + ½ ωᵀ I' ω (J).

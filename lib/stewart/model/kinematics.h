@@ -1,4 +1,4 @@
-// Kinematics of the Stewart platform (paper eqs 1–6, MODEL.md "Kinematics").
+// Kinematics of the Stewart platform (paper eqs 1–6, doc/model.md "Kinematics").
 // The geometric functions are templates on the scalar so that the same code
 // serves double and Eigen's AutoDiff (exact Jacobians for linearisation and
 // the filter).
@@ -30,7 +30,7 @@ Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
   return R;
 }
 
-/// E(θ) with ω = E(θ) θ̇, ω in W: columns Rz·Ry·e_x, Rz·e_y, e_z (MODEL.md,
+/// E(θ) with ω = E(θ) θ̇, ω in W: columns Rz·Ry·e_x, Rz·e_y, e_z (doc/model.md,
 /// erratum 2: ω ≠ θ̇ away from θ = 0).
 template <typename T>
 Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
@@ -95,7 +95,7 @@ Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q);
 Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q);
 
 /// J_l_q = ∂l/∂q (6×6) = Bᵀ · diag(I₃, E(θ)): row i is [s_iᵀ, M_iᵀ E(θ)]
-/// (MODEL.md erratum 7). Bᵀ alone maps the twist [ṫ; ω] to l̇.
+/// (doc/model.md erratum 7). Bᵀ alone maps the twist [ṫ; ω] to l̇.
 Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q);
 
 /// Options of the forward-kinematics Newton solver.

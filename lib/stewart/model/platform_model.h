@@ -1,4 +1,4 @@
-// The reference platform of MODEL.md ("Reference platform (defaults)"):
+// The reference platform of doc/model.md ("Reference platform (defaults)"):
 // geometry, mass and inertia. PlatformParameters is the plain, user-facing
 // struct; PlatformModel is built from it once, validated, and never changes.
 #pragma once
@@ -12,7 +12,7 @@
 namespace stewart {
 
 /// User-facing parameters with the reference platform as defaults
-/// (MODEL.md, table "Reference platform (defaults)").
+/// (doc/model.md, table "Reference platform (defaults)").
 struct PlatformParameters {
   double base_radius = 0.6;      // m, base joints in the plane z = 0 of W
   double platform_radius = 0.4;  // m, platform joints in the plane z = 0 of P

@@ -1,5 +1,5 @@
 // Eigen types and the named slices of the plant and filter states
-// (MODEL.md, "Frames, state and units").
+// (doc/model.md, "Frames, state and units").
 #pragma once
 
 #include <Eigen/Core>

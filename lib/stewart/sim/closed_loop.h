@@ -1,4 +1,4 @@
-// The closed loop of MODEL.md, one sample at a time: measure y_k at t_k;
+// The closed loop of doc/model.md, one sample at a time: measure y_k at t_k;
 // predict the filter from t_{k−1} (skipped at k = 0); update with y_k; compute
 // u_k = u₀ + K(x̂₁₂ − χ_ref) + u_ff; hold u_k while CVODE advances the plant
 // to t_{k+1}. Samples are streamed to a sink, so memory does not grow with

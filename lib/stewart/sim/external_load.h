@@ -1,5 +1,5 @@
 // The external disturbance on the platform as a function of time: a force and
-// its point of application (MODEL.md, "Frames, state and units"). The plant
+// its point of application (doc/model.md, "Frames, state and units"). The plant
 // integrates through it; the discontinuity list tells the integrator where to
 // restart so that it never has to step across a jump.
 #pragma once

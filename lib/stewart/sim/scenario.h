@@ -1,5 +1,5 @@
 // A closed-loop experiment, fully specified: platform, plant, controller,
-// estimator, sensors, external force and timing (MODEL.md "Scenarios" and
+// estimator, sensors, external force and timing (doc/model.md "Scenarios" and
 // "Sampling, plant and noise"). Plain structs with defaults and Validate().
 #pragma once
 
@@ -128,7 +128,7 @@ struct ScenarioConfig {
 /// "platform.X" → "design.X".
 void ValidateDesignPlatform(const PlatformParameters& design);
 
-/// The paper's experiments (MODEL.md "Scenarios"): "step-without-feedforward"
+/// The paper's experiments (doc/model.md "Scenarios"): "step-without-feedforward"
 /// (Fig. 6), "step-with-feedforward" (Figs. 7–9), "circle" (Figs. 10–12) and
 /// "circle-noisy" (Figs. 13–15). Throws std::invalid_argument for another name.
 ScenarioConfig PaperScenario(const std::string& name);

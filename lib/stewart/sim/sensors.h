@@ -1,4 +1,4 @@
-// The sensors of the plant (MODEL.md "Sampling, plant and noise"): six leg
+// The sensors of the plant (doc/model.md "Sampling, plant and noise"): six leg
 // encoders and the force point, each with zero-mean Gaussian noise of its own
 // standard deviation, from one seeded generator.
 #pragma once
