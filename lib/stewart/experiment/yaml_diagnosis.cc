@@ -134,9 +134,20 @@ std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_lin
   YamlDiagnosis d;
   d.line = outer->mark.line + 1;
   d.column = outer->mark.column + 1;
+  // An unclosed flow that opens a block-sequence entry ("- {name: a, ...")
+  // is read by yaml-cpp as the key of a block map opened at the same mark:
+  // the entry is that map's path ("runs[0]").
+  std::string path = outer->path;
+  for (std::size_t i = 1; i < events.open.size(); ++i) {
+    const OpenCollections::Collection& parent = events.open[i - 1];
+    if (&events.open[i] == outer && path == "?" && parent.is_map && !parent.flow &&
+        parent.mark.pos == outer->mark.pos) {
+      path = parent.path;
+    }
+  }
   // A flow inside a complex key ("? [a, b" — and yaml-cpp also reads a bare
   // '{' at the root so) has no dotted key to name.
-  d.key = outer->path.find('?') == std::string::npos ? outer->path : "";
+  d.key = path.find('?') == std::string::npos ? path : "";
   d.message = "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) +
               " is never closed: ";
   if (inner == outer) {
