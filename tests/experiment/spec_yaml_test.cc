@@ -563,6 +563,14 @@ TEST(SpecErrors, CatalogueOfBadInputsNamesFileLineAndKey) {
        3,
        "runs[0]",
        "spec.yaml:3:5: runs[0]: the '{' opened at line 3 is never closed: no matching '}'"},
+      {"unclosed flow in a run, another run after it",  // yaml-cpp alone: "4:3: illegal block entry"
+       "name: x\nruns:\n  - {name: a, controller: {poles: [-2, -3]}\n  - {name: b}\n",
+       {},
+       "spec.yaml",
+       3,
+       "runs[0]",
+       "spec.yaml:3:5: runs[0]: the '{' opened at line 3 is never closed: no matching '}' "
+       "(malformed YAML at 4:3: illegal block entry)"},
       {"unclosed flow that is an event's whole entry",
        "name: x\nforce:\n  events:\n    - {vector: [1, 0, 0], on: 1, off: 2\n"
        "    - {vector: [1, 0, 0], on: 3, off: 4}\n",

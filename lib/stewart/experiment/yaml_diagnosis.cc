@@ -171,6 +171,22 @@ std::optional<YamlDiagnosis> DiagnoseYamlError(const std::string& text, int erro
       error == YAML::ErrorMsg::END_OF_SEQ_FLOW) {
     if (auto flow = FindOpenFlow(text, error_line, error_column, error)) return flow;
   }
+  // A '- ' entry after a flow left open ("- {name: a, x: {b: 1}" then
+  // "- {name: c}"): yaml-cpp's scanner stops at the next entry before the
+  // flow reaches the parser. The text up to that line then ends inside the
+  // open flow, which its parse names.
+  if (error == YAML::ErrorMsg::BLOCK_ENTRY && error_line > 1) {
+    std::size_t end = 0;
+    for (int line = 1; line < error_line && end != std::string::npos; ++line) {
+      end = text.find('\n', end);
+      if (end != std::string::npos) ++end;
+    }
+    if (end != std::string::npos) {
+      if (auto flow = FindOpenFlow(text.substr(0, end), error_line, error_column, error)) {
+        return flow;
+      }
+    }
+  }
   return FindTabInIndentation(text, error_line);
 }
 

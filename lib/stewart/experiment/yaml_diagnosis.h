@@ -23,7 +23,8 @@ struct YamlDiagnosis {
 /// when it is one of:
 /// - a flow collection still open where the parser stopped ("illegal flow
 ///   end", "end of … flow not found"): the key whose value it is, and where
-///   its '{' or '[' opened;
+///   its '{' or '[' opened; also when the scanner stops at the next block
+///   entry ("illegal block entry") after a flow left open on an earlier line;
 /// - otherwise, a tab in the leading whitespace of a line up to the error's
 ///   (YAML indents with spaces only): that line and the tab's column.
 /// Returns nullopt for any other error. Never throws for any input.
