@@ -134,9 +134,20 @@ std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_lin
   YamlDiagnosis d;
   d.line = outer->mark.line + 1;
   d.column = outer->mark.column + 1;
+  // An unclosed flow that opens a block-sequence entry ("- {name: a, ...")
+  // is read by yaml-cpp as the key of a block map opened at the same mark:
+  // the entry is that map's path ("runs[0]").
+  std::string path = outer->path;
+  for (std::size_t i = 1; i < events.open.size(); ++i) {
+    const OpenCollections::Collection& parent = events.open[i - 1];
+    if (&events.open[i] == outer && path == "?" && parent.is_map && !parent.flow &&
+        parent.mark.pos == outer->mark.pos) {
+      path = parent.path;
+    }
+  }
   // A flow inside a complex key ("? [a, b" — and yaml-cpp also reads a bare
   // '{' at the root so) has no dotted key to name.
-  d.key = outer->path.find('?') == std::string::npos ? outer->path : "";
+  d.key = path.find('?') == std::string::npos ? path : "";
   d.message = "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) +
               " is never closed: ";
   if (inner == outer) {
@@ -159,6 +170,22 @@ std::optional<YamlDiagnosis> DiagnoseYamlError(const std::string& text, int erro
   if (error == YAML::ErrorMsg::FLOW_END || error == YAML::ErrorMsg::END_OF_MAP_FLOW ||
       error == YAML::ErrorMsg::END_OF_SEQ_FLOW) {
     if (auto flow = FindOpenFlow(text, error_line, error_column, error)) return flow;
+  }
+  // A '- ' entry after a flow left open ("- {name: a, x: {b: 1}" then
+  // "- {name: c}"): yaml-cpp's scanner stops at the next entry before the
+  // flow reaches the parser. The text up to that line then ends inside the
+  // open flow, which its parse names.
+  if (error == YAML::ErrorMsg::BLOCK_ENTRY && error_line > 1) {
+    std::size_t end = 0;
+    for (int line = 1; line < error_line && end != std::string::npos; ++line) {
+      end = text.find('\n', end);
+      if (end != std::string::npos) ++end;
+    }
+    if (end != std::string::npos) {
+      if (auto flow = FindOpenFlow(text.substr(0, end), error_line, error_column, error)) {
+        return flow;
+      }
+    }
   }
   return FindTabInIndentation(text, error_line);
 }
