@@ -110,6 +110,28 @@ TEST(Lqr, PlatformGainAgreesWithTheSignFunctionSolve) {
   EXPECT_LE((K - p.design.K).norm(), 1e-12 * K.norm());
 }
 
+TEST(Lqr, BadlyScaledWeightsAreSolvedAndAgreeWithTheSignFunctionSolve) {
+  // R = 1e4·I against Q = I: ‖PA‖ is ~1e8·‖Q‖, so rounding alone leaves a
+  // residual far above 1e-9·‖Q‖ (SciPy's solve_continuous_are leaves ~3e-5
+  // here); DesignLqr must accept it, judged against the size of its terms.
+  PlatformModel model;
+  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
+  const PolePlacement pp = PlacePoles(jac.A, jac.D, {-2.0, -3.0});
+  LqrWeights weights;
+  weights.state_weights.fill(1.0);
+  weights.input_weights.fill(1e4);
+  const LqrDesign design = DesignLqr(jac.A, jac.D, weights, pp.K);
+  const MatrixXd Q = MatrixXd::Identity(12, 12), R = 1e4 * MatrixXd::Identity(6, 6);
+  const double scale = Q.norm() + (jac.A.transpose() * design.P + design.P * jac.A).norm();
+  EXPECT_GT(design.residual, kCareResidualTolerance * Q.norm());  // the case the guard is for
+  EXPECT_LE(design.residual, kCareResidualTolerance * scale);
+  const CareSolution other = SolveCareSignFunction(jac.A, jac.D, Q, R);
+  // Two unrelated algorithms, cond(P) large with this scaling: 1e-6 relative.
+  EXPECT_LE((other.P - design.P).norm(), 1e-6 * design.P.norm());
+  EXPECT_LT(Eigen::EigenSolver<Matrix12d>(jac.A + jac.D * design.K).eigenvalues().real().maxCoeff(),
+            0.0);
+}
+
 TEST(Lqr, PlatformClosedLoopIsStableAndCheaperThanPolePlacement) {
   const PlatformLqr p;
   const Eigen::VectorXcd eig = Eigen::EigenSolver<Matrix12d>(p.jac.A + p.jac.D * p.design.K)

@@ -150,13 +150,25 @@ LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& 
   design.residual = s.residual;
   design.iterations = s.iterations;
   design.closed_loop_eigenvalues = Eigen::EigenSolver<Matrix12d>(A + D * design.K).eigenvalues();
-  if (!(s.residual <= kCareResidualTolerance * Q.norm())) {
-    throw std::runtime_error("controller.lqr: the Riccati solution is not accurate: residual " +
+  // The accuracy guard is the residual relative to the size of the terms that
+  // cancel in it, ‖Q‖ + ‖AᵀP + PA‖ + ‖P D R⁻¹ Dᵀ P‖ (the normalised residual
+  // of Riccati solvers' backward-error analyses): rounding alone leaves a
+  // residual of a few ulps of the largest term, so with R ≫ Q (‖PA‖ of order
+  // 1e8·‖Q‖) the bound 1e-9·‖Q‖ cannot be met in double precision although P
+  // is as accurate as any solver can make it. With comparable weights the
+  // three terms are of one size and the guard is the tests' 1e-9·‖Q‖ within
+  // a small factor.
+  const MatrixXd P = s.P;
+  const double term_scale = Q.norm() + (A.transpose() * P + P * A).norm() +
+                            (P * D * R.llt().solve(D.transpose() * P)).norm();
+  if (!(s.residual <= kCareResidualTolerance * term_scale)) {
+    throw std::runtime_error("the Riccati solution is not accurate: residual " +
                              Str(s.residual) + " > " + Str(kCareResidualTolerance) +
-                             "·‖Q‖ = " + Str(kCareResidualTolerance * Q.norm()));
+                             " × (‖Q‖ + ‖AᵀP + PA‖ + ‖PDR⁻¹DᵀP‖) = " +
+                             Str(kCareResidualTolerance * term_scale));
   }
   if (!(design.closed_loop_eigenvalues.real().array() < 0).all()) {
-    throw std::runtime_error("controller.lqr: the closed loop A + DK is not stable");
+    throw std::runtime_error("the closed loop A + DK is not stable");
   }
   return design;
 }

@@ -81,13 +81,18 @@ struct LqrDesign {
   Eigen::Matrix<std::complex<double>, 12, 1> closed_loop_eigenvalues;  // eig(A + D K), 1/s
 };
 
-/// Relative bound on the CARE residual: ‖residual‖_F ≤ kCareResidualTolerance·‖Q‖_F.
+/// Relative bound on the CARE residual. The tests hold the solver to
+/// ‖residual‖_F ≤ kCareResidualTolerance·‖Q‖_F on well-scaled weights;
+/// DesignLqr's guard measures it against the size of the terms,
+/// ‖Q‖ + ‖AᵀP + PA‖ + ‖PDR⁻¹DᵀP‖ (Frobenius), which is what double precision
+/// can attain when R and Q differ by many orders of magnitude.
 inline constexpr double kCareResidualTolerance = 1e-9;
 
 /// K = −R⁻¹ Dᵀ P for Q = diag(state_weights), R = diag(input_weights), by
 /// Newton–Kleinman from the stabilising gain K0 (the pole-placement gain).
 /// Validates the weights (InvalidParameter); throws std::runtime_error if the
-/// residual exceeds kCareResidualTolerance·‖Q‖_F or A + D K is not stable.
+/// residual exceeds kCareResidualTolerance × (‖Q‖ + ‖AᵀP + PA‖ + ‖PDR⁻¹DᵀP‖)
+/// or A + D K is not stable.
 LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& weights,
                     const Mat<double, 6, 12>& K0);
 

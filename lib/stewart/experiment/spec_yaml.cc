@@ -1554,7 +1554,7 @@ void CheckKeyCombinations(const Resolved& r, const Layer& leaves, const Location
   }
   if (r.config.reference.path == ReferenceOptions::Path::kProfile &&
       r.config.reference.profile_file.empty()) {
-    fail("reference.path", "reference.path: profile needs reference.profile: FILE.csv");
+    fail("reference.path", "profile needs reference.profile: FILE.csv");
   }
 }
 
