@@ -58,6 +58,13 @@ add_test(NAME Cli.Validity
                  ${STEWART_TEST_PREFIX}/bin/stewart-run)
 set_tests_properties(Cli.Validity PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
 
+# The multiple-hypothesis EKF's targets on force steps that are not the
+# paper's (scripts/mh_scenarios.py --quick: six steps, about 5 s).
+add_test(NAME Cli.MhScenarios
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mh_scenarios.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run --quick)
+set_tests_properties(Cli.MhScenarios PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 120)
+
 # Regression of the paper's reproduction against results/reference/ and the paper.
 add_test(NAME Regression.Paper
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression_test.py

@@ -51,8 +51,15 @@ struct EstimatorOptions {
   /// Settings of the multiple-hypothesis filter (estimator.mh.*).
   struct MultipleHypothesis {
     double onset_rate = 0.1;        // 1/s: P(no force → force) per sample = rate·Δt
-    double release_rate = 0.1;      // 1/s: P(force → no force) per sample = rate·Δt
-    double onset_force_std = 10.0;  // N: std of the force prior when H1 is seeded from H0
+    /// 1/s: P(force → no force) per sample = rate·Δt. Below onset_rate: a
+    /// release seed is H1's own Gaussian shifted, with no Occam factor, so
+    /// only this prior keeps one noisy sample from dropping the force
+    /// (doc/model.md "Multiple hypotheses", false switches).
+    double release_rate = 0.001;
+    /// N: std of the force prior when H1 is seeded from H0; 3× the largest
+    /// force expected (10 N), the Occam factor of the seed's three broad
+    /// directions against one-sample false onsets (doc/model.md).
+    double onset_force_std = 30.0;
     /// s: how long the force of a seed may already have acted unnoticed by
     /// H0 (the seed correlates f with the motion it would have caused).
     double onset_lag = 0.003;
