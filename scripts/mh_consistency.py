@@ -7,8 +7,14 @@ detection delays (median, largest) and false alarms, as a Markdown table.
 With a second file (experiments/sweeps/mh-quiet.yaml: 60 s without force)
 also the false alarms there.
 
-Usage: mh_consistency.py SWEEP.h5 [QUIET.h5]
+With the trace dataset `nees` (every seed's motion-state NEES at each
+stored sample), also the average NEES over the seeds against time with the
+95 % band of that average (chi-square(12 M) / M quantiles, M seeds), into
+FIGURE (default results/figures/mh_nees_time.png).
+
+Usage: mh_consistency.py SWEEP.h5 [QUIET.h5] [--figure FIGURE]
 """
+import os
 import sys
 
 import h5py
@@ -23,7 +29,53 @@ def summary(path):
         return f["summary"][()]
 
 
-def main(sweep, quiet=None):
+def average_band(m, dof=12, level=0.95):
+    """2.5 % and 97.5 % quantiles of the average of m chi-square(dof) draws,
+    chi-square(dof m) / m, by the Wilson-Hilferty cube-root normal
+    approximation (relative error below 1e-3 at dof m >= 100)."""
+    k = dof * m
+    z = 1.959963984540054  # the normal's 97.5 % quantile (level 0.95)
+    out = []
+    for sign in (-1, 1):
+        q = k * (1 - 2 / (9 * k) + sign * z * np.sqrt(2 / (9 * k))) ** 3
+        out.append(q / m)
+    return tuple(out)
+
+
+def plot_nees_time(sweep, figure):
+    with h5py.File(sweep, "r") as f:
+        runs = [g for name in f if name != "summary" for g in f[name].values()
+                if isinstance(g, h5py.Group) and "nees" in g]
+        if not runs:
+            return None
+        t = runs[0]["t"][()]
+        nees = np.array([g["nees"][()] for g in runs])
+    m = len(runs)
+    mean = np.nanmean(nees, axis=0)
+    lo, hi = average_band(m)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(t, mean, lw=0.8, label="average NEES of the 12 motion states, %d seeds" % m)
+    ax.axhspan(lo, hi, color="0.85", label="95 %% band of the average [%.2f, %.2f]" % (lo, hi))
+    ax.axhline(12, color="k", lw=0.5)
+    ax.set_yscale("log")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("NEES")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(figure) or ".", exist_ok=True)
+    fig.savefig(figure, dpi=120)
+    inside = np.mean((mean >= lo) & (mean <= hi))
+    print("\naverage NEES against time (%d seeds): %.0f %% of the samples inside the 95 %% "
+          "band [%.2f, %.2f]; median %.2f, largest %.1f at t = %.3f s -> %s" % (
+              m, 100 * inside, lo, hi, np.nanmedian(mean), np.nanmax(mean),
+              t[np.nanargmax(mean)], figure))
+    return mean
+
+
+def main(sweep, quiet=None, figure="results/figures/mh_nees_time.png"):
     s = summary(sweep)
     nees = s["mean_nees"]
     delay = 1e3 * s["detection_delay"]
@@ -34,6 +86,7 @@ def main(sweep, quiet=None):
     print("| %d | %.2f [%.2f, %.2f] | %.0f %% | %.0f / %.0f | %d |" % (
         len(s), nees.mean(), nees.min(), nees.max(), 100 * inside, np.median(delay),
         delay.max(), np.nansum(s["false_alarms"])))
+    plot_nees_time(sweep, figure)
     if quiet:
         q = summary(quiet)
         kinds = [k.decode() if isinstance(k, bytes) else k for k in q["estimator.kind"]]
@@ -47,4 +100,10 @@ def main(sweep, quiet=None):
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:3])
+    args = sys.argv[1:]
+    fig = "results/figures/mh_nees_time.png"
+    if "--figure" in args:
+        i = args.index("--figure")
+        fig = args[i + 1]
+        del args[i:i + 2]
+    main(*args[:2], figure=fig)

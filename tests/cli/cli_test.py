@@ -20,7 +20,7 @@ EXPERIMENTS = None
 
 DATASETS = {  # name -> columns (None: a vector of N)
     "t": None, "q": 6, "qdot": 6, "x_hat": 18, "P_diag": 18, "y": 9,
-    "u": 6, "u_ff": 6, "f": 3, "r": 3, "nis": None, "q_ref": 6,
+    "u": 6, "u_ff": 6, "f": 3, "r": 3, "nis": None, "q_ref": 6, "nees": None,
 }
 METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
            "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",

@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "stewart/estimation/motion_nees.h"
+
 namespace stewart {
 
 std::vector<std::pair<std::string, double>> Metrics::Named() const {
@@ -55,11 +57,10 @@ void MetricsAccumulator::OnSample(const Sample& s) {
     onset_time_ = s.t;
   }
   if (!force_seen_) {
-    // NEES of the 12 motion states, before the first onset (MODEL.md).
-    const Vector12d e = s.x_hat.head<12>() - s.chi;
-    const Eigen::LLT<Matrix12d> llt(s.P.topLeftCorner<12, 12>());
-    if (llt.info() == Eigen::Success) {
-      sum_nees_ += e.dot(llt.solve(e));
+    // NEES of the 12 motion states, before the first onset (doc/model.md).
+    const double nees = MotionNees(s.x_hat, s.chi, s.P);
+    if (!std::isnan(nees)) {
+      sum_nees_ += nees;
       ++n_nees_;
     }
   }

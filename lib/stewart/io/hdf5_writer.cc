@@ -19,6 +19,8 @@
 #include <H5Cpp.h>
 #include <zlib.h>
 
+#include "stewart/estimation/motion_nees.h"
+
 namespace stewart {
 namespace {
 
@@ -481,6 +483,7 @@ const ColumnSpec kColumns[] = {
     {"r", 3, false, "m", "rx, ry, rz"},
     {"nis", 1, true, "1", "nis"},
     {"q_ref", 6, false, "m, m, m, rad, rad, rad", "x, y, z, θx, θy, θz"},
+    {"nees", 1, true, "1", "nees"},
     {"mode_probability", 2, false, "1", "no_force, force", true},
 };
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
@@ -745,10 +748,11 @@ void RunWriter::State::Append(const Sample& s) {
   put(columns[9], s.r);
   columns[10].buffer.push_back(s.nis);
   put(columns[11], s.q_ref);
+  columns[12].buffer.push_back(MotionNees(s.x_hat, s.chi, s.P));
   if (rows_written == 0 && rows_buffered == 0) {
     for (Column& c : columns) c.enabled = !c.spec->optional || s.mode_probability.allFinite();
   }
-  if (columns[12].enabled) put(columns[12], s.mode_probability);
+  if (columns[13].enabled) put(columns[13], s.mode_probability);
   ++rows_buffered;
 }
 

@@ -1,0 +1,22 @@
+// NEES of the 12 motion states (pose and twist) of an 18-state estimate:
+// eᵀ P_χχ⁻¹ e, e = χ̂ − χ, from the motion block of the full covariance
+// (doc/model.md "Multiple hypotheses": the consistency the Monte Carlo
+// checks against χ²(12)). NaN when that block is not positive definite.
+#pragma once
+
+#include <limits>
+
+#include <Eigen/Cholesky>
+
+#include "stewart/model/types.h"
+
+namespace stewart {
+
+inline double MotionNees(const Vector18d& x_hat, const Vector12d& chi, const Matrix18d& P) {
+  const Vector12d e = x_hat.head<12>() - chi;
+  const Eigen::LLT<Matrix12d> llt(P.topLeftCorner<12, 12>());
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  return e.dot(llt.solve(e));
+}
+
+}  // namespace stewart
