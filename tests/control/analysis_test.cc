@@ -159,5 +159,28 @@ TEST(Observability, RejectsBadInput) {
   }
 }
 
+// The spec's point axes select the same rows as Table 1's named cases, so
+// their ranks agree ([x, y, z] = observed, [] = unobserved, [x] = only r_x);
+// [y] differs from [x] only by which coordinate is measured: with f = 0 the
+// two unmeasured coordinates stay unobservable (rank 16 = 18 − 2).
+TEST(Observability, SpecPointAxesMatchTheNamedCases) {
+  const PlatformModel model;
+  const Vector3d f = kPaperForce, r = kPaperPoint;
+  const std::pair<std::array<bool, 3>, PointObservation> pairs[] = {
+      {{true, true, true}, PointObservation::kObserved},
+      {{false, false, false}, PointObservation::kUnobserved},
+      {{true, false, false}, PointObservation::kOnlyX}};
+  for (const auto& [axes, named] : pairs) {
+    for (const Vector3d& force : {Vector3d(Vector3d::Zero()), f}) {
+      const ObservabilityCase a = AnalyzeObservability(model, axes, force, r);
+      const ObservabilityCase b = AnalyzeObservability(model, named, force, r);
+      EXPECT_EQ(a.observation, PointObservation::kAxes);
+      EXPECT_EQ(a.rank_added, b.rank_added);
+      EXPECT_EQ(a.total_rank, b.total_rank);
+    }
+  }
+  EXPECT_EQ(AnalyzeObservability(model, {false, true, false}, Vector3d::Zero(), r).total_rank, 16);
+}
+
 }  // namespace
 }  // namespace stewart

@@ -13,7 +13,8 @@ namespace {
 constexpr int kN = state::kFilterSize;
 
 // Rows of the full H = ∂[l; r]/∂x that each configuration measures.
-Eigen::MatrixXd SelectMeasurementRows(const Matrix9x18d& H, PointObservation observation) {
+Eigen::MatrixXd SelectMeasurementRows(const Matrix9x18d& H, PointObservation observation,
+                                      const std::array<bool, 3>& axes) {
   switch (observation) {
     case PointObservation::kObserved:
       return H;
@@ -22,6 +23,16 @@ Eigen::MatrixXd SelectMeasurementRows(const Matrix9x18d& H, PointObservation obs
     case PointObservation::kOnlyX: {
       Eigen::MatrixXd rows(kLegs + 1, kN);
       rows << H.middleRows<kLegs>(measurement::kLegLengths), H.row(measurement::kPoint);
+      return rows;
+    }
+    case PointObservation::kAxes: {
+      const int n = static_cast<int>(axes[0]) + static_cast<int>(axes[1]) + static_cast<int>(axes[2]);
+      Eigen::MatrixXd rows(kLegs + n, kN);
+      rows.topRows<kLegs>() = H.middleRows<kLegs>(measurement::kLegLengths);
+      int k = kLegs;
+      for (int a = 0; a < 3; ++a) {
+        if (axes[static_cast<std::size_t>(a)]) rows.row(k++) = H.row(measurement::kPoint + a);
+      }
       return rows;
     }
   }
@@ -44,14 +55,30 @@ const char* ObservationName(PointObservation observation) {
       return "r unobserved";
     case PointObservation::kOnlyX:
       return "only r_x observed";
+    case PointObservation::kAxes:
+      return "point axes";
   }
   return "?";
 }
 
-}  // namespace
+std::string CaseLabel(const ObservabilityCase& c) {
+  std::string label = ObservationName(c.observation);
+  if (c.observation == PointObservation::kAxes) {
+    const char* names[3] = {"x", "y", "z"};
+    label += " [";
+    bool first = true;
+    for (int a = 0; a < 3; ++a) {
+      if (!c.point_axes[static_cast<std::size_t>(a)]) continue;
+      label += std::string(first ? "" : ", ") + names[a];
+      first = false;
+    }
+    label += "]";
+  }
+  return label;
+}
 
-ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservation observation,
-                                       const Vector3d& f, const Vector3d& r) {
+ObservabilityCase Analyze(const PlatformModel& model, PointObservation observation,
+                          const std::array<bool, 3>& axes, const Vector3d& f, const Vector3d& r) {
   RequireFinite("observability.force", f);
   RequireFinite("observability.point", r);
   Vector18d x = Vector18d::Zero();
@@ -60,7 +87,8 @@ ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservat
   x.segment<3>(state::kPoint) = r;
   const Vector6d u0 = CalcHoverForces(model, model.home());
   const Matrix18d A = CalcAugmentedStateJacobian(model, x, u0);
-  const Eigen::MatrixXd H = SelectMeasurementRows(CalcMeasurementJacobian(model, x), observation);
+  const Eigen::MatrixXd H =
+      SelectMeasurementRows(CalcMeasurementJacobian(model, x), observation, axes);
 
   const Eigen::Index p = H.rows();
   Eigen::MatrixXd O(3 * p, kN);
@@ -76,6 +104,7 @@ ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservat
 
   ObservabilityCase result;
   result.observation = observation;
+  result.point_axes = axes;
   result.with_force = !f.isZero(0.0);
   result.tolerance = tolerance;
   result.singular_values = s;
@@ -91,6 +120,19 @@ ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservat
   // The right singular vectors beyond the rank span the null space of O₃.
   result.unobservable_directions = svd.matrixV().rightCols(kN - result.total_rank);
   return result;
+}
+
+}  // namespace
+
+ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservation observation,
+                                       const Vector3d& f, const Vector3d& r) {
+  return Analyze(model, observation, {true, true, true}, f, r);
+}
+
+ObservabilityCase AnalyzeObservability(const PlatformModel& model,
+                                       const std::array<bool, 3>& point_axes, const Vector3d& f,
+                                       const Vector3d& r) {
+  return Analyze(model, PointObservation::kAxes, point_axes, f, r);
 }
 
 std::vector<ObservabilityCase> ReproduceTable1(const PlatformModel& model, const Vector3d& f,
@@ -114,7 +156,7 @@ std::string FormatTable1(const std::vector<ObservabilityCase>& cases) {
   std::ostringstream os;
   os << "| |";
   for (const ObservabilityCase& c : cases) {
-    os << " " << ObservationName(c.observation) << ", " << (c.with_force ? "f ≠ 0" : "f = 0")
+    os << " " << CaseLabel(c) << ", " << (c.with_force ? "f ≠ 0" : "f = 0")
        << " |";
   }
   os << "\n|---|";

@@ -18,12 +18,15 @@ enum class PointObservation {
   kObserved,    // all of r: y = [l; r] (9 rows of H)
   kUnobserved,  // none: y = l (6 rows)
   kOnlyX,       // r_x only: y = [l; r_x] (7 rows)
+  kAxes,        // the coordinates of ObservabilityCase::point_axes (sensors.point_axes)
 };
 
 /// One column of Table 1.
 struct ObservabilityCase {
   PointObservation observation = PointObservation::kObserved;
   bool with_force = false;  // f ≠ 0
+  /// kAxes: which of r_x, r_y, r_z are measured (the spec's sensors.point_axes).
+  std::array<bool, 3> point_axes{true, true, true};
   /// Rank each block row adds: rank(O₁), rank(O₂) − rank(O₁), rank(O₃) − rank(O₂),
   /// with O₁ = H, O₂ = [H; HA], O₃ = [H; HA; HA²].
   std::array<int, 3> rank_added{};
@@ -50,6 +53,13 @@ inline constexpr double kObservabilityRankTolerance = 1e-9;
 /// Throws InvalidParameter if f or r is not finite.
 ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservation observation,
                                        const Vector3d& f, const Vector3d& r);
+
+/// The same for any measured subset of the point's coordinates (a spec's
+/// sensors.point_axes): observation kAxes, H = the leg rows and the rows of
+/// the measured coordinates. Throws as above.
+ObservabilityCase AnalyzeObservability(const PlatformModel& model,
+                                       const std::array<bool, 3>& point_axes, const Vector3d& f,
+                                       const Vector3d& r);
 
 /// The six columns of Table 1 in the paper's order: observed f = 0, observed
 /// f ≠ 0 (the paper prints one "observed" column; both are given), unobserved

@@ -41,6 +41,10 @@ AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
                                               : report.design.closed_loop_eigenvalues;
   const Vector3d f = config.force.vector.isZero(0.0) ? Vector3d(1, -0.5, 7) : config.force.vector;
   report.observability = ReproduceTable1(model, f, config.force.point.At(0.0));
+  for (const Vector3d& force : {Vector3d(Vector3d::Zero()), f}) {
+    report.spec_axes.push_back(AnalyzeObservability(model, config.sensors.point_axes, force,
+                                                    config.force.point.At(0.0)));
+  }
   return report;
 }
 
@@ -55,6 +59,9 @@ std::string CaseName(const ObservabilityCase& c) {
       break;
     case PointObservation::kOnlyX:
       name = "only_rx";
+      break;
+    case PointObservation::kAxes:
+      name = "spec_axes";
       break;
   }
   return name + (c.with_force ? "_f" : "_f0");
@@ -83,10 +90,13 @@ std::string FormatAnalysis(const AnalysisReport& r) {
   }
   os << "\n\nObservability (rank added by each block row; paper's Table 1):\n\n"
      << FormatTable1(r.observability);
+  os << "\nObservability with the spec's sensors.point_axes:\n\n" << FormatTable1(r.spec_axes);
   os << "\nUnobservable directions (orthonormal basis of the null space of [H; HA; HA²],\n"
         "filter state x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz;\n"
         "entries below 1e-9 omitted):\n";
-  for (const ObservabilityCase& c : r.observability) {
+  std::vector<ObservabilityCase> cases = r.observability;
+  cases.insert(cases.end(), r.spec_axes.begin(), r.spec_axes.end());
+  for (const ObservabilityCase& c : cases) {
     const Eigen::MatrixXd& N = c.unobservable_directions;
     os << "  " << CaseName(c) << ":" << (N.cols() == 0 ? " none" : "") << "\n";
     for (Eigen::Index j = 0; j < N.cols(); ++j) {
@@ -121,7 +131,15 @@ void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisR
                      "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",
                      kStateColumns);
   }
-  for (const ObservabilityCase& c : r.observability) {
+  std::vector<ObservabilityCase> cases = r.observability;
+  cases.insert(cases.end(), r.spec_axes.begin(), r.spec_axes.end());
+  for (const ObservabilityCase& c : r.spec_axes) {
+    Eigen::MatrixXd ranks(1, 4);
+    ranks << c.rank_added[0], c.rank_added[1], c.rank_added[2], c.total_rank;
+    file.WriteMatrix(group + "observability_ranks/" + CaseName(c), ranks,
+                     "1 (rank added by H, HA, HA², and the total, of 18)", "H, HA, HA2, total");
+  }
+  for (const ObservabilityCase& c : cases) {
     std::string columns;  // one unobservable direction per column
     for (Eigen::Index j = 0; j < c.unobservable_directions.cols(); ++j) {
       columns += (j > 0 ? ", d" : "d") + std::to_string(j + 1);

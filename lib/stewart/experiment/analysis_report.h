@@ -29,6 +29,8 @@ struct AnalysisReport {
   Mat<double, 6, 12> K;                          // the controller's gain (LQR's or poles')
   Eigen::VectorXcd closed_loop_eigenvalues;      // eig(A + DK), 1/s
   std::vector<ObservabilityCase> observability;  // Table 1's six cases
+  /// The spec's sensors.point_axes, f = 0 and f ≠ 0 (the same f and r).
+  std::vector<ObservabilityCase> spec_axes;
 };
 
 /// Linearises the run's design model at home with u = u₀ and analyses it;
