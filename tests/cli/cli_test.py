@@ -20,7 +20,7 @@ EXPERIMENTS = None
 
 DATASETS = {  # name -> columns (None: a vector of N)
     "t": None, "q": 6, "qdot": 6, "x_hat": 18, "P_diag": 18, "y": 9,
-    "u": 6, "u_ff": 6, "f": 3, "r": 3, "nis": None, "q_ref": 6,
+    "u": 6, "u_ff": 6, "f": 3, "r": 3, "nis": None, "q_ref": 6, "nees": None,
 }
 METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
            "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",
@@ -739,6 +739,11 @@ class Analysable(unittest.TestCase):
             self.assertEqual(rank[()], 12)
             for counts in ["controllability_indices", "observability_rank_added"]:
                 self.assertEqual(f["observability/analysis"][counts].dtype, np.int64, counts)
+            ranks = f["observability/analysis/observability_ranks"]  # the spec's point axes
+            self.assertGreaterEqual(len(ranks), 1)
+            for name in ranks:
+                self.assertEqual(ranks[name].dtype, np.int64, name)
+                self.assertEqual(ranks[name][0, 3], 18)  # every axis measured: full rank
             k = f["observability/analysis/K"]
             self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
 

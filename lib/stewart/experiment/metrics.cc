@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "stewart/estimation/motion_nees.h"
+
 namespace stewart {
 
 std::vector<std::pair<std::string, double>> Metrics::Named() const {
@@ -56,10 +58,9 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   }
   if (!force_seen_) {
     // NEES of the 12 motion states, before the first onset (doc/model.md).
-    const Vector12d e = s.x_hat.head<12>() - s.chi;
-    const Eigen::LLT<Matrix12d> llt(s.P.topLeftCorner<12, 12>());
-    if (llt.info() == Eigen::Success) {
-      sum_nees_ += e.dot(llt.solve(e));
+    const double nees = MotionNees(s.x_hat, s.chi, s.P);
+    if (!std::isnan(nees)) {
+      sum_nees_ += nees;
       ++n_nees_;
     }
   }
