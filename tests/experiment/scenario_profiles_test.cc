@@ -12,23 +12,13 @@
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/sim/closed_loop.h"
+#include "sample_recorder.h"
 #include "temp_folder_test.h"
 
 namespace stewart {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-struct Trace : SampleSink {
-  void OnSample(const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
-
-std::vector<Sample> RunTrace(const ScenarioConfig& c) {
-  Trace trace;
-  EXPECT_TRUE(RunClosedLoop(c, &trace).status.ok);
-  return trace.samples;
-}
 
 TEST(ForceEvents, EdgesAndRampsFallOnTheirSamples) {
   ScenarioConfig c;
@@ -38,7 +28,7 @@ TEST(ForceEvents, EdgesAndRampsFallOnTheirSamples) {
       ForceEvent{Vector3d(0, 0, 5), 0.5, 1.0, true, Vector3d(0.1, 0, 0)},
       ForceEvent{Vector3d(2, 0, 0), 1.2, 1.5, true, Vector3d(0, 0.2, 0), 0.05},
       ForceEvent{Vector3d(0, -1, 0), 1.8, 2.0, true, Vector3d(0, 0, 0.1), 0.0}};
-  const std::vector<Sample> s = RunTrace(c);
+  const std::vector<Sample> s = RunAndRecord(c);
   ASSERT_EQ(s.size(), 2501u);
   // Event 0: on at k = 500, up by 5 N/100 samples until 600, flat, down from
   // 900, off at k = 1000.
@@ -71,12 +61,12 @@ TEST(ForceEvents, EdgesAndRampsFallOnTheirSamples) {
 TEST(ForceEvents, ThePaperStepIsUnchangedAndARampOnItSwitchesOnTheSameSamples) {
   ScenarioConfig c;
   c.duration = 4.5;
-  const std::vector<Sample> step = RunTrace(c);
+  const std::vector<Sample> step = RunAndRecord(c);
   for (const Sample& x : step) {
     EXPECT_EQ(x.f, (x.index >= 2000 && x.index < 4000) ? c.force.vector : Vector3d::Zero());
   }
   c.force.ramp = 0.2;
-  const std::vector<Sample> ramped = RunTrace(c);
+  const std::vector<Sample> ramped = RunAndRecord(c);
   EXPECT_EQ(ramped[2000].f, Vector3d::Zero());
   EXPECT_LT((ramped[2100].f - 0.5 * c.force.vector).norm(), 1e-12);
   EXPECT_LT((ramped[2200].f - c.force.vector).norm(), 1e-12);
@@ -129,7 +119,7 @@ TEST(ForceOscillation, AmplitudeFrequencyAndPhaseAreRecoveredFromTheTrace) {
   c.force.oscillation.amplitude = Vector3d(0.3, -0.2, 0.5);
   c.force.oscillation.frequency = 3.0;
   c.force.oscillation.phase = 0.4;
-  const std::vector<Sample> s = RunTrace(c);
+  const std::vector<Sample> s = RunAndRecord(c);
   for (int axis = 0; axis < 3; ++axis) {
     SCOPED_TRACE(axis);
     std::vector<double> t, y;
@@ -169,7 +159,7 @@ TEST_F(ScenarioFiles, CsvProfileIsReproducedAtItsKnotsAndZeroOutside) {
         "0.65, -2, 1, 4, 0, 0.1, 0\n"
         "0.9, 0.5, 0, 0, 0, 0.1, 0.02\n");
   const ExperimentSpec spec = Load("duration: 1.2\nforce: {profile: push.csv}\n");
-  const std::vector<Sample> s = RunTrace(spec.runs.at(0).config);
+  const std::vector<Sample> s = RunAndRecord(spec.runs.at(0).config);
   const double knots[4][7] = {{0.2, 0, 0, 0, 0.1, 0, 0},
                               {0.4, 1.5, 0, 3, 0.1, 0.05, 0},
                               {0.65, -2, 1, 4, 0, 0.1, 0},
@@ -198,7 +188,7 @@ TEST_F(ScenarioFiles, ReferenceProfileIsTrackedThroughItsKnots) {
         "0.6, 0, -0.001, 1.0, 0, 0.005, 0\n");
   const ExperimentSpec spec =
       Load("duration: 0.8\nreference: {path: profile, profile: path.csv}\n");
-  const std::vector<Sample> s = RunTrace(spec.runs.at(0).config);
+  const std::vector<Sample> s = RunAndRecord(spec.runs.at(0).config);
   EXPECT_LT((s[300].q_ref - (Vector6d() << 0.002, 0, 1.004, 0.01, 0, 0).finished()).norm(), 1e-15);
   EXPECT_LT((s[700].q_ref - (Vector6d() << 0, -0.001, 1.0, 0, 0.005, 0).finished()).norm(), 1e-15);
   EXPECT_EQ(s[0].q_ref, (Vector6d() << 0, 0, 1.0, 0, 0, 0).finished());

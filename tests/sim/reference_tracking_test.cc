@@ -20,15 +20,12 @@
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/reference.h"
 
+#include "sample_recorder.h"
+
 namespace stewart {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-struct Trace : SampleSink {
-  void OnSample(const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
 
 // Amplitude of A sin(ωt) + B cos(ωt) + C fitted by least squares to (t, e)
 // for t ≥ from.
@@ -165,7 +162,7 @@ TEST(ReferenceTracking, ErrorAmplitudeIsTheClosedLoopsTransferFunction) {
     c.reference.path = ReferenceOptions::Path::kSinusoid;
     c.reference.frequency = frequency;
     c.reference.amplitude << 0, 0, 1e-3, 1e-3, 0, 0;
-    Trace trace;
+    SampleRecorder trace;
     ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
     const double w = 2 * kPi * frequency;
     const double l1 = c.controller.poles[0], l2 = c.controller.poles[1];
@@ -235,7 +232,7 @@ TEST(InitialState, PlantStartsThereAndTheFilterFromItsPriorUnlessTold) {
   for (bool from_truth : {false, true}) {
     SCOPED_TRACE(from_truth);
     c.initial.filter_from_truth = from_truth;
-    Trace trace;
+    SampleRecorder trace;
     ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
     const Sample& first = trace.samples.front();
     EXPECT_EQ(first.chi.head<6>(), c.initial.pose);
@@ -253,7 +250,7 @@ TEST(InitialState, PlantStartsThereAndTheFilterFromItsPriorUnlessTold) {
 TEST(InitialState, HoldAtHomeIsTheDefaultAndQrefIsHome) {
   ScenarioConfig c;
   c.duration = 0.01;
-  Trace trace;
+  SampleRecorder trace;
   ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
   const PlatformModel model(c.platform);
   for (const Sample& s : trace.samples) EXPECT_EQ(s.q_ref, model.home());

@@ -13,21 +13,10 @@
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/sensors.h"
 
+#include "sample_recorder.h"
+
 namespace stewart {
 namespace {
-
-class Keep : public SampleSink {
- public:
-  void OnSample(const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
-
-std::vector<Sample> RunSamples(const ScenarioConfig& config) {
-  Keep keep;
-  const ClosedLoopResult result = RunClosedLoop(config, &keep);
-  EXPECT_TRUE(result.status.ok) << result.status.message;
-  return keep.samples;
-}
 
 // No external force, point at the origin (so r̂ × f̂ plays no part).
 ScenarioConfig Unloaded(bool feedforward) {
@@ -59,7 +48,7 @@ std::vector<Sample> RunMassError(double ratio, bool feedforward, ScenarioConfig*
   c = Unloaded(feedforward);
   c.design = c.platform;
   c.design->mass = ratio * c.platform.mass;
-  return RunSamples(c);
+  return RunAndRecord(c);
 }
 
 TEST(DesignModel, SteadyForceEstimateIsTheMassErrorTimesGravity) {
@@ -106,7 +95,7 @@ TEST(DesignModel, DefaultsToThePlatformBitForBit) {
   a.duration = 0.5;
   ScenarioConfig b = a;
   b.design = b.platform;
-  const std::vector<Sample> sa = RunSamples(a), sb = RunSamples(b);
+  const std::vector<Sample> sa = RunAndRecord(a), sb = RunAndRecord(b);
   ASSERT_EQ(sa.size(), sb.size());
   for (std::size_t k = 0; k < sa.size(); ++k) {
     ASSERT_EQ(sa[k].chi, sb[k].chi) << k;
@@ -165,7 +154,7 @@ TEST(Sensors, DelayedClosedLoopSeesTheTruthOfDSamplesAgo) {
   c.sensors.point_std = 0;
   c.sensors.delay = 4;
   c.monitor.nis_limit = 1e300;  // exact but late measurements: the NIS is huge, by design
-  const std::vector<Sample> s = RunSamples(c);
+  const std::vector<Sample> s = RunAndRecord(c);
   const PlatformModel model(c.platform);
   for (std::size_t k = 0; k < s.size(); ++k) {
     const std::size_t j = k >= 4 ? k - 4 : 0;
