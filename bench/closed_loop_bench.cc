@@ -13,7 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/sim/closed_loop.h"

@@ -108,3 +108,9 @@ endif()
 if(TARGET spec_fuzz_regression_test)
   target_link_libraries(spec_fuzz_regression_test PRIVATE stewart_spec)
 endif()
+
+# The layout rules: folders depend one way, third-party headers each in one
+# folder, no file in lib/ or app/ over 600 lines (tests/layout/check_layout.py).
+add_test(NAME Layout.Rules
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py
+                 ${PROJECT_SOURCE_DIR})

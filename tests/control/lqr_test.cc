@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "stewart/control/controller.h"
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/control/pole_placement.h"
 #include "stewart/model/platform_model.h"
 

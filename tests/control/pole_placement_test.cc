@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/model/dynamics.h"
 
 namespace stewart {

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/estimation/estimator.h"
 #include "stewart/estimation/mh_ekf.h"
 #include "stewart/estimation/multiple_model.h"

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
 

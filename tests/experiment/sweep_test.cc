@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "stewart/experiment/merge.h"
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"

@@ -8,7 +8,7 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 
 namespace stewart {
 namespace {

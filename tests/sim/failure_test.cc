@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/sim/closed_loop.h"
 
 namespace stewart {

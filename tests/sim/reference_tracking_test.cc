@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "stewart/control/controller.h"
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/control/reference_feedforward.h"
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/reference.h"

@@ -5,7 +5,7 @@
 #include <array>
 #include <optional>
 
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/control/lqr.h"
 #include "stewart/control/pole_placement.h"
 #include "stewart/model/platform_model.h"

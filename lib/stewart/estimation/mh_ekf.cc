@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/kinematics.h"
 

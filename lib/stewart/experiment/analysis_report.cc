@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "stewart/control/controller.h"
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 #include "stewart/io/hdf5_writer.h"
 
 namespace stewart {

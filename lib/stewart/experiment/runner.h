@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/experiment/spec.h"
 
 namespace stewart {

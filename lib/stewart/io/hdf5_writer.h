@@ -51,7 +51,7 @@
 
 #include <Eigen/Core>
 
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/cvode_plant.h"
 

@@ -38,8 +38,8 @@
 #include <sstream>
 #include <utility>
 
-#include "stewart/experiment/yaml_diagnosis.h"
-#include "stewart/experiment/csv_table.h"
+#include "stewart/experiment/spec/yaml_diagnosis.h"
+#include "stewart/experiment/spec/csv_table.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {

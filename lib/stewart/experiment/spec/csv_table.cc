@@ -1,4 +1,4 @@
-#include "stewart/experiment/csv_table.h"
+#include "stewart/experiment/spec/csv_table.h"
 
 #include <cerrno>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "stewart/experiment/yaml_diagnosis.h"
+#include "stewart/experiment/spec/yaml_diagnosis.h"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>

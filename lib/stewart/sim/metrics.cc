@@ -1,4 +1,4 @@
-#include "stewart/experiment/metrics.h"
+#include "stewart/sim/metrics.h"
 
 #include <algorithm>
 #include <cmath>

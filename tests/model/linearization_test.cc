@@ -1,4 +1,4 @@
-#include "stewart/control/linearization.h"
+#include "stewart/model/linearization.h"
 
 #include <gtest/gtest.h>
 
