@@ -1,12 +1,12 @@
 #include "stewart/experiment/export_csv.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/model/number_format.h"
 
 namespace stewart {
 namespace {
@@ -30,12 +30,6 @@ std::string Cell(const std::string& text) {
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
-}
-
-std::string Number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 class CsvFile {
@@ -88,7 +82,7 @@ void ExportRun(const TraceReader& reader, const std::string& run, const std::str
   for (long r = 0; r < rows; ++r) {
     std::vector<std::string> cells;
     for (const Eigen::MatrixXd& m : data) {
-      for (Eigen::Index c = 0; c < m.cols(); ++c) cells.push_back(Number(m(r, c)));
+      for (Eigen::Index c = 0; c < m.cols(); ++c) cells.push_back(FormatNumber(m(r, c)));
     }
     csv.Row(cells);
   }
@@ -112,7 +106,7 @@ void ExportSummary(const TraceReader& reader, const std::vector<std::string>& ru
         } else if (std::size_t j = at(t.integer_columns); j < t.integer_columns.size()) {
           cells.push_back(std::to_string(t.integers[r][j]));
         } else {
-          cells.push_back(Number(t.numbers[r][at(t.number_columns)]));
+          cells.push_back(FormatNumber(t.numbers[r][at(t.number_columns)]));
         }
       }
       csv.Row(cells);
@@ -134,9 +128,7 @@ void ExportSummary(const TraceReader& reader, const std::vector<std::string>& ru
           continue;
         }
         const double v = reader.ReadScalar(object);
-        cells.push_back(v == static_cast<double>(static_cast<long long>(v))
-                            ? std::to_string(static_cast<long long>(v))
-                            : Number(v));
+        cells.push_back(FormatNumber(v));  // integers print as integers ("7")
       }
       csv.Row(cells);
     }
