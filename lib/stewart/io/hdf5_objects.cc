@@ -1,0 +1,106 @@
+#include "stewart/io/hdf5_objects.h"
+
+#include <vector>
+
+#include "stewart/io/object_path.h"
+
+namespace stewart::io_detail {
+
+Hdf5Handle::Hdf5Handle(hid_t id, herr_t (*close)(hid_t), const std::string& failure)
+    : id_(id), close_(close) {
+  if (id_ < 0) throw H5::IdComponentException("Hdf5Handle", failure);
+}
+
+bool ObjectExists(const H5::H5Location& root, const std::string& path) {
+  std::string prefix;
+  const std::vector<std::string> parts = SplitPath(path);
+  if (parts.empty()) return true;  // the root
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!root.nameExists(prefix)) return false;
+    if (i + 1 < parts.size() && root.childObjType(prefix) != H5O_TYPE_GROUP) return false;
+  }
+  return true;
+}
+
+void RequireFreePath(const H5::H5Location& root, const std::string& path, const std::string& what,
+                     const std::string& file) {
+  std::string prefix;
+  const std::vector<std::string> parts = SplitPath(path);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!root.nameExists(prefix)) return;
+    if (i + 1 == parts.size()) {
+      throw OutputError(what + ": " + file + " already holds " + Quote(path));
+    }
+    if (root.childObjType(prefix) != H5O_TYPE_GROUP) {
+      throw OutputError(what + ": " + Quote(prefix) + " of " + file + " is not a group");
+    }
+  }
+}
+
+void TrackCreationOrder(hid_t plist, const std::string& what) {
+  if (H5Pset_link_creation_order(plist, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0) {
+    throw H5::PropListIException("H5Pset_link_creation_order", what);
+  }
+}
+
+void CreateTrackedGroup(const H5::H5Location& where, const std::string& path) {
+  H5::LinkCreatPropList lcpl;
+  lcpl.setCharEncoding(H5T_CSET_UTF8);
+  // The C++ API of HDF5 1.10 has no group-creation property list class.
+  const Hdf5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), &H5Pclose,
+                        "cannot create a group-creation property list");
+  TrackCreationOrder(gcpl.id(), "cannot track creation order");
+  const Hdf5Handle group(
+      H5Gcreate2(where.getId(), path.c_str(), lcpl.getId(), gcpl.id(), H5P_DEFAULT), &H5Gclose,
+      "cannot create group " + path);
+}
+
+void CreateGroups(const H5::H5Location& file, const std::string& path, bool itself) {
+  const std::vector<std::string> parts = SplitPath(path);
+  std::string prefix;
+  for (std::size_t i = 0; i + (itself ? 0 : 1) < parts.size(); ++i) {
+    prefix += "/" + parts[i];
+    if (!file.nameExists(prefix)) CreateTrackedGroup(file, prefix);
+  }
+}
+
+H5::LinkCreatPropList IntermediateGroups() {
+  H5::LinkCreatPropList lcpl;
+  lcpl.setCreateIntermediateGroup(true);
+  lcpl.setCharEncoding(H5T_CSET_UTF8);
+  return lcpl;
+}
+
+H5::StrType VariableString() {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+
+H5::StrType FixedString(std::size_t bytes) {
+  H5::StrType type(H5::PredType::C_S1, bytes);
+  type.setStrpad(H5T_STR_NULLPAD);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+
+void SetStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
+  if (object.attrExists(name)) object.removeAttr(name);
+  const H5::StrType type = VariableString();
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+void WriteScalarAt(const H5::H5Location& where, const std::string& name,
+                   const H5::PredType& file_type, const H5::PredType& memory_type,
+                   const void* value, const std::string& units) {
+  H5::DSetCreatPropList compact;
+  compact.setLayout(H5D_COMPACT);
+  H5::DataSet dataset = where.createDataSet(name, file_type, H5::DataSpace(H5S_SCALAR), compact);
+  dataset.write(value, memory_type);
+  SetStringAttribute(dataset, "units", units);
+}
+
+}  // namespace stewart::io_detail

@@ -1,0 +1,76 @@
+#include "stewart/io/trace_columns.h"
+
+#include <map>
+
+#include "stewart/estimation/motion_nees.h"
+
+namespace stewart::io_detail {
+namespace {
+
+template <typename V>
+void Put(const V& v, std::vector<double>* row) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) row->push_back(v(i));
+}
+
+}  // namespace
+
+constexpr ColumnSpec kColumns[kNumColumns] = {
+    {"t", 1, true, "s", "t", false, [](const Sample& s, std::vector<double>* r) { r->push_back(s.t); }},
+    {"q", 6, false, "m, m, m, rad, rad, rad", "x, y, z, θx, θy, θz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.chi.segment<6>(state::kPose), r); }},
+    {"qdot", 6, false, "m/s, m/s, m/s, rad/s, rad/s, rad/s", "ẋ, ẏ, ż, ωx, ωy, ωz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.chi.segment<6>(state::kTwist), r); }},
+    {"x_hat", 18, false,
+     "m, m, m, rad, rad, rad, m/s, m/s, m/s, rad/s, rad/s, rad/s, N, N, N, m, m, m",
+     "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.x_hat, r); }},
+    {"P_diag", 18, false,
+     "m^2, m^2, m^2, rad^2, rad^2, rad^2, (m/s)^2, (m/s)^2, (m/s)^2, "
+     "(rad/s)^2, (rad/s)^2, (rad/s)^2, N^2, N^2, N^2, m^2, m^2, m^2",
+     "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz, fx, fy, fz, rx, ry, rz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.P.diagonal(), r); }},
+    {"y", 9, false, "m", "l1, l2, l3, l4, l5, l6, rx, ry, rz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.y, r); }},
+    {"u", 6, false, "N", "u1, u2, u3, u4, u5, u6", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.u, r); }},
+    {"u_ff", 6, false, "N", "u1, u2, u3, u4, u5, u6", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.u_ff, r); }},
+    {"f", 3, false, "N", "fx, fy, fz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.f, r); }},
+    {"r", 3, false, "m", "rx, ry, rz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.r, r); }},
+    {"nis", 1, true, "1", "nis", false,
+     [](const Sample& s, std::vector<double>* r) { r->push_back(s.nis); }},
+    {"q_ref", 6, false, "m, m, m, rad, rad, rad", "x, y, z, θx, θy, θz", false,
+     [](const Sample& s, std::vector<double>* r) { Put(s.q_ref, r); }},
+    {"nees", 1, true, "1", "nees", false,
+     [](const Sample& s, std::vector<double>* r) { r->push_back(MotionNees(s.x_hat, s.chi, s.P)); }},
+    {"mode_probability", 2, false, "1", "no_force, force", true,
+     [](const Sample& s, std::vector<double>* r) { Put(s.mode_probability, r); }},
+};
+static_assert(kColumns[kNumColumns - 1].name != nullptr, "kNumColumns counts kColumns");
+
+std::string MetricUnits(const std::string& name) {
+  static const std::map<std::string, std::string> kUnits = {
+      {"peak_z", "m"},
+      {"peak_theta_y", "rad"},
+      {"peak_angle", "rad"},
+      {"rms_position_error", "m"},
+      {"rms_angle_error", "rad"},
+      {"force_settle_time", "s"},
+      {"rms_force_error", "N"},
+      {"rms_angular_velocity_error", "rad/s"},
+      {"mean_nees", "1"},
+      {"steady_angle_error", "rad"},
+      {"saturated_samples", "1"},
+      {"rms_tracking_position_error", "m"},
+      {"rms_tracking_angle_error", "rad"},
+      {"detection_delay", "s"},
+      {"false_alarms", "1"},
+      {"steady_force_error", "N"},
+  };
+  const auto it = kUnits.find(name);
+  return it == kUnits.end() ? "unknown" : it->second;
+}
+
+}  // namespace stewart::io_detail

@@ -1,0 +1,147 @@
+#include "stewart/io/trace_file.h"
+
+#include <cerrno>
+#include <stdexcept>
+#include <utility>
+
+#include "stewart/io/hdf5_objects.h"
+#include "stewart/io/output_path.h"
+#include "stewart/io/run_writer_state.h"
+#include "stewart/io/temporary_registry.h"
+#include "stewart/io/trace_file_impl.h"
+
+namespace stewart {
+
+using namespace io_detail;
+
+namespace {
+
+// Creates the HDF5 file at `temporary` (which must not exist) with the root
+// attributes `version` and `spec_name`. Call with Hdf5Mutex() held.
+std::unique_ptr<H5::H5File> CreateTraceFile(const std::string& temporary,
+                                            const std::string& spec_name,
+                                            const std::string& version) {
+  H5::FileAccPropList fapl;
+  // The HDF5 1.8 format: readable everywhere, and it stores large attributes
+  // (a long resolved spec) densely.
+  fapl.setLibverBounds(H5F_LIBVER_V18, H5F_LIBVER_V18);
+  // No raw-data caching (see trace_file_impl.h): no chunk cache (rows are
+  // written a whole chunk at a time anyway) and no sieve buffer.
+  fapl.setCache(0, 521, 0, 0.75);
+  fapl.setSieveBufSize(0);
+  H5::FileCreatPropList fcpl;  // the root group tracks creation order too
+  TrackCreationOrder(fcpl.getId(), "root group");
+  auto file = std::make_unique<H5::H5File>(temporary, H5F_ACC_EXCL, fcpl, fapl);
+  H5::Group root = file->openGroup("/");
+  SetStringAttribute(root, "version", version);
+  SetStringAttribute(root, "spec_name", spec_name);
+  return file;
+}
+
+}  // namespace
+
+void TraceFile::CheckWritable(const std::string& path, bool overwrite) {
+  CheckOutputPath(path, overwrite);
+}
+
+TraceFile::TraceFile(const std::string& path, bool overwrite, const std::string& spec_name,
+                     const std::string& version)
+    : impl_(std::make_shared<Impl>()) {
+  CheckWritable(path, overwrite);
+  Impl& impl = *impl_;
+  impl.path = path;
+  impl.overwrite = overwrite;
+  impl.version = version;
+  impl.temporary_path = TemporaryPathFor(path);
+  // Registered before it exists, so that a signal never leaves it behind.
+  impl.slot = RegisterTemporary(impl.temporary_path);
+  try {
+    Guarded("cannot create temporary file " + Quote(impl.temporary_path) + " for " + Quote(path),
+            [&] { impl.file = CreateTraceFile(impl.temporary_path, spec_name, version); });
+  } catch (...) {
+    impl_->Discard();
+    throw;
+  }
+}
+
+TraceFile::~TraceFile() { Abort(); }
+
+const std::string& TraceFile::path() const { return impl_->path; }
+const std::string& TraceFile::temporary_path() const { return impl_->temporary_path; }
+bool TraceFile::committed() const {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  return impl_->phase == Impl::Phase::kCommitted;
+}
+
+std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
+                                               const std::string& resolved_yaml,
+                                               std::uint64_t seed, int every) {
+  if (every < 1) {
+    throw std::invalid_argument("output_every of run " + Quote(group) + " must be at least 1, got " +
+                                std::to_string(every));
+  }
+  auto state = std::make_shared<RunWriter::State>(impl_, NormalizeObjectPath(group, "run name"),
+                                                  group, every);
+  const std::string& group_path = state->group_path;
+  GuardedWrite(*impl_, "cannot start run " + Quote(group) + " in " + impl_->Describe(), [&] {
+    impl_->RequireWritable("start run " + Quote(group));
+    RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group), impl_->Describe());
+    CreateGroups(*impl_->file, group_path, /*itself=*/true);
+    state->group = std::make_unique<H5::Group>(impl_->file->openGroup(group_path));
+    // On a failure below, `state` dies after the lock is released: its group
+    // handle must be closed here, under the lock (another thread may be in
+    // HDF5 as soon as the lock is released).
+    struct CloseOnFailure {
+      RunWriter::State* state;
+      ~CloseOnFailure() {
+        if (state != nullptr) {
+          state->file->CheckHealth();  // the flush before any close
+          state->Close();
+        }
+      }
+    } close_on_failure{state.get()};
+    state->WriteStartAttributes(resolved_yaml, seed);
+    impl_->AddRun(state);
+    close_on_failure.state = nullptr;
+  });
+  return std::unique_ptr<RunWriter>(new RunWriter(std::move(state)));
+}
+
+void TraceFile::Commit() {
+  Impl& impl = *impl_;
+  GuardedWrite(impl,
+               "cannot finish " + impl.Describe() + " (temporary " + Quote(impl.temporary_path) + ")",
+               [&] {
+                 impl.RequireWritable("commit");
+                 impl.CloseForCommit();
+               });
+  // The data must be on disk before the rename makes it visible.
+  const int sync_error = SyncToDisk(impl.temporary_path);
+  if (sync_error != 0) {
+    impl.Discard();
+    throw OutputError("cannot write " + impl.Describe() + ": fsync failed (" +
+                      ErrnoText(sync_error) + ")");
+  }
+  const int error = MoveIntoPlace(impl.temporary_path, impl.path, impl.overwrite);
+  if (error != 0) {
+    impl.Close(Impl::Phase::kKept);
+    const std::string reason =
+        error == EEXIST ? "it appeared while the experiment ran" : ErrnoText(error);
+    throw OutputError("cannot move the results into " + Quote(impl.path) + " (" + reason +
+                      "); they are kept in " + Quote(impl.temporary_path));
+  }
+  impl.Close(Impl::Phase::kCommitted);
+}
+
+void TraceFile::Abort() noexcept {
+  bool open = false;
+  {
+    std::lock_guard<std::mutex> lock(Hdf5Mutex());
+    open = impl_->phase == Impl::Phase::kOpen;
+  }
+  if (open) impl_->Discard();
+}
+
+void TraceFile::RemoveAllTemporaries() noexcept { UnlinkRegisteredTemporaries(); }
+
+}  // namespace stewart
