@@ -28,14 +28,17 @@ foreach(source ${STEWART_TEST_SOURCES})
   stewart_add_test(${source})
 endforeach()
 
-# The HDF5 trace writer: links stewart_io (the only target with HDF5); its
-# h5py check runs tests/io/read_trace.py with /usr/bin/python3.
-if(TARGET hdf5_writer_test)
-  target_link_libraries(hdf5_writer_test PRIVATE stewart_io GTest::gmock)
-  target_compile_definitions(hdf5_writer_test PRIVATE
+# The HDF5 trace file's tests (tests/io/): they link stewart_io (the only
+# target with HDF5); the h5py check runs tests/io/read_trace.py with
+# /usr/bin/python3.
+file(GLOB STEWART_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cc)
+foreach(source ${STEWART_IO_TESTS})
+  get_filename_component(name ${source} NAME_WE)
+  target_link_libraries(${name} PRIVATE stewart_io GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
     STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
     STEWART_PYTHON="/usr/bin/python3")
-endif()
+endforeach()
 if(TARGET spec_yaml_test)
   target_link_libraries(spec_yaml_test PRIVATE stewart_spec)
 endif()

@@ -1,0 +1,94 @@
+// The chunk compressor's choice between deflating and storing a byte plane,
+// against the entropy of planes built to have a known one (log2 k bits a
+// byte for k equally frequent values), and the size of what it makes. That
+// HDF5 reads its chunks back exactly is checked through whole trace files
+// (hdf5_writer_test.cc: MixedEntropyChunksRoundTripExactly).
+#include "stewart/io/chunk_compressor.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace stewart::io_detail {
+namespace {
+
+// A plane of `size` bytes cycling through the values 0 … k−1, each byte
+// repeated `repeat` times in a row.
+std::vector<unsigned char> Cycling(int k, std::size_t size, std::size_t repeat = 1) {
+  std::vector<unsigned char> plane(size);
+  for (std::size_t i = 0; i < size; ++i) plane[i] = static_cast<unsigned char>((i / repeat) % k);
+  return plane;
+}
+
+bool WorthDeflating(const std::vector<unsigned char>& plane) {
+  return PlaneWorthDeflating(plane.data(), plane.size(), kTraceChunks.stored_entropy_fraction);
+}
+
+TEST(ChunkCompressor, SettingsAreTodays) {
+  // The bytes of every trace depend on these (issue #16 may tune them).
+  EXPECT_TRUE(kTraceChunks.shuffle);
+  EXPECT_EQ(kTraceChunks.deflate_level, 1);
+  EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
+  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.90);
+  EXPECT_EQ(kTraceChunks.threads, 1);
+}
+
+TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
+  // k equally frequent values: log2 k bits a byte. The largest k below the
+  // threshold (0.9 · 8 = 7.2 bits: k = 147) is deflated, the next stored.
+  const double threshold_bits = 8 * kTraceChunks.stored_entropy_fraction;
+  int below = static_cast<int>(std::floor(std::exp2(threshold_bits)));
+  if (std::log2(below) >= threshold_bits) --below;  // an exact power of two
+  ASSERT_GT(below, 1);
+  ASSERT_LT(below, 255);
+  // Planes under 4096 bytes: every byte counts.
+  EXPECT_TRUE(WorthDeflating(Cycling(below, 16 * static_cast<std::size_t>(below))));
+  EXPECT_FALSE(WorthDeflating(Cycling(below + 1, 16 * static_cast<std::size_t>(below + 1))));
+  EXPECT_TRUE(WorthDeflating(Cycling(1, 2048)));     // constant: 0 bits
+  EXPECT_FALSE(WorthDeflating(Cycling(256, 2048)));  // 8 bits
+  // From 4096 bytes every 4th byte is counted: runs of 4 equal bytes make
+  // the counted ones cycle through all k values.
+  EXPECT_TRUE(WorthDeflating(Cycling(below, 64 * static_cast<std::size_t>(below), 4)));
+  EXPECT_FALSE(WorthDeflating(Cycling(below + 1, 64 * static_cast<std::size_t>(below + 1), 4)));
+  // Under 256 bytes there are no statistics: always deflated.
+  EXPECT_TRUE(WorthDeflating(Cycling(255, 255)));
+}
+
+TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
+  constexpr std::size_t kCount = 1024 * 6;  // a chunk of q
+  const std::size_t raw = kCount * sizeof(double);
+  ChunkCompressor compressor(kTraceChunks);
+  std::vector<unsigned char> out;
+
+  const std::vector<double> constant(kCount, 0.125);
+  compressor.Compress(constant.data(), constant.size(), &out);
+  EXPECT_LT(out.size(), raw / 100);
+
+  // Random bit patterns: every plane near 8 bits, so all are stored: at
+  // least the raw bytes, plus zlib's header and checksum (6 bytes) and 5
+  // bytes for each stored block of up to 64 KiB.
+  std::mt19937_64 rng(3);
+  std::vector<double> noise(kCount);
+  for (double& v : noise) {
+    const std::uint64_t bits = rng();
+    std::memcpy(&v, &bits, sizeof v);
+  }
+  compressor.Compress(noise.data(), noise.size(), &out);  // the stream is reused
+  EXPECT_GE(out.size(), raw);
+  EXPECT_LE(out.size(), raw + 6 + 5 * 8);
+
+  // Compressing the constant chunk again gives the same bytes as the first
+  // time: nothing carries over from chunk to chunk.
+  std::vector<unsigned char> again;
+  ChunkCompressor fresh(kTraceChunks);
+  fresh.Compress(constant.data(), constant.size(), &again);
+  compressor.Compress(constant.data(), constant.size(), &out);
+  EXPECT_EQ(out, again);
+}
+
+}  // namespace
+}  // namespace stewart::io_detail
