@@ -1,8 +1,8 @@
 // Regressions of the spec fuzzer (tests/fuzz/spec_fuzz.cc, scripts/fuzz):
 // every file of tests/fuzz/regressions/ goes through ParseExperimentSpec,
 // which must return or throw SpecError (spec.h) — no crash, no hang, no
-// other exception; plus one test per fix in spec_yaml.cc, for inputs too
-// large to keep as files.
+// other exception; plus one test per fix in the spec reader
+// (lib/stewart/experiment/spec/), for inputs too large to keep as files.
 //
 // A file is split as the fuzz target splits its input: the YAML document is
 // everything before the first "\n--set "; each further "\n--set " starts one

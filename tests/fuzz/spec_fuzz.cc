@@ -52,7 +52,7 @@ void Split(const std::string& input, std::string* yaml, std::vector<std::string>
 }
 
 constexpr double kRunBudget = 64;          // runs resolved per input, at most
-constexpr double kLoaderMaxRuns = 100000;  // spec_yaml.cc's kMaxRuns
+constexpr double kLoaderMaxRuns = 100000;  // kMaxRuns of lib/stewart/experiment/spec/sweep.h
 
 /// Points of one sweep axis (1 when the loader would reject it anyway).
 double AxisSize(const YAML::Node& values) {

@@ -1,7 +1,8 @@
 // An experiment as read from a YAML spec (the experiment-file contract of the
 // README): one or more runs, each a fully resolved ScenarioConfig, optionally
-// expanded over a sweep grid. Plain structs; yaml-cpp appears only in
-// spec_yaml.cc.
+// expanded over a sweep grid. Plain structs; the reader behind them and
+// yaml-cpp live in experiment/spec/ (its files, one concern each, from
+// load.cc, the entry points, on).
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 // Clearer messages for YAML mistakes that yaml-cpp reports in its own terms
 // ("illegal map value", "illegal flow end"): a tab in the indentation, and a
-// flow collection ({…} or […]) left open. Used by spec_yaml.cc when
-// yaml-cpp rejects a spec; yaml-cpp stays inside experiment/.
+// flow collection ({…} or […]) left open. Used by document.cc when
+// yaml-cpp rejects a spec; yaml-cpp stays inside experiment/spec/.
 #pragma once
 
 #include <optional>

@@ -1,0 +1,140 @@
+// The keys of the estimator and the sensors (key_groups.h).
+#include "stewart/experiment/spec/key_groups.h"
+
+namespace stewart::spec_detail {
+namespace {
+
+template <double NoiseStd::*kField>
+double* ProcessStd(Resolved& r) {
+  return &(r.config.estimator.process_std.*kField);
+}
+template <double NoiseStd::*kField>
+double* InitialStd(Resolved& r) {
+  return &(r.config.estimator.initial_std.*kField);
+}
+
+/// One field of NoiseStd: the keys estimator.process_std.NAME and
+/// estimator.initial_std.NAME.
+struct NoiseStdKey {
+  const char* name;
+  const char* unit;
+  const char* process_of;   // "per-step process-noise std of the …"
+  const char* estimate_of;  // "initial std of the … estimate"
+  double* (*process)(Resolved&);
+  double* (*initial)(Resolved&);
+};
+
+template <double NoiseStd::*kField>
+NoiseStdKey Noise(const char* name, const char* unit, const char* process_of,
+                  const char* estimate_of) {
+  return {name, unit, process_of, estimate_of, ProcessStd<kField>, InitialStd<kField>};
+}
+
+void AddNoiseStdKeys(Keys& t) {
+  const NoiseStdKey fields[] = {
+      Noise<&NoiseStd::position>("position", "m", "position", "position"),
+      Noise<&NoiseStd::angle>("angle", "rad", "angles", "angle"),
+      Noise<&NoiseStd::velocity>("velocity", "m/s", "linear velocity", "linear-velocity"),
+      Noise<&NoiseStd::angular_velocity>("angular_velocity", "rad/s", "angular velocity",
+                                         "angular-velocity"),
+      Noise<&NoiseStd::force>("force", "N", "external force", "force"),
+      Noise<&NoiseStd::point>("point", "m", "force point", "force-point"),
+  };
+  for (const NoiseStdKey& f : fields) {
+    t.push_back(Real(std::string("estimator.process_std.") + f.name, f.unit,
+                     std::string("per-step process-noise std of the ") + f.process_of,
+                     f.process));
+  }
+  for (const NoiseStdKey& f : fields) {
+    KeySpec k = Real(std::string("estimator.initial_std.") + f.name, f.unit,
+                     std::string("initial std of the ") + f.estimate_of + " estimate", f.initial);
+    if (std::string(f.name) == "point") {
+      k.kind = Kind::kRealOrNull;
+      k.meaning += "; null: the sensors' point_std";
+      k.null_value = EstimatorOptions{}.initial_std.point;  // the struct's sentinel
+      k.reject_negative = true;
+    }
+    t.push_back(k);
+  }
+}
+
+using MultipleHypothesis = EstimatorOptions::MultipleHypothesis;
+
+template <double MultipleHypothesis::*kField>
+double* Mh(Resolved& r) {
+  return &(r.config.estimator.mh.*kField);
+}
+
+template <double SensorOptions::*kField>
+double* Sensor(Resolved& r) {
+  return &(r.config.sensors.*kField);
+}
+
+void AddMultipleHypothesisKeys(Keys& t) {
+  using MH = MultipleHypothesis;
+  AddNumbers(
+      t, "estimator.mh.",
+      {{"onset_rate", "1/s", Mh<&MH::onset_rate>,
+        "(mh-ekf) rate of force onsets: P(no force → force) per sample = rate × sample_period"},
+       {"release_rate", "1/s", Mh<&MH::release_rate>,
+        "(mh-ekf) rate of force releases: P(force → no force) per sample = rate × "
+        "sample_period"},
+       {"onset_force_std", "N", Mh<&MH::onset_force_std>,
+        "(mh-ekf) std of the force prior when the force hypothesis is seeded from the no-force "
+        "one"},
+       {"onset_lag", "s", Mh<&MH::onset_lag>,
+        "(mh-ekf) how long a seeded force may already have acted: the seed correlates it with "
+        "the motion it caused"}});
+  using Mixing = MultipleHypothesis::Mixing;
+  t.push_back(Choice(
+      "estimator.mh.mixing",
+      "(mh-ekf) prune (one surviving history per hypothesis, Eriksson & Isaksson 1996) or imm "
+      "(textbook IMM moment mixing: noisy steady force, see doc/model.md)",
+      {"prune", "imm"},  // in the order of Mixing
+      [](const Resolved& r) { return static_cast<int>(r.config.estimator.mh.mixing); },
+      [](Resolved& r, int v) { r.config.estimator.mh.mixing = static_cast<Mixing>(v); }));
+}
+
+}  // namespace
+
+void AddEstimatorKeys(Keys& t) {
+  t.push_back(Choice(
+      "estimator.kind",
+      "ekf (the paper's 18-state EKF) or mh-ekf (two hypotheses, no force / force, "
+      "doc/model.md \"Multiple hypotheses\")",
+      {"ekf", "mh-ekf"},  // in the order of EstimatorOptions::Kind
+      [](const Resolved& r) { return static_cast<int>(r.config.estimator.kind); },
+      [](Resolved& r, int v) {
+        r.config.estimator.kind = static_cast<EstimatorOptions::Kind>(v);
+      }));
+  AddMultipleHypothesisKeys(t);
+  AddNoiseStdKeys(t);
+  t.push_back(Int("estimator.prediction_substeps", "", "RK4 steps per prediction interval",
+                  [](Resolved& r) { return &r.config.estimator.prediction_substeps; }));
+  t.push_back(Real("estimator.unmeasured_point_std", "m",
+                   "prior std of a force-point coordinate that is not measured (mean 0) and "
+                   "bound on its estimate's std",
+                   [](Resolved& r) { return &r.config.estimator.unmeasured_point_std; }));
+}
+
+void AddSensorKeys(Keys& t) {
+  AddNumbers(t, "sensors.",
+             {{"leg_length_std", "m", Sensor<&SensorOptions::leg_length_std>,
+               "noise std of each measured leg length"},
+              {"point_std", "m", Sensor<&SensorOptions::point_std>,
+               "noise std of each coordinate of the measured force point"},
+              {"leg_length_resolution", "m", Sensor<&SensorOptions::leg_length_resolution>,
+               "encoder quantum: measured l = res·round((l + noise)/res); 0: none (the filter is "
+               "not told)"}});
+  t.push_back(Int("sensors.delay", "samples",
+                  "measurement delay: y_k is the measurement of t_(k−d), the first d samples "
+                  "repeat y_0 (the filter is not told)",
+                  [](Resolved& r) { return &r.config.sensors.delay; }));
+  KeySpec axes = Key("sensors.point_axes", Kind::kAxes, "",
+                     "measured coordinates of the force point: any subset of [x, y, z] ([] = no "
+                     "point sensor); unmeasured ones are NaN in y");
+  axes.axes = [](Resolved& r) { return &r.config.sensors.point_axes; };
+  t.push_back(axes);
+}
+
+}  // namespace stewart::spec_detail
