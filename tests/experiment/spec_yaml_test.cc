@@ -1191,5 +1191,27 @@ TEST(SpecLoad, ReadsAFileAndNamesItInErrors) {
   std::filesystem::remove_all(dir);
 }
 
+// The CSV reader names the previous time as the number it read (the shortest
+// text of that double, model/number_format.h), not in fixed six decimals.
+TEST(SpecLoad, ProfileTimeNotIncreasingNamesThePreviousTime) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("spec_yaml_csv_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string spec = (dir / "spec.yaml").string();
+  const std::string csv = (dir / "data.csv").string();
+  std::ofstream(spec) << "force: {profile: data.csv}\n";
+  std::ofstream(csv) << "t,fx,fy,fz,rx,ry,rz\n0,0,0,0,0,0,0\n0.25,0,0,0,0,0,0\n"
+                        "0.25,0,0,0,0,0,0\n";
+  try {
+    LoadExperimentSpec(spec);
+    ADD_FAILURE() << "no SpecError";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              csv + ":4:1: force.profile: column t: must increase strictly from row to row "
+                    "(previous 0.25)");  // not "0.250000"
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace stewart

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "stewart/model/number_format.h"
+
 namespace stewart {
 namespace {
 
@@ -49,6 +51,68 @@ CsvError::CsvError(std::string file, int line, int column, std::string column_na
       column_name_(std::move(column_name)),
       reason_(message) {}
 
+namespace {
+
+/// The header `fields`: for each, its position in `names` (every name once).
+std::vector<int> ReadHeader(const std::vector<Field>& fields, const std::vector<std::string>& names,
+                            const std::string& file, int line_number) {
+  std::vector<int> index_of;
+  for (const Field& f : fields) {
+    int found = -1;
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      if (names[j] == f.text) found = static_cast<int>(j);
+    }
+    if (found < 0) {
+      throw CsvError(file, line_number, f.column, "",
+                     "unknown column '" + f.text + "' in the header");
+    }
+    for (int seen : index_of) {
+      if (seen == found) {
+        throw CsvError(file, line_number, f.column, f.text, "given twice in the header");
+      }
+    }
+    index_of.push_back(found);
+  }
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    bool present = false;
+    for (int seen : index_of) present = present || seen == static_cast<int>(j);
+    if (!present) {
+      throw CsvError(file, line_number, 1, names[j], "missing from the header");
+    }
+  }
+  return index_of;
+}
+
+/// A data row: finite numbers, in the order of `names`.
+std::vector<double> ReadRow(const std::vector<Field>& fields, const std::vector<int>& index_of,
+                            const std::vector<std::string>& names, const std::string& file,
+                            int line_number) {
+  if (fields.size() != index_of.size()) {
+    throw CsvError(file, line_number, 1, "",
+                   "expected " + std::to_string(index_of.size()) + " fields, got " +
+                       std::to_string(fields.size()));
+  }
+  std::vector<double> row(names.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const Field& f = fields[i];
+    const std::string& name = names[index_of[i]];
+    double v = 0;
+    const char* first = f.text.data() + (!f.text.empty() && f.text[0] == '+' ? 1 : 0);
+    const char* last = f.text.data() + f.text.size();
+    const auto res = std::from_chars(first, last, v);
+    if (f.text.empty() || res.ec != std::errc() || res.ptr != last) {
+      throw CsvError(file, line_number, f.column, name, "expected a number, got '" + f.text + "'");
+    }
+    if (!std::isfinite(v)) {
+      throw CsvError(file, line_number, f.column, name, "must be finite, got " + f.text);
+    }
+    row[index_of[i]] = v;
+  }
+  return row;
+}
+
+}  // namespace
+
 CsvTable ParseNumericCsv(const std::string& text, const std::string& file,
                          const std::vector<std::string>& names) {
   CsvTable table;
@@ -58,63 +122,18 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& file,
   std::istringstream in(text);
   std::string line;
   int line_number = 0;
-  bool have_header = false;
-  int header_line = 0;
+  int header_line = 0;  // 0: no header yet
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     const std::vector<Field> fields = SplitLine(line);
-    if (!have_header) {
-      have_header = true;
+    if (header_line == 0) {
       header_line = line_number;
-      for (const Field& f : fields) {
-        int found = -1;
-        for (std::size_t j = 0; j < names.size(); ++j) {
-          if (names[j] == f.text) found = static_cast<int>(j);
-        }
-        if (found < 0) {
-          throw CsvError(file, line_number, f.column, "",
-                         "unknown column '" + f.text + "' in the header");
-        }
-        for (int seen : index_of) {
-          if (seen == found) {
-            throw CsvError(file, line_number, f.column, f.text, "given twice in the header");
-          }
-        }
-        index_of.push_back(found);
-      }
-      for (std::size_t j = 0; j < names.size(); ++j) {
-        bool present = false;
-        for (int seen : index_of) present = present || seen == static_cast<int>(j);
-        if (!present) {
-          throw CsvError(file, line_number, 1, names[j], "missing from the header");
-        }
-      }
+      index_of = ReadHeader(fields, names, file, line_number);
       continue;
     }
-    if (fields.size() != index_of.size()) {
-      throw CsvError(file, line_number, 1, "",
-                     "expected " + std::to_string(index_of.size()) + " fields, got " +
-                         std::to_string(fields.size()));
-    }
-    std::vector<double> row(names.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const Field& f = fields[i];
-      const std::string& name = names[index_of[i]];
-      double v = 0;
-      const char* first = f.text.data() + (!f.text.empty() && f.text[0] == '+' ? 1 : 0);
-      const char* last = f.text.data() + f.text.size();
-      const auto res = std::from_chars(first, last, v);
-      if (f.text.empty() || res.ec != std::errc() || res.ptr != last) {
-        throw CsvError(file, line_number, f.column, name,
-                       "expected a number, got '" + f.text + "'");
-      }
-      if (!std::isfinite(v)) {
-        throw CsvError(file, line_number, f.column, name, "must be finite, got " + f.text);
-      }
-      row[index_of[i]] = v;
-    }
+    std::vector<double> row = ReadRow(fields, index_of, names, file, line_number);
     if (!table.rows.empty() && !(row[0] > table.rows.back()[0])) {
       int column = 1;
       for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -122,11 +141,11 @@ CsvTable ParseNumericCsv(const std::string& text, const std::string& file,
       }
       throw CsvError(file, line_number, column, names[0],
                      "must increase strictly from row to row (previous " +
-                         std::to_string(table.rows.back()[0]) + ")");
+                         FormatNumber(table.rows.back()[0]) + ")");
     }
     table.rows.push_back(std::move(row));
   }
-  if (!have_header) throw CsvError(file, 1, 1, "", "empty file: expected a header line");
+  if (header_line == 0) throw CsvError(file, 1, 1, "", "empty file: expected a header line");
   if (table.rows.size() < 2) {
     throw CsvError(file, header_line, 1, "",
                    "expected at least two data rows, got " + std::to_string(table.rows.size()));
