@@ -33,7 +33,7 @@ Eigen::MatrixXd Observability3(const PlatformModel& model, const Vector3d& f, co
   x.head<6>() = model.home();
   x.segment<3>(state::kForce) = f;
   x.segment<3>(state::kPoint) = r;
-  const Matrix18d A = CalcAugmentedStateJacobian(model, x, CalcHoverForces(model, model.home()));
+  const Matrix18d A = CalcClosedFormJ_xdot_x(model, x, CalcHoverForces(model, model.home()));
   const Matrix9x18d H_full = CalcMeasurementJacobian(model, x);
   Eigen::MatrixXd H(rows.size(), 18);
   for (std::size_t k = 0; k < rows.size(); ++k) H.row(k) = H_full.row(rows[k]);

@@ -140,8 +140,8 @@ TEST(PlatformFilterModel, PhiMatchesJacobianOfPredictionUpToFrozenATerm) {
     // evaluation; it may differ from the plain one by ulps of |ẋ|·Δt only.
     EXPECT_TRUE(MatrixNear(x_pred, fm.Predict(x, u, kDt, nullptr), kSamePathTol, Compare::kRelative));
     const Matrix18d Phi_fd = FiniteDifferencePhi(fm, x, u, kDt);
-    const Matrix18d A_dot = (CalcAugmentedStateJacobian(model, x_pred, u) -
-                             CalcAugmentedStateJacobian(model, x, u)) /
+    const Matrix18d A_dot = (CalcClosedFormJ_xdot_x(model, x_pred, u) -
+                             CalcClosedFormJ_xdot_x(model, x, u)) /
                             kDt;
     const Matrix18d Phi_corrected = Phi + 0.5 * kDt * kDt * A_dot;
     EXPECT_TRUE(MatrixNear(Phi_corrected, Phi_fd, kPhiMovingTol, Compare::kRelative));

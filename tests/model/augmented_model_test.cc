@@ -37,7 +37,7 @@ TEST(AugmentedModel, StateJacobianMatchesFiniteDifferences) {
     const Vector18d x = RandomFilterState(gen, model);
     Vector6d u;
     for (int k = 0; k < 6; ++k) u(k) = uu(gen);
-    const Matrix18d A = CalcAugmentedStateJacobian(model, x, u);
+    const Matrix18d A = CalcClosedFormJ_xdot_x(model, x, u);
     Matrix18d A_fd;
     for (int k = 0; k < 18; ++k) {
       const Vector18d dx = Vector18d::Unit(k) * kFdStep;
@@ -47,12 +47,6 @@ TEST(AugmentedModel, StateJacobianMatchesFiniteDifferences) {
     }
     EXPECT_TRUE(MatrixNear(A, A_fd, kFdTol, Compare::kRelative));
     EXPECT_TRUE(MatrixNear(A.bottomRows<6>(), Mat<double, 6, 18>::Zero(), 0.0));
-    Vector18d x_dot;
-    Matrix18d A2;
-    CalcAugmentedStateDerivativeAndJacobian(model, x, u, &x_dot, &A2);
-    // Same formula, different evaluation order (AutoDiff vs double): a few ulps of |ẋ| ~ 10.
-    EXPECT_TRUE(MatrixNear(x_dot, CalcAugmentedStateDerivative(model, x, u), 1e-13, Compare::kRelative));
-    EXPECT_TRUE(MatrixNear(A2, A, 0.0));
   }
 }
 
@@ -79,7 +73,7 @@ TEST(AugmentedModel, PlantJacobiansMatchFiniteDifferences) {
     const Vector12d chi = x.head<12>();
     const Vector3d f = x.segment<3>(state::kForce), r = x.segment<3>(state::kPoint);
     const Vector6d u = CalcHoverForces(model, model.home()) + Vector6d::Random();
-    const PlantJacobians J = CalcPlantJacobians(model, chi, u, f, r);
+    const PlantJacobians J = CalcAutoDiffJ_chidot_chi_u(model, chi, u, f, r);
     Matrix12d A_fd;
     Matrix12x6d D_fd;
     for (int k = 0; k < 12; ++k) {

@@ -86,7 +86,7 @@ ObservabilityCase Analyze(const PlatformModel& model, PointObservation observati
   x.segment<3>(state::kForce) = f;
   x.segment<3>(state::kPoint) = r;
   const Vector6d u0 = CalcHoverForces(model, model.home());
-  const Matrix18d A = CalcAugmentedStateJacobian(model, x, u0);
+  const Matrix18d A = CalcClosedFormJ_xdot_x(model, x, u0);
   const Eigen::MatrixXd H =
       SelectMeasurementRows(CalcMeasurementJacobian(model, x), observation, axes);
 

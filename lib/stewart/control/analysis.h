@@ -48,7 +48,7 @@ inline constexpr double kObservabilityRankTolerance = 1e-9;
 
 /// Observability ranks of the filter model linearised at x = [q₀; 0; f; r]
 /// (home pose, at rest) with u = u₀ (hover forces): A = ∂ẋ/∂x (18×18) from
-/// CalcAugmentedStateJacobian, H the rows of CalcMeasurementJacobian that
+/// CalcClosedFormJ_xdot_x, H the rows of CalcMeasurementJacobian that
 /// `observation` keeps. f in N, r in m (both in W). with_force is f ≠ 0.
 /// Throws InvalidParameter if f or r is not finite.
 ObservabilityCase AnalyzeObservability(const PlatformModel& model, PointObservation observation,

@@ -29,14 +29,15 @@ HypothesisMoments EmptyMoments() {
 Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, const Vector12d& chi,
                                                  const Vector6d& u, const Vector3d& r, double tau,
                                                  Eigen::Matrix<double, kMotion, 3>* rate = nullptr) {
-  const Matrix12x18d J = CalcStateDerivativeJacobian(model, chi, u, Vector3d::Zero(), r);
-  const Matrix12d A = J.leftCols<kMotion>();
+  const Matrix12x18d J_chidot_x = CalcClosedFormJ_chidot_x(model, chi, u, Vector3d::Zero(), r);
+  const Matrix12d A = J_chidot_x.leftCols<kMotion>();
+  const auto J_chidot_f = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f, a view
   const Matrix12d integral =
       tau * Matrix12d::Identity() + A * (tau * tau / 2) + A * A * (tau * tau * tau / 6);
   if (rate != nullptr) {
-    *rate = (Matrix12d::Identity() + A * tau + A * A * (tau * tau / 2)) * J.middleCols<3>(state::kForce);
+    *rate = (Matrix12d::Identity() + A * tau + A * A * (tau * tau / 2)) * J_chidot_f;
   }
-  return integral * J.middleCols<3>(state::kForce);
+  return integral * J_chidot_f;
 }
 
 // H0: no force. Carries the motion states only.
@@ -263,7 +264,7 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
   };
   if (Phi != nullptr) {
     const Matrix12d M11 =
-        CalcStateDerivativeJacobian(model_, x, u, Vector3d::Zero(), Vector3d::Zero())
+        CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), Vector3d::Zero())
             .leftCols<kMotion>() *
         dt;
     const Matrix12d I = Matrix12d::Identity();

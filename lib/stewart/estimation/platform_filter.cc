@@ -123,13 +123,15 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
   Vector18d x_end = x;
   Vector18d k1 = CalcAugmentedStateDerivative(model_, x, u);
   if (Phi != nullptr) {
-    // A = [J; 0] (ḟ = ṙ = 0), so with M = AΔt = [M₁; 0] (M₁ = JΔt, 12×18) and
-    // M₁₁ its left 12×12 block, M^k = [M₁₁^(k−1) M₁; 0] and the series is
+    // A = J_xdot_x = [J_chidot_x; 0] (ḟ = ṙ = 0; doc/model.md "Extended
+    // Kalman filter", eqs 32–36), so with M = AΔt = [M₁; 0] (M₁ = J_chidot_x Δt,
+    // 12×18) and M₁₁ its left 12×12 block, M^k = [M₁₁^(k−1) M₁; 0] and the
+    // series is
     //   Φ = I + [(I + M₁₁/2 + M₁₁²/6) M₁; 0]:
     // one 12×12×12 and one 12×12×18 product instead of two 18×18×18 ones.
     const Matrix12x18d M1 =
-        CalcStateDerivativeJacobian(model_, x.head<state::kPlantSize>(), u,
-                                    x.segment<3>(state::kForce), x.segment<3>(state::kPoint)) *
+        CalcClosedFormJ_chidot_x(model_, x.head<state::kPlantSize>(), u,
+                                 x.segment<3>(state::kForce), x.segment<3>(state::kPoint)) *
         dt;
     const Matrix12d M11 = M1.leftCols<state::kPlantSize>();
     const Matrix12d I = Matrix12d::Identity();

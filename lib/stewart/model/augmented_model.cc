@@ -10,11 +10,11 @@ using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
 
 // [a]×: the matrix with [a]× b = a × b.
 Matrix3d Skew(const Vector3d& a) {
-  Matrix3d S;
-  S << 0, -a(2), a(1),  //
-      a(2), 0, -a(0),   //
+  Matrix3d a_cross;
+  a_cross << 0, -a(2), a(1),  //
+      a(2), 0, -a(0),         //
       -a(1), a(0), 0;
-  return S;
+  return a_cross;
 }
 
 }  // namespace
@@ -28,92 +28,91 @@ Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector1
   return x_dot;
 }
 
-// The closed form of ∂χ̇/∂x, x = [t; θ; ṫ; ω; f; r], all vectors in W.
+// The closed form of ∂χ̇/∂x, x = [t; θ; ṫ; ω; f; r], all vectors in W
+// (replaces the paper's eqs 32–36, doc/model.md errata 4–5). Per leg i
+// (doc/model.md "Kinematics", eqs 3–6): p_i = R p_i^P (p_PoPi_W), the leg
+// S_i = t + p_i − L_i, l_i = |S_i|, s_i = S_i / l_i, and
+// G_i = u_i ∂s_i/∂S_i = u_i (I − s_i s_iᵀ) / l_i.
 //
 // A rotation of the platform by a small rotation vector δφ (in W) changes R to
-// (I + [δφ]×) R, and δφ = E(θ) δθ; so ∂/∂θ = ∂/∂φ · E. With p_i = R p_i^P,
-// S_i = t + p_i − L_i, l_i = |S_i|, s_i = S_i / l_i and G_i = u_i (I − s_i s_iᵀ) / l_i
-// (u_i ∂s_i/∂S_i), the leg wrench F = Σ u_i s_i, M = Σ u_i p_i × s_i has
+// (I + [δφ]×) R, and δφ = E(θ) δθ (eq 2, corrected); so ∂/∂θ = ∂/∂φ · E. The
+// leg wrench F = Σ u_i s_i, M = Σ u_i p_i × s_i (B u, eq 6) has
 //   ∂F/∂t = Σ G_i,          ∂F/∂φ = −Σ G_i [p_i]×,
 //   ∂M/∂t = Σ [p_i]× G_i,   ∂M/∂φ = Σ (u_i [s_i]× [p_i]× − [p_i]× G_i [p_i]×).
-// The angular acceleration α = I'⁻¹ N, N = M + r × f − ω × h, h = I' ω, with
-// δI' = [δφ]× I' − I' [δφ]× (and likewise for I'⁻¹), has
+// The angular acceleration α = I'⁻¹ N, N = M + r × f − ω × h, h = I' ω
+// (eq 11b), with δI' = [δφ]× I' − I' [δφ]× (and likewise for I'⁻¹), has
 //   ∂α/∂φ = −[α]× + I'⁻¹ ([N]× + ∂M/∂φ + [ω]× [h]× − [ω]× I' [ω]×),
 //   ∂α/∂t = I'⁻¹ ∂M/∂t,   ∂α/∂ω = I'⁻¹ ([h]× − [ω]× I'),
 //   ∂α/∂f = I'⁻¹ [r]×,    ∂α/∂r = −I'⁻¹ [f]×,
-// and ∂v̇/∂(t, φ) = ∂F/∂(t, φ) / m, ∂v̇/∂f = I / m. The angle rates of
-// CalcAngleRates, θ̇x = (cγ ωx + sγ ωy)/cβ, θ̇y = −sγ ωx + cγ ωy,
+// and (eq 11a) ∂v̇/∂(t, φ) = ∂F/∂(t, φ) / m, ∂v̇/∂f = I / m. The angle rates
+// of CalcAngleRates, θ̇x = (cγ ωx + sγ ωy)/cβ, θ̇y = −sγ ωx + cγ ωy,
 // θ̇z = ωz + sβ θ̇x, differentiate term by term (they do not depend on θx).
-Matrix12x18d CalcStateDerivativeJacobian(const PlatformModel& model, const Vector12d& chi,
-                                         const Vector6d& u, const Vector3d& f, const Vector3d& r) {
+Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12d& chi,
+                                      const Vector6d& u, const Vector3d& f, const Vector3d& r) {
   using namespace state;
   const Vector3d theta = chi.segment<3>(kAngle);
-  const Vector3d w = chi.segment<3>(kAngularVelocity);
+  const Vector3d w_WP_W = chi.segment<3>(kAngularVelocity);
   const LegGeometry<double> g = CalcLegGeometry<double>(model, Vector6d(chi.segment<6>(kPose)));
-  const Matrix3d& R = g.R_WP;
-  const Matrix3d I_W = R * model.I_P() * R.transpose();
-  const Matrix3d I_W_inv = R * model.I_P_inv() * R.transpose();
+  const Matrix3d& R_WP = g.R_WP;
+  const Matrix3d I_W = R_WP * model.I_P() * R_WP.transpose();  // I' (eq 10)
+  const Matrix3d I_W_inv = R_WP * model.I_P_inv() * R_WP.transpose();
 
   Vector3d net_moment = r.cross(f);  // N, completed below
   Matrix3d dF_dt = Matrix3d::Zero(), dF_dphi = Matrix3d::Zero();
   Matrix3d dM_dt = Matrix3d::Zero(), dM_dphi = Matrix3d::Zero();
   for (int i = 0; i < kLegs; ++i) {
-    const Vector3d& s = g.s[i];
-    const Vector3d& p = g.p_PoPi_W[i];
-    const Matrix3d G = (u(i) / g.length(i)) * (Matrix3d::Identity() - s * s.transpose());
-    const Matrix3d P = Skew(p);
-    const Matrix3d PG = P * G;
-    net_moment += u(i) * p.cross(s);
-    dF_dt += G;
-    dF_dphi += PG.transpose();  // −G [p]×, as G is symmetric and [p]× skew
-    dM_dt += PG;
-    dM_dphi += u(i) * Skew(s) * P - PG * P;
+    const Vector3d& s_i = g.p_hat_BiPi_W[i];
+    const Vector3d& p_i = g.p_PoPi_W[i];
+    const Matrix3d G_i = (u(i) / g.length(i)) * (Matrix3d::Identity() - s_i * s_i.transpose());
+    const Matrix3d p_i_cross = Skew(p_i);  // [p_i]×
+    const Matrix3d p_i_cross_G_i = p_i_cross * G_i;
+    net_moment += u(i) * p_i.cross(s_i);
+    dF_dt += G_i;
+    dF_dphi += p_i_cross_G_i.transpose();  // −G_i [p_i]×, as G_i is symmetric and [p_i]× skew
+    dM_dt += p_i_cross_G_i;
+    dM_dphi += u(i) * Skew(s_i) * p_i_cross - p_i_cross_G_i * p_i_cross;
   }
-  const Vector3d h = I_W * w;
-  net_moment -= w.cross(h);
+  const Vector3d h = I_W * w_WP_W;
+  net_moment -= w_WP_W.cross(h);
   const Vector3d alpha = I_W_inv * net_moment;
-  const Matrix3d W = Skew(w);
+  const Matrix3d w_cross = Skew(w_WP_W);  // [ω]×
   const Matrix3d E = CalcAngularVelocityMap<double>(theta);
 
   using std::cos;
   using std::sin;
   const double cb = cos(theta(1)), sb = sin(theta(1)), tb = sb / cb;
   const double cg = cos(theta(2)), sg = sin(theta(2));
-  const Vector3d theta_dot = CalcAngleRates<double>(theta, w);
+  const Vector3d theta_dot = CalcAngleRates<double>(theta, w_WP_W);
 
-  Matrix12x18d J = Matrix12x18d::Zero();
-  J.block<3, 3>(kPosition, kVelocity).setIdentity();
-  J.block<3, 3>(kAngle, kAngle) << 0, theta_dot(0) * tb, theta_dot(1) / cb,  //
-      0, 0, -theta_dot(0) * cb,                                              //
+  Matrix12x18d J_chidot_x = Matrix12x18d::Zero();
+  J_chidot_x.block<3, 3>(kPosition, kVelocity).setIdentity();
+  J_chidot_x.block<3, 3>(kAngle, kAngle) << 0, theta_dot(0) * tb, theta_dot(1) / cb,  //
+      0, 0, -theta_dot(0) * cb,                                                       //
       0, theta_dot(0) / cb, theta_dot(1) * tb;
-  J.block<3, 3>(kAngle, kAngularVelocity) << cg / cb, sg / cb, 0,  //
-      -sg, cg, 0,                                                  //
+  J_chidot_x.block<3, 3>(kAngle, kAngularVelocity) << cg / cb, sg / cb, 0,  //
+      -sg, cg, 0,                                                           //
       tb * cg, tb * sg, 1;
   const double inv_mass = 1.0 / model.mass();
-  J.block<3, 3>(kVelocity, kPosition) = dF_dt * inv_mass;
-  J.block<3, 3>(kVelocity, kAngle) = (dF_dphi * E) * inv_mass;
-  J.block<3, 3>(kVelocity, kForce) = Matrix3d::Identity() * inv_mass;
-  J.block<3, 3>(kAngularVelocity, kPosition) = I_W_inv * dM_dt;
-  J.block<3, 3>(kAngularVelocity, kAngle) =
-      (I_W_inv * (Skew(net_moment) + dM_dphi + W * Skew(h) - W * I_W * W) - Skew(alpha)) * E;
-  J.block<3, 3>(kAngularVelocity, kAngularVelocity) = I_W_inv * (Skew(h) - W * I_W);
-  J.block<3, 3>(kAngularVelocity, kForce) = I_W_inv * Skew(r);
-  J.block<3, 3>(kAngularVelocity, kPoint) = -I_W_inv * Skew(f);
-  return J;
+  J_chidot_x.block<3, 3>(kVelocity, kPosition) = dF_dt * inv_mass;
+  J_chidot_x.block<3, 3>(kVelocity, kAngle) = (dF_dphi * E) * inv_mass;
+  J_chidot_x.block<3, 3>(kVelocity, kForce) = Matrix3d::Identity() * inv_mass;
+  J_chidot_x.block<3, 3>(kAngularVelocity, kPosition) = I_W_inv * dM_dt;
+  J_chidot_x.block<3, 3>(kAngularVelocity, kAngle) =
+      (I_W_inv * (Skew(net_moment) + dM_dphi + w_cross * Skew(h) - w_cross * I_W * w_cross) -
+       Skew(alpha)) *
+      E;
+  J_chidot_x.block<3, 3>(kAngularVelocity, kAngularVelocity) =
+      I_W_inv * (Skew(h) - w_cross * I_W);
+  J_chidot_x.block<3, 3>(kAngularVelocity, kForce) = I_W_inv * Skew(r);
+  J_chidot_x.block<3, 3>(kAngularVelocity, kPoint) = -I_W_inv * Skew(f);
+  return J_chidot_x;
 }
 
-void CalcAugmentedStateDerivativeAndJacobian(const PlatformModel& model, const Vector18d& x,
-                                             const Vector6d& u, Vector18d* x_dot, Matrix18d* A) {
-  *x_dot = CalcAugmentedStateDerivative(model, x, u);
-  *A = CalcAugmentedStateJacobian(model, x, u);
-}
-
-Matrix18d CalcAugmentedStateJacobian(const PlatformModel& model, const Vector18d& x,
-                                     const Vector6d& u) {
+Matrix18d CalcClosedFormJ_xdot_x(const PlatformModel& model, const Vector18d& x,
+                                 const Vector6d& u) {
   Matrix18d A;
-  A.topRows<12>() = CalcStateDerivativeJacobian(model, x.head<12>(), u,
-                                                x.segment<3>(state::kForce),
-                                                x.segment<3>(state::kPoint));
+  A.topRows<12>() = CalcClosedFormJ_chidot_x(model, x.head<12>(), u, x.segment<3>(state::kForce),
+                                             x.segment<3>(state::kPoint));
   A.bottomRows<6>().setZero();  // ḟ = ṙ = 0
   return A;
 }
@@ -132,18 +131,18 @@ Matrix9x18d CalcMeasurementJacobian(const PlatformModel& model, const Vector18d&
   return H;
 }
 
-PlantJacobians CalcPlantJacobians(const PlatformModel& model, const Vector12d& chi,
-                                  const Vector6d& u, const Vector3d& f, const Vector3d& r) {
+PlantJacobians CalcAutoDiffJ_chidot_chi_u(const PlatformModel& model, const Vector12d& chi,
+                                          const Vector6d& u, const Vector3d& f, const Vector3d& r) {
   using T = AD<18>;  // 12 state + 6 input directions
-  Vec<T, 12> chia;
-  Vec<T, 6> ua;
-  for (int k = 0; k < 12; ++k) chia(k) = T(chi(k), 18, k);
-  for (int k = 0; k < 6; ++k) ua(k) = T(u(k), 18, 12 + k);
-  const Vec<T, 12> d = CalcStateDerivative<T>(model, chia, ua, f.cast<T>(), r.cast<T>());
+  Vec<T, 12> chi_ad;
+  Vec<T, 6> u_ad;
+  for (int k = 0; k < 12; ++k) chi_ad(k) = T(chi(k), 18, k);
+  for (int k = 0; k < 6; ++k) u_ad(k) = T(u(k), 18, 12 + k);
+  const Vec<T, 12> chi_dot = CalcStateDerivative<T>(model, chi_ad, u_ad, f.cast<T>(), r.cast<T>());
   PlantJacobians J;
   for (int i = 0; i < 12; ++i) {
-    J.A.row(i) = d(i).derivatives().head<12>().transpose();
-    J.D.row(i) = d(i).derivatives().tail<6>().transpose();
+    J.A.row(i) = chi_dot(i).derivatives().head<12>().transpose();  // J_chidot_chi
+    J.D.row(i) = chi_dot(i).derivatives().tail<6>().transpose();   // J_chidot_u
   }
   return J;
 }

@@ -2,15 +2,19 @@
 //   m ẗ = B_s u + f − m g_c e_z
 //   I' ω̇ + ω × (I' ω) = B_M u + r × f,   I' = R I Rᵀ
 //   θ̇ = E(θ)⁻¹ ω
-// Templates on the scalar so that AutoDiff gives the exact Jacobians.
+// A template on the scalar: evaluated in double by the plant, the filter and
+// the closed-form Jacobians (model/augmented_model.cc), and in Eigen's AutoDiff
+// scalar for the controller's linearisation A, D (eqs 19–21,
+// CalcAutoDiffJ_chidot_chi_u) and the tests' independent Jacobians.
 #pragma once
 
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
 
-/// χ̇ = f(χ, u, f, r) (12): χ = [t; θ; ṫ; ω]; u leg forces (N); f external
-/// force (N, W); r point of application from the platform origin (m, W axes).
+/// χ̇ = f(χ, u, f, r) (12, eq 16): χ = [t; θ; ṫ; ω]; u leg forces (N); f
+/// external force (N, W); r point of application from the platform origin
+/// (m, W axes).
 template <typename T>
 Vec<T, 12> CalcStateDerivative(const PlatformModel& model, const Vec<T, 12>& chi,
                                const Vec<T, 6>& u, const Vec<T, 3>& f, const Vec<T, 3>& r) {
@@ -42,7 +46,7 @@ Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, 
                               const Vector3d& f, const Vector3d& r);
 
 /// u₀ = B(q₀)⁻¹ [0, 0, m g_c, 0, 0, 0]ᵀ: the leg forces that hold the platform
-/// still at pose q0 against gravity alone (doc/model.md "Controller").
+/// still at pose q0 against gravity alone (doc/model.md "Controller", M2).
 Vector6d CalcHoverForces(const PlatformModel& model, const Vector6d& q0);
 
 /// Kinetic energy ½ m |ṫ|² + ½ ωᵀ I' ω (J).

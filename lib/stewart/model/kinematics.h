@@ -1,7 +1,8 @@
 // Kinematics of the Stewart platform (paper eqs 1–6, doc/model.md "Kinematics").
-// The geometric functions are templates on the scalar so that the same code
-// serves double and Eigen's AutoDiff (exact Jacobians for linearisation and
-// the filter).
+// The geometric functions are templates on the scalar: the plant, the filter
+// and the closed-form Jacobians of model/augmented_model.cc evaluate them in
+// double; the controller's linearisation (paper eqs 19–21) evaluates them in
+// Eigen's AutoDiff scalar (CalcAutoDiffJ_chidot_chi_u).
 #pragma once
 
 #include <array>
@@ -45,7 +46,8 @@ Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
   return E;
 }
 
-/// θ̇ = E(θ)⁻¹ ω in closed form (singular at θy = ±90°, where cos θy = 0).
+/// θ̇ = E(θ)⁻¹ ω in closed form (doc/model.md eq 2, corrected; singular at
+/// θy = ±90°, where cos θy = 0).
 template <typename T>
 Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
   using std::cos;
@@ -59,18 +61,19 @@ Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
   return theta_dot;
 }
 
-/// Everything the legs define at one pose q (paper eqs 3–6).
+/// Everything the legs define at one pose q (paper eqs 3–6). Points: Po the
+/// platform origin, Bi base joint i (L_i of the paper), Pi platform joint i.
 template <typename T>
 struct LegGeometry {
-  Mat<T, 3, 3> R_WP;                       // rotation P → W
-  std::array<Vec<T, 3>, kLegs> p_PoPi_W;   // R p_i: platform origin → joint i, in W
-  std::array<Vec<T, 3>, kLegs> S;          // leg vectors P_i − L_i, in W
-  Vec<T, kLegs> length;                    // l_i = |S_i|, m
-  std::array<Vec<T, 3>, kLegs> s;          // unit vectors base → platform
-  Mat<T, 6, kLegs> B;                      // Plücker matrix [s_i; (R p_i) × s_i] (eq 6)
+  Mat<T, 3, 3> R_WP;                          // rotation P → W (eq 1)
+  std::array<Vec<T, 3>, kLegs> p_PoPi_W;      // R p_i: platform origin → joint i, in W (eq 3)
+  std::array<Vec<T, 3>, kLegs> p_BiPi_W;      // leg vector S_i = P_i − L_i, in W (eq 4)
+  Vec<T, kLegs> length;                       // l_i = |S_i|, m (eqs 4, 17)
+  std::array<Vec<T, 3>, kLegs> p_hat_BiPi_W;  // unit leg vector s_i = S_i / l_i, in W (eq 5)
+  Mat<T, 6, kLegs> B;                         // Plücker matrix [s_i; (R p_i) × s_i] (eq 6)
 };
 
-/// Leg vectors, lengths, unit vectors and B(q) at pose q = [t; θ].
+/// Leg vectors, lengths, unit vectors and B(q) at pose q = [t; θ] (eqs 3–6).
 template <typename T>
 LegGeometry<T> CalcLegGeometry(const PlatformModel& model, const Vec<T, 6>& q) {
   LegGeometry<T> g;
@@ -78,11 +81,11 @@ LegGeometry<T> CalcLegGeometry(const PlatformModel& model, const Vec<T, 6>& q) {
   g.R_WP = CalcRotation<T>(q.template tail<3>());
   for (int i = 0; i < kLegs; ++i) {
     g.p_PoPi_W[i] = g.R_WP * model.p_PP(i).template cast<T>();
-    g.S[i] = t + g.p_PoPi_W[i] - model.p_WB(i).template cast<T>();
-    g.length(i) = g.S[i].norm();
-    g.s[i] = g.S[i] / g.length(i);
-    g.B.col(i).template head<3>() = g.s[i];
-    g.B.col(i).template tail<3>() = g.p_PoPi_W[i].cross(g.s[i]);
+    g.p_BiPi_W[i] = t + g.p_PoPi_W[i] - model.p_WB(i).template cast<T>();
+    g.length(i) = g.p_BiPi_W[i].norm();
+    g.p_hat_BiPi_W[i] = g.p_BiPi_W[i] / g.length(i);
+    g.B.col(i).template head<3>() = g.p_hat_BiPi_W[i];
+    g.B.col(i).template tail<3>() = g.p_PoPi_W[i].cross(g.p_hat_BiPi_W[i]);
   }
   return g;
 }

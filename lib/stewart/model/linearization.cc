@@ -16,7 +16,7 @@ PlantJacobians LinearizeAtOperatingPoint(const PlatformModel& model) {
   const OperatingPoint op = CalcOperatingPoint(model);
   // The controller is designed for the unloaded platform: the load enters
   // only through the feedforward term of the control law.
-  return CalcPlantJacobians(model, op.chi0, op.u0, Vector3d::Zero(), Vector3d::Zero());
+  return CalcAutoDiffJ_chidot_chi_u(model, op.chi0, op.u0, Vector3d::Zero(), Vector3d::Zero());
 }
 
 }  // namespace stewart

@@ -383,7 +383,7 @@ struct CvodePlant::Impl {
                                                        &NewtonMatrixOf(jac));
   }
 
-  // ∂χ̇/∂χ at (t, y), exact (CalcStateDerivativeJacobian): CVODE's difference
+  // ∂χ̇/∂χ at (t, y), exact (CalcClosedFormJ_chidot_x): CVODE's difference
   // quotients would cost 12 χ̇ evaluations and carry O(√eps) relative errors
   // into the Newton matrix.
   int EvalJacobian(double t, const double* y_in, Matrix12d* jac) {
@@ -391,7 +391,7 @@ struct CvodePlant::Impl {
     if (!chi.allFinite()) return kRhsRecoverable;
     Vector3d f, r;
     if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
-    *jac = CalcStateDerivativeJacobian(model, Vector12d(chi), lagged ? input.At(t) : u, f, r)
+    *jac = CalcClosedFormJ_chidot_x(model, Vector12d(chi), lagged ? input.At(t) : u, f, r)
                .leftCols<kN>();
     return jac->allFinite() ? kRhsOk : kRhsRecoverable;
   }
