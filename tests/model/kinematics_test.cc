@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
+#include "finite_difference.h"
 
 namespace stewart {
 namespace {
 
+using test::CentralDifferenceJacobian;
 using test::MatrixNear;
 
 // Rotation products of unit-norm factors: rounding only, a few ulps per entry.
@@ -85,12 +87,9 @@ TEST(InputMatrix, TransposeMapsTwistToLegLengthRate) {
     twist << v, w;
     EXPECT_TRUE(MatrixNear(CalcInputMatrix(model, q).transpose() * twist, l_dot_fd, kTol));
     // And the pose Jacobian J_l_q against differences in q directly.
-    const Matrix6d J = CalcLegLengthJacobian(model, q);
-    for (int k = 0; k < 6; ++k) {
-      const Vector6d dq = Vector6d::Unit(k) * h;
-      const Vector6d col = (CalcLegLengths(model, q + dq) - CalcLegLengths(model, q - dq)) / (2 * h);
-      EXPECT_TRUE(MatrixNear(J.col(k), col, kTol));
-    }
+    const Matrix6d J_l_q_fd = CentralDifferenceJacobian(
+        [&](const Vector6d& qk) { return CalcLegLengths(model, qk); }, q, h);
+    EXPECT_TRUE(MatrixNear(CalcLegLengthJacobian(model, q), J_l_q_fd, kTol));
   }
 }
 

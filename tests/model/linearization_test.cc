@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
+#include "finite_difference.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/model/kinematics.h"
 
@@ -12,11 +13,6 @@ namespace {
 using test::Compare;
 using test::MatrixNear;
 
-// Central differences with h = 1e-6: truncation O(h²·|χ̇'''|) ≈ 1e-11 and
-// rounding O(eps·|χ̇|/h) ≈ 1e-9 for |χ̇| ~ 10 (the hover forces are ~ 3 N);
-// the relative 1e-6 bound leaves three orders of margin.
-constexpr double kFdStep = 1e-6;
-constexpr double kFdTol = 1e-6;
 // m g ≈ 15 N is balanced by six leg forces: the residual acceleration is
 // rounding of sums of O(10) terms, a few eps·10 ≈ 1e-14.
 constexpr double kEquilibriumTol = 1e-12;
@@ -42,22 +38,14 @@ TEST(ControlLinearization, JacobiansMatchFiniteDifferences) {
   const OperatingPoint op = CalcOperatingPoint(model);
   const PlantJacobians jac = LinearizeAtOperatingPoint(model);
   const Vector3d zero = Vector3d::Zero();
-  Matrix12d A_fd;
-  for (int k = 0; k < 12; ++k) {
-    const Vector12d d = Vector12d::Unit(k) * kFdStep;
-    A_fd.col(k) = (CalcStateDerivative(model, op.chi0 + d, op.u0, zero, zero) -
-                   CalcStateDerivative(model, op.chi0 - d, op.u0, zero, zero)) /
-                  (2 * kFdStep);
-  }
-  Matrix12x6d D_fd;
-  for (int k = 0; k < 6; ++k) {
-    const Vector6d d = Vector6d::Unit(k) * kFdStep;
-    D_fd.col(k) = (CalcStateDerivative(model, op.chi0, op.u0 + d, zero, zero) -
-                   CalcStateDerivative(model, op.chi0, op.u0 - d, zero, zero)) /
-                  (2 * kFdStep);
-  }
-  EXPECT_TRUE(MatrixNear(jac.A, A_fd, kFdTol, Compare::kRelative));
-  EXPECT_TRUE(MatrixNear(jac.D, D_fd, kFdTol, Compare::kRelative));
+  const Matrix12d A_fd = test::CentralDifferenceJacobian(
+      [&](const Vector12d& chi) { return CalcStateDerivative(model, chi, op.u0, zero, zero); },
+      op.chi0, test::kCentralDifferenceStep);
+  const Matrix12x6d D_fd = test::CentralDifferenceJacobian(
+      [&](const Vector6d& u) { return CalcStateDerivative(model, op.chi0, u, zero, zero); }, op.u0,
+      test::kCentralDifferenceStep);
+  EXPECT_TRUE(MatrixNear(jac.A, A_fd, test::kCentralDifferenceTol, Compare::kRelative));
+  EXPECT_TRUE(MatrixNear(jac.D, D_fd, test::kCentralDifferenceTol, Compare::kRelative));
 }
 
 TEST(ControlLinearization, JacobiansHaveTheRigidBodyStructure) {
