@@ -11,12 +11,15 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
+#include "finite_difference.h"
+#include "model/legs_by_hand.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
 namespace {
 
+using test::CentralDifferenceJacobian;
 using test::Compare;
 using test::MatrixNear;
 
@@ -71,13 +74,8 @@ constexpr double kFdStep = 1e-6;
 
 Matrix18d FiniteDifferencePhi(const PlatformFilterModel& fm, const Vector18d& x, const Vector6d& u,
                               double dt) {
-  Matrix18d Phi_fd;
-  for (int k = 0; k < 18; ++k) {
-    const Vector18d dx = Vector18d::Unit(k) * kFdStep;
-    Phi_fd.col(k) =
-        (fm.Predict(x + dx, u, dt, nullptr) - fm.Predict(x - dx, u, dt, nullptr)) / (2 * kFdStep);
-  }
-  return Phi_fd;
+  return CentralDifferenceJacobian(
+      [&](const Vector18d& xk) { return fm.Predict(xk, u, dt, nullptr); }, x, kFdStep);
 }
 
 // Largest |a − b| / max(1, |b|) entry.
@@ -104,9 +102,6 @@ constexpr double kPhiAtEquilibriumTol = 1e-8;
 // 2.6e-7), so 1e-6 relative; a Φ missing its second-order term is off by
 // 3.6e-5 here.
 constexpr double kPhiMovingTol = 1e-6;
-// AutoDiff and double evaluate ẋ in different orders (a few ulps of |ẋ| ~ 10),
-// scaled by Δt in the step: far below one ulp of |x| ~ 1.
-constexpr double kSamePathTol = 1e-15;
 // The uncorrected gap must be visible, or the correction test says nothing.
 constexpr double kMinFrozenAGap = 1e-6;
 
@@ -136,13 +131,9 @@ TEST(PlatformFilterModel, PhiMatchesJacobianOfPredictionUpToFrozenATerm) {
     const Vector6d u = RandomInput(gen, model);
     Matrix18d Phi;
     const Vector18d x_pred = fm.Predict(x, u, kDt, &Phi);
-    // The Φ-returning path takes its first stage from the AutoDiff
-    // evaluation; it may differ from the plain one by ulps of |ẋ|·Δt only.
-    EXPECT_TRUE(MatrixNear(x_pred, fm.Predict(x, u, kDt, nullptr), kSamePathTol, Compare::kRelative));
     const Matrix18d Phi_fd = FiniteDifferencePhi(fm, x, u, kDt);
-    const Matrix18d A_dot = (CalcClosedFormJ_xdot_x(model, x_pred, u) -
-                             CalcClosedFormJ_xdot_x(model, x, u)) /
-                            kDt;
+    const Matrix18d A_dot =
+        (CalcClosedFormJ_xdot_x(model, x_pred, u) - CalcClosedFormJ_xdot_x(model, x, u)) / kDt;
     const Matrix18d Phi_corrected = Phi + 0.5 * kDt * kDt * A_dot;
     EXPECT_TRUE(MatrixNear(Phi_corrected, Phi_fd, kPhiMovingTol, Compare::kRelative));
     worst_gap = std::max(worst_gap, WorstRelative(Phi, Phi_fd));
@@ -218,14 +209,92 @@ TEST(PlatformFilterModel, Rk4LocalErrorIsFifthOrder) {
   EXPECT_LT(ratio, kMaxRatio);
 }
 
-TEST(PlatformFilterModel, MeasureMatchesAugmentedModel) {
+// Free flight: no leg forces, the external force through the centre of mass
+// (r = 0), no rotation (ω = 0). The platform then moves with the constant
+// acceleration a = f/m − g e_z at a fixed attitude, so over Δt, by hand,
+//   t⁻ = t + v Δt + ½ a Δt²,   v⁻ = v + a Δt,   θ⁻ = θ,   ω⁻ = 0,
+// which RK4 integrates exactly (a quadratic in time), and A = ∂ẋ/∂x is
+// constant along the step and nilpotent (A³ = 0), so Φ = I + AΔt + ½(AΔt)²
+// exactly: besides I, Φ_tv = Δt I, Φ_vf = Δt/m I, Φ_tf = Δt²/(2m) I,
+// Φ_θω = Δt E⁻¹, Φ_ωr = −Δt I'⁻¹[f]×, Φ_θr = −½Δt² E⁻¹ I'⁻¹[f]×, with E and
+// I' = R I Rᵀ computed here from AngleAxis. Rounding only: measured worst
+// 2e-17 relative to max(1, |entry|); 1e-14 leaves a margin of 500, and a
+// missing second-order term of Φ (Φ_tf ≈ 3e-7, Φ_θr up to ~4e-5) is caught.
+constexpr double kFreeFlightTol = 1e-14;
+
+Matrix3d Skew(const Vector3d& a) {
+  Matrix3d a_cross;
+  a_cross << 0, -a(2), a(1), a(2), 0, -a(0), -a(1), a(0), 0;
+  return a_cross;
+}
+
+TEST(PlatformFilterModel, PredictionAndPhiOfFreeFlightAreThoseComputedByHand) {
   const PlatformModel model;
   const PlatformFilterModel fm(model);
+  std::mt19937 gen(26);
+  for (int n = 0; n < 5; ++n) {
+    Vector18d x = RandomRealisticState(gen, model);
+    x.segment<3>(state::kAngularVelocity).setZero();
+    x.segment<3>(state::kPoint).setZero();
+    const Vector3d theta = x.segment<3>(state::kAngle), v = x.segment<3>(state::kVelocity);
+    const Vector3d f = x.segment<3>(state::kForce);
+    const double m = model.mass();
+    const Vector3d a = f / m - model.gravity() * Vector3d::UnitZ();
+    Vector18d x_expected = x;
+    x_expected.segment<3>(state::kPosition) += v * kDt + 0.5 * a * kDt * kDt;
+    x_expected.segment<3>(state::kVelocity) += a * kDt;
+
+    const Matrix3d I3 = Matrix3d::Identity();
+    const Matrix3d R = test::RotationByAngleAxis(theta);
+    const Matrix3d E_inv = test::AngularVelocityMapByAngleAxis(theta).inverse();
+    const Matrix3d dwdot_dr = -R * model.I_P_inv() * R.transpose() * Skew(f);
+    Matrix18d Phi_expected = Matrix18d::Identity();
+    Phi_expected.block<3, 3>(state::kPosition, state::kVelocity) = kDt * I3;
+    Phi_expected.block<3, 3>(state::kVelocity, state::kForce) = kDt / m * I3;
+    Phi_expected.block<3, 3>(state::kPosition, state::kForce) = kDt * kDt / (2 * m) * I3;
+    Phi_expected.block<3, 3>(state::kAngle, state::kAngularVelocity) = kDt * E_inv;
+    Phi_expected.block<3, 3>(state::kAngularVelocity, state::kPoint) = kDt * dwdot_dr;
+    Phi_expected.block<3, 3>(state::kAngle, state::kPoint) = 0.5 * kDt * kDt * E_inv * dwdot_dr;
+
+    const Vector6d no_legs = Vector6d::Zero();
+    Matrix18d Phi;
+    EXPECT_TRUE(MatrixNear(fm.Predict(x, no_legs, kDt, &Phi), x_expected, kFreeFlightTol,
+                           Compare::kRelative));
+    EXPECT_TRUE(MatrixNear(fm.Predict(x, no_legs, kDt, nullptr), x_expected, kFreeFlightTol,
+                           Compare::kRelative));
+    EXPECT_TRUE(MatrixNear(Phi, Phi_expected, kFreeFlightTol, Compare::kRelative));
+  }
+}
+
+// Measure = [leg lengths; r] computed here from the joint positions, with H
+// against central differences of Measure itself; an unmeasured point axis
+// has h = 0 and a zero row of H.
+TEST(PlatformFilterModel, MeasureIsLegLengthsAndPointWithFiniteDifferenceJacobian) {
+  const PlatformModel model;
   std::mt19937 gen(25);
-  const Vector18d x = RandomRealisticState(gen, model);
-  Matrix9x18d H;
-  EXPECT_TRUE(MatrixNear(fm.Measure(x, &H), CalcMeasurement(model, x), 0.0));
-  EXPECT_TRUE(MatrixNear(H, CalcMeasurementJacobian(model, x), 0.0));
+  for (const std::array<bool, 3> axes : {std::array<bool, 3>{true, true, true},
+                                         std::array<bool, 3>{true, false, true}}) {
+    const PlatformFilterModel fm(model, 1, axes);
+    const Vector18d x = RandomRealisticState(gen, model);
+    Vector9d y_expected;
+    y_expected << test::LegLengthsByHand(model, x.head<6>()), x.segment<3>(state::kPoint);
+    for (int a = 0; a < 3; ++a) {
+      if (!axes[a]) y_expected(measurement::kPoint + a) = 0;
+    }
+    Matrix9x18d H;
+    // Lengths ~1 m from the same sums in another order: a few ulps.
+    EXPECT_TRUE(MatrixNear(fm.Measure(x, &H), y_expected, 1e-15, Compare::kRelative));
+    const Matrix9x18d H_fd = CentralDifferenceJacobian(
+        [&](const Vector18d& xk) { return fm.Measure(xk, nullptr); }, x, kFdStep);
+    // The FD rounding of lengths ~1 m: eps/h ≈ 2e-10, far below 1e-6.
+    EXPECT_TRUE(MatrixNear(H, H_fd, 1e-6, Compare::kRelative));
+    for (int a = 0; a < 3; ++a) {
+      if (!axes[a]) {
+        EXPECT_TRUE(
+            MatrixNear(H.row(measurement::kPoint + a), Vector18d::Zero().transpose(), 0.0));
+      }
+    }
+  }
 }
 
 TEST(PlatformFilterModel, RejectsBadStepAndSubsteps) {
