@@ -199,6 +199,35 @@ class ExtendedKalmanFilter {
   const MeasMatrix& measurement_noise() const { return R_; }
   const Model& model() const { return model_; }
 
+  /// Whether Predict takes the reduced product ΦPΦᵀ for this Φ: the model
+  /// declares kConstantStates = c > 0 and Φ's last c rows are exactly [0 I].
+  static bool HasConstantStateRows(const StateMatrix& Phi) {
+    if constexpr (kConstantStates > 0) {
+      constexpr int c = kConstantStates;
+      constexpr int d = kStates - c;
+      return (Phi.template bottomLeftCorner<c, d>().array() == 0.0).all() &&
+             (Phi.template bottomRightCorner<c, c>().array() ==
+              Eigen::Matrix<double, c, c>::Identity().array())
+                 .all();
+    } else {
+      return false;
+    }
+  }
+
+  /// Whether Update takes the reduced products with this H: the model
+  /// declares kMeasuredStates and H is exactly zero in every other column.
+  static bool HasZerosOutsideMeasuredStates(const MeasJacobian& H) {
+    if constexpr (kHasMeasuredStates) {
+      using S = internal::MeasuredStates<Model, kStates>;
+      for (const int z : S::kOthers) {
+        if (!(H.col(z).array() == 0.0).all()) return false;
+      }
+      return true;
+    } else {
+      return false;
+    }
+  }
+
   /// Replaces the estimate. Throws std::invalid_argument if non-finite.
   void set_state(const StateVector& x) {
     if (!x.allFinite()) throw std::invalid_argument("ExtendedKalmanFilter: state is not finite");
@@ -226,12 +255,7 @@ class ExtendedKalmanFilter {
     if constexpr (kConstantStates > 0) {
       constexpr int c = kConstantStates;
       constexpr int d = kStates - c;
-      const bool constant_rows =
-          (Phi.template bottomLeftCorner<c, d>().array() == 0.0).all() &&
-          (Phi.template bottomRightCorner<c, c>().array() ==
-           Eigen::Matrix<double, c, c>::Identity().array())
-              .all();
-      if (constant_rows) {
+      if (HasConstantStateRows(Phi)) {
         const auto Phi1 = Phi.template topRows<d>();
         const Eigen::Matrix<double, d, kStates> Y = Phi1 * P_;
         StateMatrix result;
@@ -274,18 +298,6 @@ class ExtendedKalmanFilter {
   // runs in ~25–30% fewer instructions than its blocked kernel. Otherwise,
   // the dense products as written in Update's doc.
   static constexpr bool kHasMeasuredStates = internal::HasMeasuredStates<Model>::value;
-
-  static bool HasZerosOutsideMeasuredStates(const MeasJacobian& H) {
-    if constexpr (kHasMeasuredStates) {
-      using S = internal::MeasuredStates<Model, kStates>;
-      for (const int z : S::kOthers) {
-        if (!(H.col(z).array() == 0.0).all()) return false;
-      }
-      return true;
-    } else {
-      return false;
-    }
-  }
 
   // P Hᵀ (kStates × kMeasurements).
   static GainMatrix TimesHTranspose(const StateMatrix& P, const MeasJacobian& H, bool sparse_H) {
