@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -16,14 +17,20 @@
 
 namespace stewart {
 
+/// (cos a, sin a), for the angles of θ = (α, β, γ) = (θx, θy, θz).
+template <typename T>
+std::pair<T, T> CosSin(const T& a) {
+  using std::cos;
+  using std::sin;
+  return {cos(a), sin(a)};
+}
+
 /// R_WP = Rz(θz)·Ry(θy)·Rx(θx): maps P into W (paper eq 1 with erratum 1).
 template <typename T>
 Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
-  using std::cos;
-  using std::sin;
-  const T ca = cos(theta(0)), sa = sin(theta(0));
-  const T cb = cos(theta(1)), sb = sin(theta(1));
-  const T cg = cos(theta(2)), sg = sin(theta(2));
+  const auto [ca, sa] = CosSin(theta(0));
+  const auto [cb, sb] = CosSin(theta(1));
+  const auto [cg, sg] = CosSin(theta(2));
   Mat<T, 3, 3> R;
   R << cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa,  //
       sg * cb, sg * sb * sa + cg * ca, sg * sb * ca - cg * sa,   //
@@ -35,10 +42,8 @@ Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
 /// erratum 2: ω ≠ θ̇ away from θ = 0).
 template <typename T>
 Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
-  using std::cos;
-  using std::sin;
-  const T cb = cos(theta(1)), sb = sin(theta(1));
-  const T cg = cos(theta(2)), sg = sin(theta(2));
+  const auto [cb, sb] = CosSin(theta(1));
+  const auto [cg, sg] = CosSin(theta(2));
   Mat<T, 3, 3> E;
   E << cg * cb, -sg, T(0),  //
       sg * cb, cg, T(0),    //
@@ -50,10 +55,8 @@ Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
 /// θy = ±90°, where cos θy = 0).
 template <typename T>
 Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
-  using std::cos;
-  using std::sin;
-  const T cb = cos(theta(1)), sb = sin(theta(1));
-  const T cg = cos(theta(2)), sg = sin(theta(2));
+  const auto [cb, sb] = CosSin(theta(1));
+  const auto [cg, sg] = CosSin(theta(2));
   Vec<T, 3> theta_dot;
   theta_dot(0) = (cg * w_WP_W(0) + sg * w_WP_W(1)) / cb;
   theta_dot(1) = -sg * w_WP_W(0) + cg * w_WP_W(1);
