@@ -245,10 +245,7 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
 
 MotionFilterModel::MotionFilterModel(const PlatformModel& model, int prediction_substeps)
     : model_(model), substeps_(prediction_substeps) {
-  if (prediction_substeps < 1) {
-    throw InvalidParameter("estimator.prediction_substeps",
-                           "must be >= 1, got " + std::to_string(prediction_substeps));
-  }
+  CheckPredictionSubsteps(prediction_substeps);
 }
 
 Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, double dt,

@@ -43,6 +43,13 @@ double FilterSensorStd(double sigma) { return std::max(sigma, kMinFilterSensorSt
 
 }  // namespace
 
+void CheckPredictionSubsteps(int prediction_substeps) {
+  if (prediction_substeps < 1) {
+    throw InvalidParameter("estimator.prediction_substeps",
+                           "must be >= 1, got " + std::to_string(prediction_substeps));
+  }
+}
+
 void EstimatorOptions::Validate() const {
   for (const Group& g : kGroups) {
     const double v = process_std.*g.member;
@@ -63,10 +70,7 @@ void EstimatorOptions::Validate() const {
                                  ", got " + Str(v));
     }
   }
-  if (prediction_substeps < 1) {
-    throw InvalidParameter("estimator.prediction_substeps",
-                           "must be >= 1, got " + std::to_string(prediction_substeps));
-  }
+  CheckPredictionSubsteps(prediction_substeps);
   auto positive = [](const char* field, double v) {
     if (!std::isfinite(v) || !(v > 0)) {
       throw InvalidParameter(field, "must be finite and > 0, got " + Str(v));
@@ -107,10 +111,7 @@ PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int predict
       substeps_(prediction_substeps),
       point_axes_(point_axes),
       all_axes_(point_axes[0] && point_axes[1] && point_axes[2]) {
-  if (prediction_substeps < 1) {
-    throw InvalidParameter("estimator.prediction_substeps",
-                           "must be >= 1, got " + std::to_string(prediction_substeps));
-  }
+  CheckPredictionSubsteps(prediction_substeps);
 }
 
 Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, double dt,

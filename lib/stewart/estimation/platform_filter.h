@@ -80,6 +80,10 @@ struct EstimatorOptions {
   void Validate() const;
 };
 
+/// Throws InvalidParameter("estimator.prediction_substeps") unless
+/// prediction_substeps ≥ 1 (the RK4 steps per prediction interval).
+void CheckPredictionSubsteps(int prediction_substeps);
+
 /// Sensor noise: the truth adds N(0, σ²) to each measured channel, the
 /// filter's R = diag(σ_l² ×6, σ_r² ×3) uses the same σ floored at
 /// kMinFilterSensorStd.
