@@ -97,29 +97,31 @@ TEST(Observability, UnobservedPointWithForceSlidesAlongTheLineOfAction) {
   EXPECT_LT((O * v).norm(), kDirectionTol);
 }
 
+// The unobservable directions V (18 × k) are orthonormal, zero outside the
+// last k states (the point coordinates left unmeasured), and, their block
+// there being orthogonal, span all of those coordinates.
+void ExpectSpanOfTheLastPointCoordinates(const Eigen::MatrixXd& V, int k) {
+  ASSERT_EQ(V.cols(), k);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(k, k);
+  EXPECT_TRUE(MatrixNear(V.transpose() * V, I, kDirectionTol));
+  EXPECT_TRUE(MatrixNear(V.topRows(18 - k), Eigen::MatrixXd::Zero(18 - k, k), kDirectionTol));
+  const Eigen::MatrixXd V_r = V.bottomRows(k);
+  EXPECT_TRUE(MatrixNear(V_r * V_r.transpose(), I, kDirectionTol));
+}
+
 TEST(Observability, UnobservedPointWithoutForceIsTheWholePointBlock) {
   const PlatformModel model;
   const ObservabilityCase c =
       AnalyzeObservability(model, PointObservation::kUnobserved, Vector3d::Zero(), kPaperPoint);
-  ASSERT_EQ(c.unobservable_directions.cols(), 3);
-  const Eigen::MatrixXd& V = c.unobservable_directions;
-  EXPECT_TRUE(MatrixNear(V.transpose() * V, Matrix3d::Identity(), kDirectionTol));
-  EXPECT_TRUE(MatrixNear(V.topRows<15>(), Eigen::MatrixXd::Zero(15, 3), kDirectionTol));
-  // The r block of V is then orthogonal: it spans all of r.
-  const Matrix3d V_r = V.bottomRows<3>();
-  EXPECT_TRUE(MatrixNear(V_r * V_r.transpose(), Matrix3d::Identity(), kDirectionTol));
+  ExpectSpanOfTheLastPointCoordinates(c.unobservable_directions, 3);
 }
 
 TEST(Observability, OnlyXWithoutForceLeavesRyAndRz) {
   const PlatformModel model;
   const ObservabilityCase c =
       AnalyzeObservability(model, PointObservation::kOnlyX, Vector3d::Zero(), kPaperPoint);
-  ASSERT_EQ(c.unobservable_directions.cols(), 2);
   const Eigen::MatrixXd& V = c.unobservable_directions;
-  EXPECT_TRUE(MatrixNear(V.transpose() * V, Eigen::Matrix2d::Identity(), kDirectionTol));
-  EXPECT_TRUE(MatrixNear(V.topRows<16>(), Eigen::MatrixXd::Zero(16, 2), kDirectionTol));
-  const Eigen::Matrix2d V_yz = V.bottomRows<2>();
-  EXPECT_TRUE(MatrixNear(V_yz * V_yz.transpose(), Eigen::Matrix2d::Identity(), kDirectionTol));
+  ExpectSpanOfTheLastPointCoordinates(V, 2);
   const Eigen::MatrixXd O =
       Observability3(model, Vector3d::Zero(), kPaperPoint, {0, 1, 2, 3, 4, 5, 6});
   EXPECT_LT((O * V).norm(), kDirectionTol);
