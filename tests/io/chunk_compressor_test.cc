@@ -1,10 +1,12 @@
 // The chunk compressor's choice between deflating and storing a byte plane,
 // against the entropy of planes built to have a known one (log2 k bits a
-// byte for k equally frequent values), and the size of what it makes. That
+// byte for k equally frequent values) and against the entropy computed here
+// directly, and the size of what it makes. That
 // HDF5 reads its chunks back exactly is checked through whole trace files
 // (hdf5_writer_test.cc: MixedEntropyChunksRoundTripExactly).
 #include "stewart/io/chunk_compressor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -29,17 +31,18 @@ bool WorthDeflating(const std::vector<unsigned char>& plane) {
 }
 
 TEST(ChunkCompressor, SettingsAreTodays) {
-  // The bytes of every trace depend on these (issue #16 may tune them).
+  // The bytes of every trace depend on these; issue #16 chose them by the
+  // measurements in chunk_compressor.h (the fraction was 0.90).
   EXPECT_TRUE(kTraceChunks.shuffle);
   EXPECT_EQ(kTraceChunks.deflate_level, 1);
   EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
-  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.90);
+  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.80);
   EXPECT_EQ(kTraceChunks.threads, 1);
 }
 
 TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
   // k equally frequent values: log2 k bits a byte. The largest k below the
-  // threshold (0.9 · 8 = 7.2 bits: k = 147) is deflated, the next stored.
+  // threshold (0.8 · 8 = 6.4 bits: k = 84) is deflated, the next stored.
   const double threshold_bits = 8 * kTraceChunks.stored_entropy_fraction;
   int below = static_cast<int>(std::floor(std::exp2(threshold_bits)));
   if (std::log2(below) >= threshold_bits) --below;  // an exact power of two
@@ -56,6 +59,56 @@ TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
   EXPECT_FALSE(WorthDeflating(Cycling(below + 1, 64 * static_cast<std::size_t>(below + 1), 4)));
   // Under 256 bytes there are no statistics: always deflated.
   EXPECT_TRUE(WorthDeflating(Cycling(255, 255)));
+  // Counts past the compressor's log2 table (8192): 8200 of each value.
+  constexpr std::size_t kMany = 8200;
+  EXPECT_TRUE(WorthDeflating(Cycling(below, 4 * kMany * static_cast<std::size_t>(below), 4)));
+  EXPECT_FALSE(
+      WorthDeflating(Cycling(below + 1, 4 * kMany * static_cast<std::size_t>(below + 1), 4)));
+}
+
+// The order-0 entropy in bits a byte of the bytes the compressor counts
+// (every byte, or every 4th from 4096 bytes on), computed directly.
+double DirectEntropy(const std::vector<unsigned char>& plane) {
+  const std::size_t stride = plane.size() >= 4096 ? 4 : 1;
+  std::vector<long double> counts(256, 0.0L);
+  long double n = 0;
+  for (std::size_t i = 0; i < plane.size(); i += stride, n += 1) counts[plane[i]] += 1;
+  long double h = 0;
+  for (long double c : counts) {
+    if (c > 0) h -= c / n * std::log2(c / n);
+  }
+  return static_cast<double>(h);
+}
+
+TEST(ChunkCompressor, EntropyAndChoiceOfSkewedPlanes) {
+  // Bytes drawn from geometric distributions of every spread, in planes of
+  // sizes around the stride change (4096), of odd lengths, and with counts
+  // past the compressor's log2 table (8192): the estimate is the directly
+  // computed entropy (to 1e-12 bits: double against long double sums of up
+  // to 256 terms), and the choice the one that entropy makes against the
+  // threshold (planes within 1e-9 bits of it skipped).
+  std::mt19937 rng(11);
+  const double threshold_bits = 8 * kTraceChunks.stored_entropy_fraction;
+  int deflated = 0;
+  int stored = 0;
+  for (const std::size_t size : {300u, 1001u, 4095u, 4096u, 5001u, 18432u, 40003u}) {
+    for (double p = 0.004; p < 0.9; p *= 1.25) {
+      std::geometric_distribution<int> geometric(p);
+      std::vector<unsigned char> plane(size);
+      for (unsigned char& b : plane) b = static_cast<unsigned char>(std::min(geometric(rng), 255));
+      const double h = DirectEntropy(plane);
+      EXPECT_NEAR(PlaneEntropyBits(plane.data(), plane.size()), h, 1e-12)
+          << "size " << size << ", p " << p;
+      if (std::abs(h - threshold_bits) < 1e-9) continue;
+      const bool expected = h < threshold_bits;
+      EXPECT_EQ(WorthDeflating(plane), expected) << "size " << size << ", p " << p << ", H " << h;
+      ++(expected ? deflated : stored);
+    }
+  }
+  // Both sides of the threshold were tried.
+  EXPECT_GT(deflated, 10);
+  EXPECT_GT(stored, 10);
+  EXPECT_EQ(PlaneEntropyBits(nullptr, 0), 0.0);
 }
 
 TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {

@@ -1,6 +1,8 @@
 #include "stewart/io/chunk_compressor.h"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -29,23 +31,48 @@ void Shuffle(const double* values, std::size_t count, std::vector<unsigned char>
   }
 }
 
+// std::log2(c), the same values from a table for the counts of planes up to
+// 32 KiB (every 4th byte counted), a chunk of 1024 rows × 32 columns.
+double Log2(std::size_t c) {
+  constexpr std::size_t kTable = 8193;
+  static const std::array<double, kTable> table = [] {
+    std::array<double, kTable> t{};
+    for (std::size_t k = 1; k < kTable; ++k) t[k] = std::log2(static_cast<double>(k));
+    return t;
+  }();
+  return c < kTable ? table[c] : std::log2(static_cast<double>(c));
+}
+
 }  // namespace
+
+double PlaneEntropyBits(const unsigned char* bytes, std::size_t size) {
+  const std::size_t stride = size >= 4096 ? 4 : 1;
+  // Two histograms, filled alternately: a run of equal bytes does not wait
+  // on its own previous increment (HDF5 chunks are under 4 GiB: the counts
+  // fit in 32 bits).
+  std::uint32_t counts[2][256] = {};
+  std::size_t n = 0;
+  std::size_t i = 0;
+  for (; i + stride < size; i += 2 * stride, n += 2) {
+    ++counts[0][bytes[i]];
+    ++counts[1][bytes[i + stride]];
+  }
+  for (; i < size; i += stride, ++n) ++counts[0][bytes[i]];
+  if (n == 0) return 0;
+  // n·H = n·log2(n) − Σ c·log2(c)
+  double sum = 0;
+  for (std::size_t value = 0; value < 256; ++value) {
+    const std::size_t c = std::size_t{counts[0][value]} + counts[1][value];
+    if (c > 0) sum += static_cast<double>(c) * Log2(c);
+  }
+  const double dn = static_cast<double>(n);
+  return (dn * Log2(n) - sum) / dn;
+}
 
 bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
                          double stored_entropy_fraction) {
   if (size < 256) return true;  // tiny planes: no statistics, and cheap anyway
-  const std::size_t stride = size >= 4096 ? 4 : 1;
-  std::size_t counts[256] = {};
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < size; i += stride, ++n) ++counts[bytes[i]];
-  // n·H = n·log2(n) − Σ c·log2(c)
-  double sum = 0;
-  for (std::size_t c : counts) {
-    if (c > 0) sum += static_cast<double>(c) * std::log2(static_cast<double>(c));
-  }
-  const double dn = static_cast<double>(n);
-  const double entropy_bits = dn * std::log2(dn) - sum;
-  return entropy_bits < stored_entropy_fraction * 8.0 * dn;
+  return PlaneEntropyBits(bytes, size) < stored_entropy_fraction * 8.0;
 }
 
 struct ChunkCompressor::Stream {

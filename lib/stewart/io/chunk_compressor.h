@@ -10,17 +10,39 @@
 // little-endian float64, which must be the in-memory double for the bytes
 // to be copied as they are.
 //
-// Where the speed comes from (callgrind, one 8 s step run, every sample
-// kept): HDF5's own pipeline at level 4 spent 70k instructions a sample in
-// zlib, a third of the whole closed loop. Shuffled float64 has two kinds of
-// byte planes: the sign/exponent/high-mantissa planes, which compress, and
-// the low-mantissa planes, near noise, on which deflate spends ~100
-// instructions a byte to save a few per cent. So a plane whose order-0
-// entropy is above 90 % of 8 bits a byte is stored (deflate level 0, a
-// copy inside the zlib stream) and the others are deflated at level 1.
-// On that run: 2.30 → 1.93 G instructions for the whole process (the trace
-// alone 619 → 243 M), for a file 3 % larger than level 4's (3.54 MB against
-// 3.44 MB; uncompressed 4.9 MB).
+// Where the speed comes from (callgrind, one 8 s step run with feedforward,
+// every sample kept, plant.method adams: 8001 samples). HDF5's own pipeline
+// at level 4 spent 70 k instructions a sample in zlib. Shuffled float64 has
+// two kinds of byte planes: the sign/exponent/high-mantissa planes, which
+// compress, and the low-mantissa planes, near noise, on which deflate spends
+// ~100 instructions a byte to save a few per cent. So a plane whose order-0
+// entropy is above a fraction of 8 bits a byte is stored (deflate level 0, a
+// copy inside the zlib stream) and the others are deflated at level 1 (with
+// the fraction 0.90, against HDF5's pipeline: the whole process 2.30 → 1.93
+// G instructions, BDF, for a file 3 % larger than level 4's).
+//
+// That fraction was 0.90 and is 0.80 (issue #16: the trace at most 15 % of
+// a traced run). Per sample: the whole process 215.1 k → 206.8 k
+// instructions, the trace (traced − untraced process) 36.6 k → 28.2 k, of
+// which zlib's deflate 23.9 k → 16.7 k; the trace's share of the run 17.0 %
+// → 13.7 % in instructions (11.2 % with BDF), about 19 % → 15 % in CPU time
+// (median over interleaved runs on a loaded machine; ±3 points). The
+// entropy estimate went from 2.5 k to 1.5 k by the same arithmetic on two
+// interleaved histograms and a log2 table (the same decisions, the same
+// bytes). Files: that run 3.60 → 3.80 MB (+5.3 %; uncompressed 5.5 MB),
+// experiments/step.yaml 6.89 → 7.27 MB, the seven experiments 68.9 → 72.2
+// MB (+4.8 %).
+//
+// Measured and not taken (the same run, trace instructions a sample and
+// file): Z_RLE 41.0 k, 4.04 MB and Z_HUFFMAN_ONLY 45.5 k, 4.19 MB for the
+// deflated planes (more instructions than level 1's matches on these
+// planes, which repeat from row to row; Z_RLE ~12 % less time); level 2
+// 35.8 k, 3.60 MB, level 4 43.7 k, level 6 49.2 k for 1 % smaller files;
+// fractions 0.85: 29.8 k, 3.76 MB, 0.75: 27.4 k, 3.84 MB, 0: 14.9 k, 5.57
+// MB; 2048 or 4096 rows a chunk: 27.9 k or 25.1 k at 3.73 or 3.75 MB on
+// this run, but over the seven experiments (69.0 / 68.8 MB) 10–20 % more
+// instructions and ~50 % more time than 0.80 at 1024 rows; zlib memLevel 6
+// and deflateTune: within 3 %.
 #pragma once
 
 #include <cstddef>
@@ -42,8 +64,8 @@ struct ChunkSettings {
   std::size_t chunk_rows = 1024;
   /// A byte plane (all of a chunk without shuffle) whose order-0 entropy is
   /// at least this fraction of 8 bits a byte is stored (level 0), not
-  /// deflated.
-  double stored_entropy_fraction = 0.90;
+  /// deflated (measurements above).
+  double stored_entropy_fraction = 0.80;
   /// Threads compressing the chunks of one run: 1, the run's own thread
   /// (the only value implemented; a sweep's runs compress in parallel).
   int threads = 1;
@@ -52,11 +74,15 @@ struct ChunkSettings {
 /// The settings of every trace file written.
 inline constexpr ChunkSettings kTraceChunks{};
 
-/// Whether a byte plane is worth deflating: its order-0 entropy, estimated
-/// from every 4th byte of planes of 4096 bytes and more (at least 1024
-/// samples of 256 values: the estimate of noise stays above 97 % of 8 bits),
-/// is below `stored_entropy_fraction` of 8 bits a byte. Planes under 256
-/// bytes always are.
+/// The order-0 entropy, in bits a byte, of every byte of a plane under 4096
+/// bytes and of every 4th byte of a larger one (at least 1024 samples of
+/// 256 values: the estimate of noise stays above 97 % of 8 bits). 0 for an
+/// empty plane.
+double PlaneEntropyBits(const unsigned char* bytes, std::size_t size);
+
+/// Whether a byte plane is worth deflating: its PlaneEntropyBits are below
+/// `stored_entropy_fraction` of 8 bits a byte. Planes under 256 bytes always
+/// are.
 bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
                          double stored_entropy_fraction);
 
