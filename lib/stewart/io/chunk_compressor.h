@@ -33,8 +33,9 @@
 // experiments/step.yaml 6.89 → 7.27 MB, the seven experiments 68.9 → 72.2
 // MB (+4.8 %).
 //
-// Measured and not taken (the same run, trace instructions a sample and
-// file): Z_RLE 41.0 k, 4.04 MB and Z_HUFFMAN_ONLY 45.5 k, 4.19 MB for the
+// Measured and not taken (the same run: the trace's instructions a sample,
+// its chunks compressed alone plus the rest of the trace, 7.2 k; the file):
+// Z_RLE 41.0 k, 4.04 MB and Z_HUFFMAN_ONLY 45.5 k, 4.19 MB for the
 // deflated planes (more instructions than level 1's matches on these
 // planes, which repeat from row to row; Z_RLE ~12 % less time); level 2
 // 35.8 k, 3.60 MB, level 4 43.7 k, level 6 49.2 k for 1 % smaller files;
@@ -42,7 +43,10 @@
 // MB; 2048 or 4096 rows a chunk: 27.9 k or 25.1 k at 3.73 or 3.75 MB on
 // this run, but over the seven experiments (69.0 / 68.8 MB) 10–20 % more
 // instructions and ~50 % more time than 0.80 at 1024 rows; zlib memLevel 6
-// and deflateTune: within 3 %.
+// and deflateTune: within 3 %. A second, compressing thread (threads 2)
+// would take the 21 k of compression off the run's thread, so off a --jobs 1
+// run's wall time on an idle core, but not off the process's CPU time: not
+// implemented.
 #pragma once
 
 #include <cstddef>
