@@ -195,7 +195,7 @@ TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
   EXPECT_EQ(find("platform.mass").default_value, "1.5");
   EXPECT_EQ(find("platform.mass").unit, "kg");
   EXPECT_EQ(find("controller.poles").default_value, "[-2.0, -3.0]");
-  EXPECT_EQ(find("plant.method").default_value, "bdf");
+  EXPECT_EQ(find("plant.method").default_value, "adams");
   EXPECT_EQ(find("force.off").default_value, "4.0");
   EXPECT_EQ(find("estimator.initial_std.point").default_value, "null");
   EXPECT_EQ(find("force.point.radius").default_value, "0.4");

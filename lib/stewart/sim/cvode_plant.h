@@ -20,10 +20,15 @@ namespace stewart {
 struct PlantOptions {
   /// kBdf: variable-order BDF with Newton iterations on a dense direct linear
   /// solver (LU with partial pivoting) and the exact Jacobian; robust if the
-  /// dynamics turn stiff. kAdams: Adams–Moulton with fixed-point iterations,
-  /// no Jacobian; cheaper per step on this non-stiff system.
+  /// dynamics turn stiff. kAdams (the default): Adams–Moulton with fixed-point
+  /// iterations, no Jacobian. The closed loop is not stiff at the paper's
+  /// poles: against a fixed-step RK4 reference (Δt/1000) over the paper's
+  /// scenarios Adams is 3–4× more accurate than BDF at the same tolerances
+  /// (one-sample max |Δq| 6.5e-9 against 1.9e-8 on the step without
+  /// feedforward) at half the plant's cost (bench/plant_accuracy.cc,
+  /// doc/model.md "Integration"). BDF stays one key away: plant.method: bdf.
   enum class Method { kBdf, kAdams };
-  Method method = Method::kBdf;
+  Method method = Method::kAdams;
   double rtol = 1e-8;       // relative tolerance, dimensionless
   double atol = 1e-10;      // absolute tolerance, in the units of each state component
   int max_steps = 100000;   // max internal steps within one integration piece
