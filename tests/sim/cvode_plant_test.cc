@@ -437,3 +437,36 @@ TEST(PlantReset, RestartsAndMoves) {
 
 }  // namespace
 }  // namespace stewart
+
+namespace stewart {
+namespace {
+
+// Every field takes part in the sum (distinct powers of two, so a field
+// added twice, dropped or added into another shows as a wrong total).
+TEST(IntegratorCountersTest, SumAddsEveryFieldOnce) {
+  IntegratorCounters a, b;
+  long bit = 1;
+  for (long* f : {&a.steps, &a.rhs_evals, &a.linear_solver_setups, &a.error_test_fails,
+                  &a.nonlinear_iterations, &a.nonlinear_conv_fails, &a.jacobian_evals,
+                  &a.reinits}) {
+    *f = bit;
+    bit *= 2;
+  }
+  for (long* f : {&b.steps, &b.rhs_evals, &b.linear_solver_setups, &b.error_test_fails,
+                  &b.nonlinear_iterations, &b.nonlinear_conv_fails, &b.jacobian_evals,
+                  &b.reinits}) {
+    *f = bit;
+    bit *= 2;
+  }
+  a += b;
+  const auto named = a.Named();
+  ASSERT_EQ(named.size(), 8u);
+  long expected = 1 + 256;  // field i holds 2^i + 2^(i+8)
+  for (const auto& [name, value] : named) {
+    EXPECT_EQ(value, expected) << name;
+    expected *= 2;
+  }
+}
+
+}  // namespace
+}  // namespace stewart

@@ -26,7 +26,7 @@ struct PlantOptions {
   /// scenarios Adams is 3–4× more accurate than BDF at the same tolerances
   /// (one-sample max |Δq| 6.5e-9 against 1.9e-8 on the step without
   /// feedforward) at half the plant's cost (bench/plant_accuracy.cc,
-  /// doc/model.md "Integration"). BDF stays one key away: plant.method: bdf.
+  /// doc/model.md "Sampling, plant and noise"). BDF stays one key away: plant.method: bdf.
   enum class Method { kBdf, kAdams };
   Method method = Method::kAdams;
   double rtol = 1e-8;       // relative tolerance, dimensionless
@@ -66,6 +66,19 @@ struct IntegratorCounters {
   long nonlinear_conv_fails = 0;
   long jacobian_evals = 0;        // BDF only
   long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
+
+  /// Field-by-field sum (integration pieces add up to a run).
+  IntegratorCounters& operator+=(const IntegratorCounters& o) {
+    steps += o.steps;
+    rhs_evals += o.rhs_evals;
+    linear_solver_setups += o.linear_solver_setups;
+    error_test_fails += o.error_test_fails;
+    nonlinear_iterations += o.nonlinear_iterations;
+    nonlinear_conv_fails += o.nonlinear_conv_fails;
+    jacobian_evals += o.jacobian_evals;
+    reinits += o.reinits;
+    return *this;
+  }
 
   /// (name, value) in the order of the HDF5 `metrics` group.
   std::vector<std::pair<std::string, long>> Named() const {

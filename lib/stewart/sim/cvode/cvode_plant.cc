@@ -295,14 +295,7 @@ struct CvodePlant::Impl {
   }
 
   void AccumulateCounters() {
-    const IntegratorCounters c = ReadCounters();
-    totals.steps += c.steps;
-    totals.rhs_evals += c.rhs_evals;
-    totals.linear_solver_setups += c.linear_solver_setups;
-    totals.error_test_fails += c.error_test_fails;
-    totals.nonlinear_iterations += c.nonlinear_iterations;
-    totals.nonlinear_conv_fails += c.nonlinear_conv_fails;
-    totals.jacobian_evals += c.jacobian_evals;
+    totals += ReadCounters();  // its reinits are 0: they are counted in totals
   }
 
   PlantStatus Failure(int flag, std::string flag_name, double t_reached) {
@@ -456,16 +449,8 @@ const PlantOptions& CvodePlant::options() const { return impl_->options; }
 const PlatformModel& CvodePlant::model() const { return impl_->model; }
 
 IntegratorCounters CvodePlant::counters() const {
-  IntegratorCounters c = impl_->ReadCounters();  // since the last ReInit
-  const IntegratorCounters& t = impl_->totals;
-  c.steps += t.steps;
-  c.rhs_evals += t.rhs_evals;
-  c.linear_solver_setups += t.linear_solver_setups;
-  c.error_test_fails += t.error_test_fails;
-  c.nonlinear_iterations += t.nonlinear_iterations;
-  c.nonlinear_conv_fails += t.nonlinear_conv_fails;
-  c.jacobian_evals += t.jacobian_evals;
-  c.reinits = t.reinits;
+  IntegratorCounters c = impl_->ReadCounters();  // since the last ReInit (reinits 0)
+  c += impl_->totals;
   return c;
 }
 
