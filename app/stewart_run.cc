@@ -25,6 +25,7 @@
 #include "stewart/experiment/show.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/model/status.h"
 #include "stewart/version.h"
 
 namespace {
@@ -97,6 +98,7 @@ void PrintWarnings(const stewart::ExperimentSpec& spec) {
 
 // Without a sweep as in a sweep, every run runs (a numerical failure ends
 // that run only), each failure is reported on stderr, the file is written
+// with the failed runs' traces kept up to the failure and marked "failed",
 // and the exit code is 3 if any run failed; the closing line says how many.
 int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunArguments args) {
   std::optional<stewart::Shard> shard;
@@ -129,10 +131,9 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
   if (outcome.interrupted) return 128 + g_signal.load();
   std::size_t failed = 0;
   for (const stewart::RunOutcome& run : outcome.runs) {
-    if (run.status.ok) continue;
-    std::cerr << "stewart-run: " << spec_path << ": run '" << run.name << "' failed at t = "
-              << run.status.time << " s: " << run.status.quantity << ": " << run.status.message
-              << "\n";
+    if (run.status.ok()) continue;
+    std::cerr << "stewart-run: " << spec_path << ": run '" << run.name << "' "
+              << stewart::FormatStatus(run.status) << "\n";
     ++failed;
   }
   if (!args.quiet) {

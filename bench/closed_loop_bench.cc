@@ -45,11 +45,11 @@ class Loop {
   bool Step() {
     const double dt = config_.sample_period;
     const double t1 = static_cast<double>(k_ + 1) * dt;
-    if (!plant_.Advance(t1, u_, load_).ok) return false;
+    if (!plant_.Advance(t1, u_, load_).ok()) return false;
     ++k_;
     y_ = sensors_.Measure(plant_.state(), load_.point(t1));
     if (!ekf_->Predict(u_, dt)) return false;
-    if (!ekf_->Update(y_).ok) return false;
+    if (!ekf_->Update(y_).status.ok()) return false;
     Control();
     return true;
   }
@@ -184,7 +184,7 @@ void BM_Scenario(benchmark::State& st, const std::string& name, Sink sink) {
     } else {
       result = RunClosedLoop(config, sink == Sink::kMetrics ? &metrics : nullptr);
     }
-    if (!result.status.ok) return st.SkipWithError(result.status.message.c_str());
+    if (!result.status.ok()) return st.SkipWithError(result.status.message.c_str());
     samples = result.samples;
     benchmark::DoNotOptimize(metrics.Result());
   }

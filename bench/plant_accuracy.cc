@@ -180,8 +180,8 @@ std::vector<Vector12d> Replay(const PlatformModel& model, const Method& method,
   const double cpu0 = CpuSeconds();
   for (size_t k = 0; k + 1 < run.size(); ++k) {
     plant.Reset(run[k].chi, run[k].t);
-    const PlantStatus status = plant.Advance(run[k + 1].t, run[k].u, load);
-    if (!status.ok) std::cout << method.name << " failed at t = " << run[k].t << "\n";
+    const Status status = plant.Advance(run[k + 1].t, run[k].u, load);
+    if (!status.ok()) std::cout << method.name << " failed at t = " << run[k].t << "\n";
     end[k] = plant.state();
   }
   const double samples = static_cast<double>(end.size());
@@ -261,7 +261,7 @@ WholeRun RunWith(const ScenarioConfig& base, const PlantOptions& plant) {
   const double cpu0 = CpuSeconds();
   const ClosedLoopResult result = RunClosedLoop(config, &recorder);
   const double cpu_us = 1e6 * (CpuSeconds() - cpu0) / static_cast<double>(result.samples);
-  if (!result.status.ok) std::cout << "run failed: " << result.status.message << "\n";
+  if (!result.status.ok()) std::cout << "run failed: " << result.status.message << "\n";
   return {recorder.samples(), recorder.metrics(), cpu_us};
 }
 
@@ -306,7 +306,7 @@ void Study(const std::string& name) {
   std::cout << "\n## " << name << " (recorded with plant.method bdf, rtol "
             << FormatNumber(config.plant.rtol) << ", atol " << FormatNumber(config.plant.atol)
             << ": " << result.samples << " samples)\n";
-  if (!result.status.ok) std::cout << "run failed: " << result.status.message << "\n";
+  if (!result.status.ok()) std::cout << "run failed: " << result.status.message << "\n";
   OneSampleStudy(config, recorder.samples());
   WholeRunStudy(config);
 }

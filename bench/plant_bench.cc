@@ -45,7 +45,7 @@ void BM_PlantSample(benchmark::State& bench_state, PlantOptions::Method method) 
     // Restart from the same state each time so every sample costs the same;
     // Reset only copies the state (Advance does the CVODE re-init anyway).
     plant.Reset(chi0, 0);
-    PlantStatus status = plant.Advance(kSample, u0, load);
+    Status status = plant.Advance(kSample, u0, load);
     benchmark::DoNotOptimize(status);
     benchmark::DoNotOptimize(plant.state().data());
   }

@@ -54,7 +54,7 @@ struct Run {
       Run r{PaperScenario("step-with-feedforward"), {}};
       Recorder recorder;
       const ClosedLoopResult result = RunClosedLoop(r.config, &recorder);
-      if (!result.status.ok)
+      if (!result.status.ok())
         std::fprintf(stderr, "run failed: %s\n", result.status.message.c_str());
       r.samples = std::move(recorder.samples);
       return r;
@@ -80,7 +80,7 @@ void BM_Plant(benchmark::State& st, PlantOptions::Method method) {
   for (auto _ : st) {
     for (size_t k = 0; k + 1 < run.samples.size(); ++k) {
       plant.Reset(run.samples[k].chi, run.samples[k].t);
-      benchmark::DoNotOptimize(plant.Advance(run.samples[k + 1].t, run.samples[k].u, load).ok);
+      benchmark::DoNotOptimize(plant.Advance(run.samples[k + 1].t, run.samples[k].u, load).ok());
     }
   }
   PerSample(st, run.samples.size() - 1);
@@ -170,7 +170,7 @@ void BM_Trace(benchmark::State& st) {
     TraceFile file(path, /*overwrite=*/true, "step", "bench");
     std::unique_ptr<RunWriter> writer = file.BeginRun("with-feedforward", "", 1, 1);
     for (const Sample& s : run.samples) writer->OnSample(s);
-    writer->Finish(metrics, counters, RunStatus{});
+    writer->Finish(metrics, counters, Status{});
     file.Commit();
   }
   std::remove(path.c_str());

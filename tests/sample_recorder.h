@@ -21,7 +21,7 @@ class SampleRecorder : public SampleSink {
 inline std::vector<Sample> RunAndRecord(const ScenarioConfig& config) {
   SampleRecorder recorder;
   const ClosedLoopResult result = RunClosedLoop(config, &recorder);
-  EXPECT_TRUE(result.status.ok) << result.status.message;
+  EXPECT_TRUE(result.status.ok()) << result.status.message;
   return recorder.samples;
 }
 

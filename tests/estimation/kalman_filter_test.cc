@@ -143,7 +143,7 @@ TEST(KalmanFilterLinear, EqualsTextbookKalmanFilterStepForStep) {
     const LinearEkf::UpdateResult result = ekf.Update(y);
     const Vector2 nu_expected = y - p.model.H * kf.x;
     const double nis_expected = kf.Update(p, y);
-    ASSERT_TRUE(result.ok) << "step " << k;
+    ASSERT_TRUE(result.status.ok()) << "step " << k;
     EXPECT_TRUE(MatrixNear(result.innovation, nu_expected, kTextbookTol, Compare::kRelative));
     EXPECT_NEAR(result.nis, nis_expected, kTextbookTol * std::max(1.0, nis_expected)) << "step " << k;
     ASSERT_TRUE(MatrixNear(ekf.state(), kf.x, kTextbookTol, Compare::kRelative)) << "step " << k;
@@ -185,7 +185,7 @@ TEST(KalmanFilterLinear, NisIsChiSquareOnAverage) {
       ASSERT_TRUE(ekf.Predict(u, 1e-3));
     }
     const auto result = ekf.Update(p.model.H * x_true + Lr * Vector2(n(gen), n(gen)));
-    ASSERT_TRUE(result.ok);
+    ASSERT_TRUE(result.status.ok());
     nis_sum += result.nis;
   }
   EXPECT_NEAR(nis_sum / kSamples, 2.0, kMeanTol);
@@ -200,13 +200,13 @@ TEST(KalmanFilterUpdate, NonFiniteMeasurementIsRejectedAndLeavesStateUnchanged) 
   for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
                            std::numeric_limits<double>::infinity()}) {
     const auto result = ekf.Update(Vector2(0.5, bad));
-    EXPECT_FALSE(result.ok);
+    EXPECT_FALSE(result.status.ok());
     EXPECT_TRUE(std::isnan(result.nis));
     EXPECT_TRUE(MatrixNear(ekf.state(), x_before, 0.0));
     EXPECT_TRUE(MatrixNear(ekf.covariance(), P_before, 0.0));
   }
   // The filter is still usable afterwards.
-  EXPECT_TRUE(ekf.Update(Vector2(0.5, 0.25)).ok);
+  EXPECT_TRUE(ekf.Update(Vector2(0.5, 0.25)).status.ok());
   EXPECT_FALSE(MatrixNear(ekf.state(), x_before, 0.0));
 }
 
@@ -215,7 +215,7 @@ TEST(KalmanFilterUpdate, NonFiniteJacobianIsRejectedAndLeavesStateUnchanged) {
   p.model.poison_jacobian = true;
   LinearEkf ekf(p.model, p.x0, p.P0, p.Q, p.R);
   const auto result = ekf.Update(Vector2(0.1, 0.2));
-  EXPECT_FALSE(result.ok);
+  EXPECT_FALSE(result.status.ok());
   EXPECT_TRUE(MatrixNear(ekf.state(), p.x0, 0.0));
   EXPECT_TRUE(MatrixNear(ekf.covariance(), p.P0, 0.0));
 }

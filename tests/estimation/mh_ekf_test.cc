@@ -53,7 +53,7 @@ class ScalarHypothesis : public Hypothesis<double, double> {
   bool Predict(const double& u, double dt) override { return ekf_.Predict(u, dt); }
   HypothesisUpdate Update(const double& z) override {
     const auto res = ekf_.Update(Vec1(z));
-    return {res.ok, LogGaussian<1>(res.innovation, res.innovation_covariance)};
+    return {res.status.ok(), LogGaussian<1>(res.innovation, res.innovation_covariance)};
   }
   HypothesisMoments Moments() const override {
     HypothesisMoments m;
@@ -195,8 +195,8 @@ TEST(MhEkf, NoForceHypothesisEqualsTheEkfMotionBlockWithZeroForce) {
     const Vector9d y = sim.Measure(chi, Vector3d(0.1, 0, 0));
     ASSERT_TRUE(ekf.Predict(drive.Input(k), 1e-3));
     ASSERT_TRUE(h0.Predict(drive.Input(k), 1e-3));
-    ASSERT_TRUE(ekf.Update(y).ok);
-    ASSERT_TRUE(h0.Update(y.head<6>()).ok);
+    ASSERT_TRUE(ekf.Update(y).status.ok());
+    ASSERT_TRUE(h0.Update(y.head<6>()).status.ok());
     EXPECT_EQ(ekf.state().segment<3>(state::kForce), Vector3d::Zero());
     // 1e-12 relative: the same equations, products with the f and r blocks'
     // exact zeros in another summation order.
@@ -261,7 +261,7 @@ TEST(PointAxes, RunsWithoutForceStayConsistentAndBoundedOverAMinute) {
       config.sensors.point_axes = axes;
       ConsistencySink sink(axes);
       const ClosedLoopResult r = RunClosedLoop(config, &sink);
-      ASSERT_TRUE(r.status.ok) << r.status.message;
+      ASSERT_TRUE(r.status.ok()) << r.status.message;
       EXPECT_TRUE(sink.finite);
       // The time-averaged NEES of the 12 motion states within the 95% band
       // of one χ²(12) draw, [4.404, 23.337] (the average of correlated

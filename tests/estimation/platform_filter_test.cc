@@ -334,7 +334,7 @@ TEST(PlatformFilter, StaysAtHomeAtRestWithExactMeasurements) {
       ASSERT_TRUE(ekf.Predict(u, kDt));
     }
     const auto result = ekf.Update(y);
-    ASSERT_TRUE(result.ok) << "step " << k;
+    ASSERT_TRUE(result.status.ok()) << "step " << k;
     EXPECT_TRUE(MatrixNear(ekf.state().segment<6>(state::kPose), truth.segment<6>(state::kPose),
                            kPoseTol))
         << "step " << k;
@@ -381,7 +381,7 @@ TEST(PlatformFilter, EstimatesConstantExternalForceFromNoisyMeasurements) {
       y = measure();
       ASSERT_TRUE(ekf.Predict(u, kDt));
     }
-    ASSERT_TRUE(ekf.Update(y).ok) << "step " << k;
+    ASSERT_TRUE(ekf.Update(y).status.ok()) << "step " << k;
   }
   const Vector3d f_err = ekf.state().segment<3>(state::kForce) - f;
   for (int i = 0; i < 3; ++i) {

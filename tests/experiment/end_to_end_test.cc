@@ -41,7 +41,7 @@ TEST_P(EndToEnd, FileMetricsEqualTheLibrarys) {
   for (const RunSpec& run : spec.runs) {
     ClosedLoopResult result;
     const Metrics library = ComputeMetrics(run.config, &result);
-    ASSERT_TRUE(result.status.ok) << result.status.message;
+    ASSERT_TRUE(result.status.ok()) << result.status.message;
     for (const auto& [name, value] : library.Named()) {
       ExpectSameMetric(run.name + "/" + name,
                        reader.ReadScalar(run.name + "/metrics/" + name), value);

@@ -272,7 +272,7 @@ TEST_F(SweepTest, FailedPointIsMarkedAndTheOthersRun) {
   for (std::size_t i = 0; i < 4; ++i) {
     const RunSpec& run = spec.runs[i];
     const bool ok = i < 2;
-    EXPECT_EQ(outcome.runs[i].status.ok, ok) << run.name;
+    EXPECT_EQ(outcome.runs[i].status.ok(), ok) << run.name;
     EXPECT_EQ(reader.ReadStringAttribute(run.name, "status"), ok ? "ok" : "failed");
     EXPECT_EQ(summary.integer_columns[0], "plant.max_steps");
     EXPECT_EQ(summary.integers[i][3], ok ? 1 : 0);  // status_ok (after max_steps, seed, index)
@@ -284,7 +284,7 @@ TEST_F(SweepTest, FailedPointIsMarkedAndTheOthersRun) {
       EXPECT_TRUE(SameBits(reader.ReadScalar(run.name + "/metrics/peak_z"), metrics.peak_z));
       EXPECT_EQ(reader.ReadShape(run.name + "/t")[0], 301u);
     } else {
-      EXPECT_EQ(outcome.runs[i].status.quantity, "plant");
+      EXPECT_EQ(outcome.runs[i].status.reason, StopReason::kPlant);
       EXPECT_LT(outcome.runs[i].status.time, 1e-3);
       EXPECT_EQ(reader.ReadStringAttribute(run.name, "status_quantity"), "plant");
     }
@@ -302,10 +302,10 @@ TEST_F(SweepTest, WithoutSweepAFailedRunIsKeptAndTheOthersCarryOn) {
   ASSERT_EQ(outcome.runs.size(), 3u);
   std::size_t failed = 0;
   for (const RunOutcome& run : outcome.runs) {
-    if (run.status.ok) continue;
+    if (run.status.ok()) continue;
     ++failed;
     EXPECT_EQ(run.name, "b");
-    EXPECT_EQ(run.status.quantity, "plant");
+    EXPECT_EQ(run.status.reason, StopReason::kPlant);
   }
   EXPECT_EQ(failed, 1u);
   const TraceReader reader(Path("nf.h5"));

@@ -124,7 +124,7 @@ TEST_F(Hdf5Test, NeesAndModeProbabilities) {
       s.mode_probability << 1 - 0.01 * k, 0.01 * k;
       mh->OnSample(s);
     }
-    mh->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    mh->Finish(MakeMetrics(), MakeCounters(), Status{});
     WriteRun(&file, "ekf", kRows, 1);
     file.Commit();
   }
@@ -154,7 +154,7 @@ TEST_F(Hdf5Test, KeepsEveryTenthSampleInNestedGroups) {
     for (long k = 0; k < kSamples; ++k) run->OnSample(MakeSample(k));
     EXPECT_EQ(run->rows(), kSamples / 10);
     EXPECT_EQ(run->group(), "circle/3");
-    run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    run->Finish(MakeMetrics(), MakeCounters(), Status{});
     WriteRun(&file, "circle/4", 25, 10);  // 3 rows: k = 0, 10, 20
     file.Commit();
   }
@@ -180,14 +180,13 @@ TEST_F(Hdf5Test, FailedStatusIsRecorded) {
   const std::string path = Path("trace.h5");
   {
     TraceFile file(path, false, "failures", kVersion);
-    RunStatus with_message;
-    with_message.ok = false;
+    Status with_message;
     with_message.time = 1.5;
-    with_message.quantity = "plant";
+    with_message.reason = StopReason::kPlant;
     with_message.message = "CV_TOO_MUCH_WORK at t = 1.5 s";
     WriteRun(&file, "a", 20, 1, with_message);
-    RunStatus without_message = with_message;
-    without_message.quantity = "filter";
+    Status without_message = with_message;
+    without_message.reason = StopReason::kFilter;
     without_message.message.clear();
     WriteRun(&file, "b", 20, 1, without_message);
     without_message.time = 1.9730000000000001;  // printed to 6 digits
@@ -220,7 +219,7 @@ TEST_F(Hdf5Test, UnfinishedRunsAreFlushedAndMarkedIncomplete) {
   }
   // The writer outlived its file: it refuses further samples.
   EXPECT_THROW(live->OnSample(MakeSample(30)), OutputError);
-  EXPECT_THROW(live->Finish(MakeMetrics(), MakeCounters(), RunStatus{}), OutputError);
+  EXPECT_THROW(live->Finish(MakeMetrics(), MakeCounters(), Status{}), OutputError);
   live.reset();
 
   TraceReader reader(path);
@@ -243,7 +242,7 @@ TEST_F(Hdf5Test, LargeSpecAttribute) {
   {
     TraceFile file(path, false, "big", kVersion);
     auto run = file.BeginRun("run", yaml, 1u, 1);
-    run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    run->Finish(MakeMetrics(), MakeCounters(), Status{});
     file.Commit();
   }
   EXPECT_EQ(TraceReader(path).ReadStringAttribute("run", "spec"), yaml);
@@ -264,7 +263,7 @@ TEST_F(Hdf5Test, ConstantTraceIsCompressed) {
       s.index = k;
       run->OnSample(s);
     }
-    run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    run->Finish(MakeMetrics(), MakeCounters(), Status{});
     file.Commit();
   }
   EXPECT_LT(fs::file_size(path), kBoundBytes);
@@ -310,7 +309,7 @@ TEST_F(Hdf5Test, MixedEntropyChunksRoundTripExactly) {
       written.push_back(s);
       run->OnSample(s);
     }
-    run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+    run->Finish(MakeMetrics(), MakeCounters(), Status{});
     file.Commit();
   }
   TraceReader reader(path);

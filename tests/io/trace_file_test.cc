@@ -194,9 +194,9 @@ TEST_F(Hdf5Test, BadRunsAndMisuse) {
     EXPECT_THAT(e.what(), HasSubstr("is not a group"));
   }
   run->OnSample(MakeSample(0));
-  run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+  run->Finish(MakeMetrics(), MakeCounters(), Status{});
   EXPECT_THROW(run->OnSample(MakeSample(1)), std::logic_error);
-  EXPECT_THROW(run->Finish(MakeMetrics(), MakeCounters(), RunStatus{}), std::logic_error);
+  EXPECT_THROW(run->Finish(MakeMetrics(), MakeCounters(), Status{}), std::logic_error);
   file.Commit();
 }
 
@@ -345,7 +345,7 @@ bool FillDiskScenario(const std::string& path, long samples_per_run, int max_run
     for (int j = 0; j < max_runs; ++j) {
       auto run = file.BeginRun("run/" + std::to_string(j), "", 0u, 1);
       for (long k = 0; k < samples_per_run; ++k) run->OnSample(NoisySample(k, &rng));
-      run->Finish(MakeMetrics(), MakeCounters(), RunStatus{});
+      run->Finish(MakeMetrics(), MakeCounters(), Status{});
     }
     file.Commit();
   } catch (const OutputError& e) {

@@ -107,7 +107,7 @@ inline void WriteText(const std::string& path, const std::string& text) {
 
 // Writes `samples` samples to run `group` of `file`, keeping every `every`-th.
 inline void WriteRun(TraceFile* file, const std::string& group, long samples, int every,
-                     const RunStatus& status = RunStatus{}) {
+                     const Status& status = Status{}) {
   auto run = file->BeginRun(group, "name: " + group + "\n", 42u, every);
   for (long k = 0; k < samples; ++k) run->OnSample(MakeSample(k));
   run->Finish(MakeMetrics(), MakeCounters(), status);

@@ -101,7 +101,7 @@ TEST(ForwardKinematics, InvertsInverseKinematicsOnRandomPoses) {
     const Vector6d q = RandomPose(gen);
     const ForwardKinematicsResult fk =
         SolveForwardKinematics(model, CalcLegLengths(model, q), model.home());
-    ASSERT_TRUE(fk.converged) << fk.message;
+    ASSERT_TRUE(fk.status.ok()) << fk.status.message;
     EXPECT_LT(fk.iterations, 20);
     EXPECT_LE(fk.residual, 1e-13);
     EXPECT_TRUE(MatrixNear(fk.q, q, kTol));
@@ -114,9 +114,9 @@ TEST(ForwardKinematics, ReportsNonConvergenceForUnreachableLengths) {
   lengths(0) = 0.05;  // leg 1 far shorter than its neighbours allow
   lengths(3) = 3.0;
   const ForwardKinematicsResult fk = SolveForwardKinematics(model, lengths, model.home());
-  EXPECT_FALSE(fk.converged);
+  EXPECT_EQ(fk.status.reason, StopReason::kPose);
   EXPECT_GT(fk.residual, 1e-3);
-  EXPECT_FALSE(fk.message.empty());
+  EXPECT_FALSE(fk.status.message.empty());
 }
 
 TEST(PlatformModel, DefaultsAreTheReferencePlatform) {

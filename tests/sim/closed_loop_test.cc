@@ -67,7 +67,7 @@ const ScenarioRun& Scenario(const std::string& name) {
 }
 
 void ExpectHealthy(const ScenarioRun& run, long expected_samples) {
-  ASSERT_TRUE(run.result.status.ok) << run.result.status.message;
+  ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
   EXPECT_EQ(run.result.samples, expected_samples);
   EXPECT_EQ(run.recorder.samples, expected_samples);
   // P symmetric (the filter symmetrises after each update: exactly 0) and

@@ -156,8 +156,8 @@ TEST(PlantHover, StaysAtHomeForTenSeconds) {
   double max_hold_error = 0, max_envelope_ratio = 0;
   for (int k = 1; k <= kSamples; ++k) {
     const double t = k * kSample;
-    const PlantStatus status = plant.Advance(t, u0, none);
-    ASSERT_TRUE(status.ok) << status.flag_name << ": " << status.message;
+    const Status status = plant.Advance(t, u0, none);
+    ASSERT_TRUE(status.ok()) << status.message;
     const double error = (plant.state().head<6>() - model.home()).cwiseAbs().maxCoeff();
     if (t <= kHoldTime) max_hold_error = std::max(max_hold_error, error);
     const double envelope = residual / (lambda * lambda) * (std::cosh(lambda * t) - 1);
@@ -181,8 +181,8 @@ TEST(PlantForce, InitialAccelerationIsNewtonEuler) {
     const Vector6d u0 = CalcHoverForces(model, model.home());
     const Vector3d f(1, -0.5, 7), r(0.1, 0, 0);
     CvodePlant plant(model, TightOptions(method), HomeAtRest(model), 0);
-    const PlantStatus status = plant.Advance(kH, u0, ConstantLoad(f, r));
-    ASSERT_TRUE(status.ok) << status.flag_name << ": " << status.message;
+    const Status status = plant.Advance(kH, u0, ConstantLoad(f, r));
+    ASSERT_TRUE(status.ok()) << status.message;
     const Vector3d accel = plant.state().segment<3>(state::kVelocity) / kH;
     const Vector3d alpha = plant.state().segment<3>(state::kAngularVelocity) / kH;
     EXPECT_TRUE(MatrixNear(accel, f / model.mass(), kDifferenceTol));
@@ -216,8 +216,8 @@ TEST(PlantConservation, FreeRigidBodyKeepsEnergyAndAngularMomentum) {
     const ExternalLoad none = ExternalLoad::None();
     double max_energy_drift = 0, max_momentum_drift = 0, max_pitch = 0, max_wobble = 0;
     for (int k = 1; k <= 10000; ++k) {
-      const PlantStatus status = plant.Advance(k * kSample, Vector6d::Zero(), none);
-      ASSERT_TRUE(status.ok) << status.flag_name << ": " << status.message;
+      const Status status = plant.Advance(k * kSample, Vector6d::Zero(), none);
+      ASSERT_TRUE(status.ok()) << status.message;
       const Vector12d& chi = plant.state();
       max_energy_drift =
           std::max(max_energy_drift, std::abs(CalcKineticEnergy(model, chi) - energy0) / energy0);
@@ -254,8 +254,8 @@ void ExpectAgreesWithRk4(Method method) {
   for (int k = 0; k < 1000; ++k) {
     const double t_a = k * kSample, t_b = (k + 1) * kSample;
     const Vector6d u = PerturbedInput(u0, t_a);
-    const PlantStatus status = plant.Advance(t_b, u, load);
-    ASSERT_TRUE(status.ok) << status.flag_name << ": " << status.message;
+    const Status status = plant.Advance(t_b, u, load);
+    ASSERT_TRUE(status.ok()) << status.message;
     reference = Rk4(model, reference, u, load, t_a, t_b, kRk4StepsPerSample);
   }
   EXPECT_TRUE(MatrixNear(plant.state(), reference, kAgreementTol));
@@ -276,9 +276,9 @@ TEST(PlantAccuracy, ManySamplesEqualOneLongAdvance) {
   const ExternalLoad load = MovingLoad();
   for (Method method : {Method::kBdf, Method::kAdams}) {
     CvodePlant sampled(model, TightOptions(method), HomeAtRest(model), 0);
-    for (int k = 1; k <= 1000; ++k) ASSERT_TRUE(sampled.Advance(k * kSample, u, load).ok);
+    for (int k = 1; k <= 1000; ++k) ASSERT_TRUE(sampled.Advance(k * kSample, u, load).ok());
     CvodePlant single(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(single.Advance(1.0, u, load).ok);
+    ASSERT_TRUE(single.Advance(1.0, u, load).ok());
     EXPECT_TRUE(MatrixNear(sampled.state(), single.state(), kAgreementTol));
     EXPECT_EQ(sampled.counters().reinits, 1000);
     EXPECT_EQ(single.counters().reinits, 1);
@@ -301,10 +301,10 @@ TEST(PlantDiscontinuity, SplitsAtAJumpInsideTheInterval) {
   const ExternalLoad load = StepLoad(kJump, Vector3d(0, 0, 0), Vector3d(3, -2, 5));
   for (Method method : {Method::kBdf, Method::kAdams}) {
     CvodePlant one(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(one.Advance(0.01, u0, load).ok);
+    ASSERT_TRUE(one.Advance(0.01, u0, load).ok());
     CvodePlant two(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(two.Advance(kJump, u0, load).ok);
-    ASSERT_TRUE(two.Advance(0.01, u0, load).ok);
+    ASSERT_TRUE(two.Advance(kJump, u0, load).ok());
+    ASSERT_TRUE(two.Advance(0.01, u0, load).ok());
     EXPECT_TRUE(MatrixNear(one.state(), two.state(), kSplitTol));
     EXPECT_EQ(one.counters().reinits, 2);  // one Advance + one split
     EXPECT_EQ(two.counters().reinits, 2);  // two Advance calls, no split
@@ -318,10 +318,10 @@ TEST(PlantDiscontinuity, SplitsAtAJumpInsideTheInterval) {
 
     // A piece ending at the jump never sees the value after it.
     CvodePlant before(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(before.Advance(kJump, u0, ConstantLoad(Vector3d::Zero(), Vector3d(0.1, 0, 0))).ok);
+    ASSERT_TRUE(before.Advance(kJump, u0, ConstantLoad(Vector3d::Zero(), Vector3d(0.1, 0, 0))).ok());
     constexpr double kIdenticalTol = 0;  // the same arithmetic on the same values
     CvodePlant stepped(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(stepped.Advance(kJump, u0, load).ok);
+    ASSERT_TRUE(stepped.Advance(kJump, u0, load).ok());
     EXPECT_TRUE(MatrixNear(stepped.state(), before.state(), kIdenticalTol));
   }
 }
@@ -333,15 +333,16 @@ TEST(PlantFailure, TooMuchWorkIsAStatusAndPrintsNothing) {
   options.max_steps = 1;
   CvodePlant plant(model, options, HomeAtRest(model), 0);
   testing::internal::CaptureStderr();
-  const PlantStatus status = plant.Advance(10.0, u0, MovingLoad());
+  const Status status = plant.Advance(10.0, u0, MovingLoad());
   const std::string printed = testing::internal::GetCapturedStderr();
-  EXPECT_FALSE(status.ok);
-  EXPECT_EQ(status.flag_name, "CV_TOO_MUCH_WORK");
-  EXPECT_LT(status.flag, 0);
+  EXPECT_EQ(status.reason, StopReason::kPlant);
+  // "FLAG: CVODE's message", FLAG CVODE's name of its return flag.
+  const std::string flag = "CV_TOO_MUCH_WORK: ";
+  EXPECT_EQ(status.message.substr(0, flag.size()), flag) << status.message;
+  EXPECT_GT(status.message.size(), flag.size()) << status.message;
   EXPECT_GT(status.time, 0.0);
   EXPECT_LT(status.time, 10.0);
   EXPECT_EQ(plant.time(), status.time);
-  EXPECT_FALSE(status.message.empty());
   EXPECT_TRUE(plant.state().allFinite());
   EXPECT_EQ(printed, "");
 }
@@ -353,17 +354,18 @@ TEST(PlantFailure, NonFiniteInputIsAStatus) {
     u(2) = std::nan("");
     CvodePlant plant(model, DefaultOptions(method), HomeAtRest(model), 0);
     testing::internal::CaptureStderr();
-    const PlantStatus status = plant.Advance(kSample, u, ExternalLoad::None());
+    const Status status = plant.Advance(kSample, u, ExternalLoad::None());
     const std::string printed = testing::internal::GetCapturedStderr();
-    EXPECT_FALSE(status.ok);
-    EXPECT_LT(status.flag, 0) << status.flag_name;
+    EXPECT_EQ(status.reason, StopReason::kPlant);
+    // A CVODE failure (the right-hand side refused the input), not NON_FINITE_STATE.
+    EXPECT_EQ(status.message.substr(0, 3), "CV_") << status.message;
     EXPECT_NE(status.message.find("non-finite"), std::string::npos) << status.message;
     EXPECT_EQ(status.time, 0.0);
     EXPECT_TRUE(MatrixNear(plant.state(), HomeAtRest(model), 0));  // untouched
     EXPECT_EQ(printed, "");
     // A non-finite force is caught the same way.
     ExternalLoad bad = ConstantLoad(Vector3d(std::nan(""), 0, 0), Vector3d::Zero());
-    EXPECT_FALSE(plant.Advance(kSample, CalcHoverForces(model, model.home()), bad).ok);
+    EXPECT_FALSE(plant.Advance(kSample, CalcHoverForces(model, model.home()), bad).ok());
   }
 }
 
@@ -388,7 +390,7 @@ TEST(PlantCounters, AccumulateAcrossReinits) {
     EXPECT_EQ(last.steps, 0);
     EXPECT_EQ(last.reinits, 0);
     for (int k = 1; k <= 5; ++k) {
-      ASSERT_TRUE(plant.Advance(k * kSample, PerturbedInput(u0, k * kSample), load).ok);
+      ASSERT_TRUE(plant.Advance(k * kSample, PerturbedInput(u0, k * kSample), load).ok());
       const IntegratorCounters now = plant.counters();
       EXPECT_GT(now.steps, last.steps);
       EXPECT_GT(now.rhs_evals, last.rhs_evals);
@@ -407,11 +409,11 @@ TEST(PlantCounters, AccumulateAcrossReinits) {
     // before it (ignored): two splits.
     ExternalLoad jumpy = load;
     jumpy.discontinuities = {0.004, 0.006, 0.007, 0.008};
-    ASSERT_TRUE(plant.Advance(0.008, u0, jumpy).ok);
+    ASSERT_TRUE(plant.Advance(0.008, u0, jumpy).ok());
     EXPECT_EQ(plant.counters().reinits, 5 + 1 + 2);
     EXPECT_GT(plant.counters().steps, last.steps);
     // A zero-length Advance does nothing.
-    ASSERT_TRUE(plant.Advance(0.008, u0, jumpy).ok);
+    ASSERT_TRUE(plant.Advance(0.008, u0, jumpy).ok());
     EXPECT_EQ(plant.counters().reinits, 8);
   }
 }
@@ -422,14 +424,14 @@ TEST(PlantReset, RestartsAndMoves) {
   const Vector6d u0 = CalcHoverForces(model, model.home());
   const ExternalLoad load = MovingLoad();
   CvodePlant fresh(model, PlantOptions{}, HomeAtRest(model), 0.2);
-  ASSERT_TRUE(fresh.Advance(0.25, u0, load).ok);
+  ASSERT_TRUE(fresh.Advance(0.25, u0, load).ok());
 
   CvodePlant reused(model, PlantOptions{}, HomeAtRest(model), 0);
-  ASSERT_TRUE(reused.Advance(0.1, u0, load).ok);
+  ASSERT_TRUE(reused.Advance(0.1, u0, load).ok());
   reused.Reset(HomeAtRest(model), 0.2);
   EXPECT_EQ(reused.time(), 0.2);
   CvodePlant moved(std::move(reused));
-  ASSERT_TRUE(moved.Advance(0.25, u0, load).ok);
+  ASSERT_TRUE(moved.Advance(0.25, u0, load).ok());
   EXPECT_EQ(moved.time(), 0.25);
   EXPECT_TRUE(MatrixNear(moved.state(), fresh.state(), kIdenticalTol));
   EXPECT_EQ(moved.counters().reinits, 2);

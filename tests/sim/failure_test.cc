@@ -38,8 +38,7 @@ TEST(Failure, IntegratorFailureStopsTheRunWithCvodesFlag) {
   c.plant.max_steps = 1;
   Counter sink;
   const ClosedLoopResult r = RunClosedLoop(c, &sink);
-  EXPECT_FALSE(r.status.ok);
-  EXPECT_EQ(r.status.quantity, "plant");
+  EXPECT_EQ(r.status.reason, StopReason::kPlant);
   EXPECT_NE(r.status.message.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.status.message;
   EXPECT_LT(r.status.time, c.sample_period);  // the first sample already needs more steps
   EXPECT_EQ(r.samples, sink.n);               // the trace holds every sample up to the failure
@@ -63,8 +62,7 @@ TEST(Failure, SustainedInnovationIsFilterDivergence) {
   c.monitor.angle_chart_margin = 0;
   c.monitor.min_joint_height = -std::numeric_limits<double>::infinity();
   const ClosedLoopResult r = RunClosedLoop(c, nullptr);
-  EXPECT_FALSE(r.status.ok);
-  EXPECT_EQ(r.status.quantity, "filter");
+  EXPECT_EQ(r.status.reason, StopReason::kFilter);
   EXPECT_NE(r.status.message.find("diverged"), std::string::npos) << r.status.message;
   // Detected one window (2 s) after the NIS first exceeds its limit, shortly
   // after the onset at 0.5 s.
@@ -77,7 +75,7 @@ TEST(Failure, PaperScenariosStayFarFromTheDivergenceMonitor) {
   // lasts < 0.3 s there); halving the window still passes.
   ScenarioConfig c = PaperScenario("step-with-feedforward");
   c.monitor.nis_window = 1.0;
-  EXPECT_TRUE(RunClosedLoop(c, nullptr).status.ok);
+  EXPECT_TRUE(RunClosedLoop(c, nullptr).status.ok());
 }
 
 TEST(Failure, StrokeRangeStopsTheRun) {
@@ -85,8 +83,7 @@ TEST(Failure, StrokeRangeStopsTheRun) {
   c.controller.feedforward = false;
   c.actuator.stroke_max = 1.12;  // home legs are ≈ 1.09 m; the force lifts the platform
   const ClosedLoopResult r = RunClosedLoop(c, nullptr);
-  EXPECT_FALSE(r.status.ok);
-  EXPECT_EQ(r.status.quantity, "stroke");
+  EXPECT_EQ(r.status.reason, StopReason::kStroke);
   EXPECT_NE(r.status.message.find("above the stroke range"), std::string::npos) << r.status.message;
   EXPECT_GT(r.status.time, c.force.on);
 }
@@ -95,8 +92,7 @@ TEST(Failure, DegeneratePoseStopsTheRun) {
   ScenarioConfig c = Short();
   c.monitor.min_leg_length = 5.0;  // longer than any leg: every pose counts as degenerate
   const ClosedLoopResult r = RunClosedLoop(c, nullptr);
-  EXPECT_FALSE(r.status.ok);
-  EXPECT_EQ(r.status.quantity, "pose");
+  EXPECT_EQ(r.status.reason, StopReason::kPose);
   EXPECT_EQ(r.status.time, 0.0);
   EXPECT_EQ(r.samples, 0);
 }
@@ -109,7 +105,7 @@ TEST(Failure, ForceLimitSaturatesAndCounts) {
   c.actuator.force_limit = 0.9 * free_sink.max_u;  // clip only the largest commands
   Counter sink;
   const ClosedLoopResult r = RunClosedLoop(c, &sink);
-  ASSERT_TRUE(r.status.ok) << r.status.message;
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_GT(r.saturated_samples, 0);
   EXPECT_EQ(r.saturated_samples, sink.saturated);
   EXPECT_LE(sink.max_u, c.actuator.force_limit);  // what the plant received
@@ -121,8 +117,7 @@ TEST(Failure, CancelStopsAtTheNextSample) {
   const ScenarioConfig c = Short();
   const std::atomic<bool> cancel{true};
   const ClosedLoopResult r = RunClosedLoop(c, nullptr, &cancel);
-  EXPECT_FALSE(r.status.ok);
-  EXPECT_EQ(r.status.quantity, "interrupted");
+  EXPECT_EQ(r.status.reason, StopReason::kInterrupted);
   EXPECT_EQ(r.samples, 0);
 }
 

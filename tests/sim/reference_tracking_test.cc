@@ -163,7 +163,7 @@ TEST(ReferenceTracking, ErrorAmplitudeIsTheClosedLoopsTransferFunction) {
     c.reference.frequency = frequency;
     c.reference.amplitude << 0, 0, 1e-3, 1e-3, 0, 0;
     SampleRecorder trace;
-    ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
+    ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok());
     const double w = 2 * kPi * frequency;
     const double l1 = c.controller.poles[0], l2 = c.controller.poles[1];
     const std::complex<double> s(0, w);
@@ -211,7 +211,7 @@ TEST(ReferenceTracking, FeedforwardFollowsACentimetreSinusoidWithinOnePercent) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     c.seed = seed;
     MetricsAccumulator metrics(model.home(), c.steady_from);
-    ASSERT_TRUE(RunClosedLoop(c, &metrics).status.ok);
+    ASSERT_TRUE(RunClosedLoop(c, &metrics).status.ok());
     EXPECT_LE(metrics.Result().rms_tracking_position_error, 0.01 * 0.01) << "seed " << seed;
   }
 
@@ -219,7 +219,7 @@ TEST(ReferenceTracking, FeedforwardFollowsACentimetreSinusoidWithinOnePercent) {
   c.seed = 1;
   c.controller.reference_feedforward = false;
   MetricsAccumulator without(model.home(), c.steady_from);
-  ASSERT_TRUE(RunClosedLoop(c, &without).status.ok);
+  ASSERT_TRUE(RunClosedLoop(c, &without).status.ok());
   EXPECT_GT(without.Result().rms_tracking_position_error, 0.2 * 0.01);
 }
 
@@ -233,7 +233,7 @@ TEST(InitialState, PlantStartsThereAndTheFilterFromItsPriorUnlessTold) {
     SCOPED_TRACE(from_truth);
     c.initial.filter_from_truth = from_truth;
     SampleRecorder trace;
-    ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
+    ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok());
     const Sample& first = trace.samples.front();
     EXPECT_EQ(first.chi.head<6>(), c.initial.pose);
     EXPECT_EQ(first.chi.tail<6>(), c.initial.twist);
@@ -251,7 +251,7 @@ TEST(InitialState, HoldAtHomeIsTheDefaultAndQrefIsHome) {
   ScenarioConfig c;
   c.duration = 0.01;
   SampleRecorder trace;
-  ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok);
+  ASSERT_TRUE(RunClosedLoop(c, &trace).status.ok());
   const PlatformModel model(c.platform);
   for (const Sample& s : trace.samples) EXPECT_EQ(s.q_ref, model.home());
   EXPECT_EQ(trace.samples.front().chi.head<6>(), model.home());

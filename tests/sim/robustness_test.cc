@@ -213,7 +213,7 @@ TEST(ActuatorLag, PlantMatchesTheLagIntegratedAsExtraStates) {
   const double h = dt / substeps;
   double max_motion = 0, max_error = 0;
   for (int k = 0; k < 200; ++k) {
-    ASSERT_TRUE(plant.Advance((k + 1) * dt, lag.Hold(u_cmd, k * dt), load).ok);
+    ASSERT_TRUE(plant.Advance((k + 1) * dt, lag.Hold(u_cmd, k * dt), load).ok());
     lag.Advance(u_cmd, dt);
     for (int i = 0; i < substeps; ++i) {
       const V18 k1 = rhs(x), k2 = rhs(x + 0.5 * h * k1), k3 = rhs(x + 0.5 * h * k2),
@@ -242,8 +242,8 @@ TEST(ActuatorLag, ZeroTimeConstantIsTheIdealActuatorBitForBit) {
   CvodePlant a(model, PlantOptions{}, chi0, 0.0), b(model, PlantOptions{}, chi0, 0.0);
   ActuatorLag ideal(0.0, Vector6d::Zero());
   for (int k = 0; k < 50; ++k) {
-    ASSERT_TRUE(a.Advance((k + 1) * 1e-3, u, load).ok);
-    ASSERT_TRUE(b.Advance((k + 1) * 1e-3, ideal.Hold(u, k * 1e-3), load).ok);
+    ASSERT_TRUE(a.Advance((k + 1) * 1e-3, u, load).ok());
+    ASSERT_TRUE(b.Advance((k + 1) * 1e-3, ideal.Hold(u, k * 1e-3), load).ok());
     ideal.Advance(u, 1e-3);
     ASSERT_EQ(a.state(), b.state());
   }

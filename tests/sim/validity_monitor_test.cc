@@ -87,25 +87,25 @@ TEST(ValidityMonitor, ConditioningIsTheRatioOfBsExtremeSingularValues) {
 TEST(ValidityMonitor, EachCheckNamesItsQuantity) {
   const PlatformModel model;
   const FailureMonitor on;
-  EXPECT_TRUE(CheckTrueValidity(model, on, Pose(1.0, 0.1, -0.2, 0.3), 0.5).ok);
+  EXPECT_TRUE(CheckTrueValidity(model, on, Pose(1.0, 0.1, -0.2, 0.3), 0.5).ok());
 
-  RunStatus s = CheckTrueValidity(model, on, Pose(1.0, 0, kPi / 2 - 0.1, 0), 0.5);
-  EXPECT_FALSE(s.ok);
-  EXPECT_EQ(s.quantity, "angle-chart");
+  Status s = CheckTrueValidity(model, on, Pose(1.0, 0, kPi / 2 - 0.1, 0), 0.5);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.reason, StopReason::kAngleChart);
   EXPECT_EQ(s.time, 0.5);
   EXPECT_NE(s.message.find("true θy"), std::string::npos) << s.message;
 
   s = CheckTrueValidity(model, on, Pose(0.05, 0.3, 0, 0), 0.5);  // joint 6 at 0.05 − 0.111 m
-  EXPECT_EQ(s.quantity, "below-base");
+  EXPECT_EQ(s.reason, StopReason::kBelowBase);
   EXPECT_NE(s.message.find("platform joint 6"), std::string::npos) << s.message;
 
   s = CheckTrueValidity(model, on, Pose(1.0, 0, 0, 1.55), 0.5);
-  EXPECT_EQ(s.quantity, "singular");
+  EXPECT_EQ(s.reason, StopReason::kSingular);
 
   Vector18d x_hat = Vector18d::Zero();
   x_hat(state::kAngle + 1) = -kPi / 2 + 0.05;
   s = CheckEstimateValidity(on, x_hat, 0.25);
-  EXPECT_EQ(s.quantity, "angle-chart");
+  EXPECT_EQ(s.reason, StopReason::kAngleChart);
   EXPECT_NE(s.message.find("estimated θy"), std::string::npos) << s.message;
 
   // The documented off values pass every one of these poses.
@@ -115,9 +115,9 @@ TEST(ValidityMonitor, EachCheckNamesItsQuantity) {
   off.min_conditioning = 0;
   for (const Vector6d& q : {Pose(1.0, 0, kPi / 2 - 1e-9, 0), Pose(-5.0, 0.3, 0, 0),
                             Pose(1.0, 0, 0, kPi / 2)}) {
-    EXPECT_TRUE(CheckTrueValidity(model, off, q, 0).ok) << q.transpose();
+    EXPECT_TRUE(CheckTrueValidity(model, off, q, 0).ok()) << q.transpose();
   }
-  EXPECT_TRUE(CheckEstimateValidity(off, x_hat, 0).ok);
+  EXPECT_TRUE(CheckEstimateValidity(off, x_hat, 0).ok());
 }
 
 TEST(ValidityMonitor, ThresholdsAreValidated) {

@@ -61,11 +61,15 @@ EkfEstimator::EkfEstimator(const PlatformModel& model, const EstimatorOptions& e
   }
 }
 
-bool EkfEstimator::Predict(const Vector6d& u, double dt) {
-  if (!ekf_.Predict(u, dt)) return false;
+Status EkfEstimator::PredictionFailure() {
+  return {StopReason::kFilter, 0, "the filter prediction became non-finite"};
+}
+
+Status EkfEstimator::Predict(const Vector6d& u, double dt) {
+  if (!ekf_.Predict(u, dt)) return PredictionFailure();
   Matrix18d P = ekf_.covariance();
   if (BoundUnmeasuredPoint(point_axes_, point_bound_, &P)) ekf_.set_covariance(P);
-  return true;
+  return {};
 }
 
 EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
@@ -73,17 +77,13 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
   EstimatorUpdate out;
   const auto update = ekf->Update(FilterInput(y, ekf->model().point_axes()));
   if (result != nullptr) *result = update;
-  if (!update.ok) {
-    out.ok = false;
-    out.failure =
-        "the filter update failed (innovation covariance not positive definite or "
-        "non-finite values)";
+  if (!update.status.ok()) {
+    out.status = update.status;
     return out;
   }
   out.nis = update.nis;
   if (!IsPositiveDefinite(ekf->covariance())) {
-    out.ok = false;
-    out.failure = "the filter covariance lost positive definiteness";
+    out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
   }
   return out;
 }

@@ -10,16 +10,17 @@
 #include <string>
 
 #include "stewart/estimation/platform_filter.h"
+#include "stewart/model/status.h"
 
 namespace stewart {
 
 /// The outcome of one estimator update.
 struct EstimatorUpdate {
-  bool ok = true;
-  /// Why the update failed (the closed loop stops the run with it); empty when ok.
-  std::string failure;
+  /// ok, or kFilter with why the update failed (the closed loop stops the
+  /// run with it, at the sample's time).
+  Status status;
   /// Normalised innovation squared of the update (of the most probable
-  /// hypothesis for mh-ekf), over the measured rows. NaN when !ok.
+  /// hypothesis for mh-ekf), over the measured rows. NaN when it failed.
   double nis = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -36,9 +37,9 @@ struct EstimatorDiagnostics {
 class Estimator {
  public:
   virtual ~Estimator() = default;
-  /// Time update with the leg forces u (N) held over dt (s). False when the
-  /// prediction became non-finite (the state is then left unchanged).
-  virtual bool Predict(const Vector6d& u, double dt) = 0;
+  /// Time update with the leg forces u (N) held over dt (s). kFilter when
+  /// the prediction became non-finite (the state is then left unchanged).
+  virtual Status Predict(const Vector6d& u, double dt) = 0;
   /// Measurement update with y (9, m): NaN on the point axes that are not
   /// measured (sensors.point_axes). Also fails when the covariance the
   /// controller would be handed lost positive definiteness.
@@ -76,7 +77,7 @@ class EkfEstimator : public Estimator {
   EkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
                const SensorOptions& sensors, const Vector9d& y0,
                const Vector12d* initial_motion = nullptr);
-  bool Predict(const Vector6d& u, double dt) override;
+  Status Predict(const Vector6d& u, double dt) override;
   EstimatorUpdate Update(const Vector9d& y) override;
   const Vector18d& estimate() const override { return ekf_.state(); }
   const Matrix18d& covariance() const override { return ekf_.covariance(); }
@@ -86,8 +87,10 @@ class EkfEstimator : public Estimator {
   /// The update of a PlatformEkf with y (NaN where unmeasured), the checks
   /// of the closed loop (a failed update, a covariance that lost positive
   /// definiteness) turned into EstimatorUpdate. Shared with mh-ekf's H1.
+  /// PredictionFailure: the status of a prediction that became non-finite.
   static EstimatorUpdate UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
                                       PlatformEkf::UpdateResult* result = nullptr);
+  static Status PredictionFailure();
 
  private:
   PlatformEkf ekf_;

@@ -34,6 +34,8 @@
 
 #include <Eigen/Dense>
 
+#include "stewart/model/status.h"
+
 namespace stewart {
 namespace internal {
 
@@ -108,12 +110,13 @@ class ExtendedKalmanFilter {
     /// ν = y − h(x⁻) (kMeasurements, units of y). Non-finite when y or h(x⁻) is.
     MeasVector innovation;
     /// Normalised innovation squared νᵀS⁻¹ν (dimensionless; χ² with
-    /// kMeasurements degrees of freedom for a consistent filter). NaN when !ok.
+    /// kMeasurements degrees of freedom for a consistent filter). NaN when
+    /// the update failed.
     double nis;
-    /// False when S = HP⁻Hᵀ + R is not positive definite or anything (y,
-    /// h(x⁻), H, the new state or covariance) is non-finite; the filter's
-    /// state and covariance are then left unchanged.
-    bool ok;
+    /// ok; or kFilter when S = HP⁻Hᵀ + R is not positive definite or
+    /// anything (y, h(x⁻), H, the new state or covariance) is non-finite, the
+    /// filter's state and covariance then left unchanged.
+    Status status;
     /// S = HP⁻Hᵀ + R (kMeasurements × kMeasurements), as used for the gain.
     MeasMatrix innovation_covariance;
   };
@@ -160,7 +163,12 @@ class ExtendedKalmanFilter {
   UpdateResult Update(const MeasVector& y) {
     UpdateResult result;
     result.nis = std::numeric_limits<double>::quiet_NaN();
-    result.ok = false;
+    const auto failed = [&result] {
+      result.status = {StopReason::kFilter, 0,
+                       "the filter update failed (innovation covariance not positive definite "
+                       "or non-finite values)"};
+      return result;
+    };
     MeasJacobian H;
     const MeasVector y_pred = model_.Measure(x_, &H);
     result.innovation = y - y_pred;
@@ -169,23 +177,22 @@ class ExtendedKalmanFilter {
     result.innovation_covariance = HTimes(H, PHt, sparse_H) + R_;
     if (!result.innovation.allFinite() || !H.allFinite() ||
         !result.innovation_covariance.allFinite()) {
-      return result;
+      return failed();
     }
     Symmetrise(&result.innovation_covariance);
     const Eigen::LLT<MeasMatrix> llt(result.innovation_covariance);
-    if (llt.info() != Eigen::Success) return result;
+    if (llt.info() != Eigen::Success) return failed();
     const GainMatrix K = SolveGain(llt, PHt);
     const double nis = result.innovation.dot(llt.solve(result.innovation));
     const StateVector x_new = x_ + K * result.innovation;
     StateMatrix P_new = JosephForm(K, H, sparse_H);
     Symmetrise(&P_new);
     if (!std::isfinite(nis) || !K.allFinite() || !x_new.allFinite() || !P_new.allFinite()) {
-      return result;
+      return failed();
     }
     x_ = x_new;
     P_ = P_new;
     result.nis = nis;
-    result.ok = true;
     return result;
   }
 

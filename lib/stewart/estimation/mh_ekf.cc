@@ -55,8 +55,8 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     const auto result = ekf_.Update(y.head<kLegs>());
     nis_ = result.nis;
     HypothesisUpdate out;
-    out.ok = result.ok;
-    if (result.ok) out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
+    out.ok = result.status.ok();
+    if (out.ok) out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
     return out;
   }
 
@@ -140,10 +140,10 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     const Vector3d point = FilterInput(y, point_axes_).segment<3>(measurement::kPoint);
     if (point.allFinite()) last_point_ = point;
     HypothesisUpdate out;
-    out.ok = result.ok;
+    out.ok = result.status.ok();
     // Compared on the leg lengths: the point reading says nothing about
     // whether a force acts, and H0 has no point state (doc/model.md).
-    if (result.ok) {
+    if (out.ok) {
       out.log_likelihood = LogGaussian<kLegs>(
           result.innovation.head<kLegs>(),
           result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
@@ -308,19 +308,18 @@ MhEkfEstimator::MhEkfEstimator(const PlatformModel& model, const EstimatorOption
   Compose();
 }
 
-bool MhEkfEstimator::Predict(const Vector6d& u, double dt) {
-  if (!bank_.Predict(u, dt)) return false;
+Status MhEkfEstimator::Predict(const Vector6d& u, double dt) {
+  if (!bank_.Predict(u, dt)) return EkfEstimator::PredictionFailure();
   Compose();
-  return true;
+  return {};
 }
 
 EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
   EstimatorUpdate out;
   if (!bank_.Update(y)) {
-    out.ok = false;
-    out.failure =
-        "the filter update failed (innovation covariance not positive definite or "
-        "non-finite values)";
+    out.status = {StopReason::kFilter, 0,
+                  "the filter update failed (innovation covariance not positive definite or "
+                  "non-finite values)"};
     return out;
   }
   const int best = bank_.most_probable();
@@ -330,8 +329,7 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
     const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
     out.nis = h0.nis();
     if (Eigen::LLT<Matrix12d>(h0.filter().covariance()).info() != Eigen::Success) {
-      out.ok = false;
-      out.failure = "the filter covariance lost positive definiteness";
+      out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
     }
   }
   Compose();

@@ -73,7 +73,7 @@ class MhEkfEstimator : public Estimator {
   MhEkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
                  const SensorOptions& sensors, const Vector9d& y0, double sample_period,
                  const Vector12d* initial_motion = nullptr);
-  bool Predict(const Vector6d& u, double dt) override;
+  Status Predict(const Vector6d& u, double dt) override;
   EstimatorUpdate Update(const Vector9d& y) override;
   /// The most probable hypothesis's estimate (doc/model.md explains why not
   /// the mixture); under H0, f̂ = 0 with zero variance and r̂ is H1's (the

@@ -267,9 +267,9 @@ class Scheduler {
     ro.wall_seconds = Seconds(start, Clock::now());
     // "interrupted" is the closed loop's answer to the stop flag: a signal,
     // another run's failure or an exception.
-    const bool stopped = !ro.status.ok && ro.status.quantity == "interrupted";
+    const bool stopped = ro.status.reason == StopReason::kInterrupted;
     ends_[i] = stopped ? End::kStopped : End::kCompleted;
-    if (!stopped && !ro.status.ok && stop_on_failure_) stop_.store(true);
+    if (!stopped && !ro.status.ok() && stop_on_failure_) stop_.store(true);
     const bool signalled = cancel_ != nullptr && cancel_->load();
     reporter_->Ended(ro, CountSamples(run.config) - sinks.reported(), !stopped || signalled);
   }
@@ -330,14 +330,17 @@ std::string ExperimentHash(const ExperimentSpec& spec) {
 
 std::string FormatSummaryLine(const RunOutcome& run) {
   const Metrics& m = run.metrics;
-  std::string line = run.name + (run.label.empty() ? "" : " (" + run.label + ")") + ": " + (run.status.ok ? "ok" : "FAILED") +
+  std::string line = run.name + (run.label.empty() ? "" : " (" + run.label + ")") + ": " + (run.status.ok() ? "ok" : "FAILED") +
                      "  peak_z " + Fixed(m.peak_z, 4) + " m  peak_theta_y " +
                      Fixed(m.peak_theta_y, 4) + " rad  force_settle " +
                      Fixed(m.force_settle_time, 3) + " s  steady_angle " +
                      Fixed(m.steady_angle_error, 5) + " rad  nees " + Fixed(m.mean_nees, 2) + "  (" +
                      std::to_string(run.samples) + " samples, " + Fixed(run.wall_seconds, 2) + " s)";
-  if (!run.status.ok) line += "  " + run.status.quantity + " at t = " + Fixed(run.status.time, 4) +
-                              " s: " + run.status.message;
+  if (!run.status.ok()) {
+    line += "  ";
+    line += StopReasonName(run.status.reason);
+    line += " at t = " + Fixed(run.status.time, 4) + " s: " + run.status.message;
+  }
   return line;
 }
 
@@ -354,9 +357,17 @@ RunOutcome ReadKeptPoint(const std::string& path, const RunSpec& run, const std:
   o.name = run.name;
   for (const auto& [key, value] : run.swept_values) o.label += (o.label.empty() ? "" : " ") + key + "=" + value;
   o.resumed = true;
-  o.status.ok = reader.ReadStringAttribute(run.name, "status") == "ok";
+  // A kept point is a finished one: "ok" with no reason, or "failed" with one.
+  const bool ok = reader.ReadStringAttribute(run.name, "status") == "ok";
+  const std::string quantity = reader.ReadStringAttribute(run.name, "status_quantity");
+  const std::optional<StopReason> reason = ParseStopReason(quantity);
+  if (!reason || ok != (*reason == StopReason::kNone)) {
+    throw OutputError("cannot resume: " + path + " holds point '" + run.name +
+                      "' with an unknown status_quantity '" + quantity +
+                      "'; remove its folder to start afresh");
+  }
+  o.status.reason = *reason;
   o.status.message = reader.ReadStringAttribute(run.name, "message");
-  o.status.quantity = reader.ReadStringAttribute(run.name, "status_quantity");
   o.status.time = reader.ReadNumberAttribute(run.name, "status_time");
   for (const auto& [name, value] : Metrics{}.Named()) {
     o.stored_metrics.emplace_back(name, reader.ReadScalar(run.name + "/metrics/" + name));
@@ -498,7 +509,7 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
     all_completed = all_completed && end == Scheduler::End::kCompleted;
     if (end == Scheduler::End::kCompleted || (end == Scheduler::End::kStopped && signalled)) {
       outcome.runs.push_back(scheduler.outcomes()[i]);
-      all_ok = all_ok && outcome.runs.back().status.ok;
+      all_ok = all_ok && outcome.runs.back().status.ok();
     }
   }
   outcome.interrupted = signalled && !all_completed;

@@ -12,8 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/sim/metrics.h"
 #include "stewart/experiment/spec.h"
+#include "stewart/model/status.h"
+#include "stewart/sim/metrics.h"
 
 namespace stewart {
 
@@ -80,7 +81,7 @@ std::string ResumeFolder(const std::string& output_path);
 struct RunOutcome {
   std::string name;
   std::string label;  // a sweep point's swept values ("sensors.point_std=0.02 seed=2"), else empty
-  RunStatus status;
+  Status status;
   Metrics metrics;
   IntegratorCounters counters;
   long samples = 0;

@@ -99,7 +99,7 @@ SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const Ru
       if (kinds[k] == SweptKind::kNumber && ParseNumber(*text, &d)) numbers.push_back(d);
     }
     integers.push_back(run.sweep_index);
-    integers.push_back(outcome.status.ok ? 1 : 0);
+    integers.push_back(outcome.status.ok() ? 1 : 0);
     const auto named = outcome.stored_metrics.empty() ? outcome.metrics.Named() : outcome.stored_metrics;
     for (const auto& [name, value] : named) {
       if (IsCountMetric(name)) {

@@ -152,7 +152,7 @@ void RunWriter::State::FlushOrFail() {
 }
 
 void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCounters& counters,
-                                    const RunStatus& status) {
+                                    const Status& status) {
   H5::Group& g = *group;
   CreateTrackedGroup(g, "metrics");
   const H5::Group metrics_group = g.openGroup("metrics");
@@ -166,13 +166,13 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
                   "1");
   }
   std::string message = status.message;
-  if (!status.ok && message.empty()) {
-    message = (status.quantity.empty() ? "run" : status.quantity) + " failed at t = " +
+  if (!status.ok() && message.empty()) {
+    message = std::string(StopReasonName(status.reason)) + " failed at t = " +
               FormatNumber(status.time, 6) + " s";
   }
-  SetStringAttribute(g, "status", status.ok ? "ok" : "failed");
-  SetStringAttribute(g, "message", status.ok ? "" : message);
-  SetStringAttribute(g, "status_quantity", status.ok ? "" : status.quantity);
+  SetStringAttribute(g, "status", status.ok() ? "ok" : "failed");
+  SetStringAttribute(g, "message", status.ok() ? "" : message);
+  SetStringAttribute(g, "status_quantity", std::string(StopReasonName(status.reason)));
   SetScalarAttribute<double>(g, "status_time", H5::PredType::IEEE_F64LE,
                              H5::PredType::NATIVE_DOUBLE, status.time);
 }
@@ -230,7 +230,7 @@ void RunWriter::OnSample(const Sample& s) {
 }
 
 void RunWriter::Finish(const Metrics& metrics, const IntegratorCounters& counters,
-                       const RunStatus& status) {
+                       const Status& status) {
   if (state_->finished) {
     throw std::logic_error("RunWriter::Finish called twice for " + state_->Describe());
   }

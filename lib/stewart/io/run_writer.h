@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "stewart/model/status.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/metrics.h"
@@ -33,7 +34,7 @@ class RunWriter : public SampleSink {
   /// `status_time`. A failed status with an empty message gets the message
   /// "<quantity> failed at t = <time> s". Throws OutputError, or
   /// std::logic_error when called twice.
-  void Finish(const Metrics& metrics, const IntegratorCounters& counters, const RunStatus& status);
+  void Finish(const Metrics& metrics, const IntegratorCounters& counters, const Status& status);
 
   /// Samples kept so far (written or buffered).
   long rows() const;

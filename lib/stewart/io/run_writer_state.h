@@ -66,7 +66,7 @@ struct RunWriter::State {
   void FlushOrFail();
   // Writes the `metrics` subgroup and the status attributes of a finished run.
   void WriteResults(const Metrics& metrics, const IntegratorCounters& counters,
-                    const RunStatus& status);
+                    const Status& status);
   // Releases every handle of the run (the file must have been flushed, see
   // trace_file_impl.h). Never throws.
   void Close() noexcept;

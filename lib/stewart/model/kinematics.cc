@@ -27,14 +27,11 @@ ForwardKinematicsResult SolveForwardKinematics(const PlatformModel& model, const
   Vector6d e = CalcLegLengths(model, result.q) - lengths;
   result.residual = e.cwiseAbs().maxCoeff();
   for (; result.iterations < options.max_iterations; ++result.iterations) {
-    if (result.residual <= options.tolerance) {
-      result.converged = true;
-      return result;
-    }
+    if (result.residual <= options.tolerance) return result;
     const Matrix6d J = CalcLegLengthJacobian(model, result.q);
     const Eigen::FullPivLU<Matrix6d> lu(J);
     if (!lu.isInvertible()) {
-      result.message = "leg-length Jacobian is singular";
+      result.status = {StopReason::kPose, 0, "leg-length Jacobian is singular"};
       return result;
     }
     const Vector6d step = lu.solve(e);
@@ -53,17 +50,15 @@ ForwardKinematicsResult SolveForwardKinematics(const PlatformModel& model, const
     }
     result.residual = e.cwiseAbs().maxCoeff();
     if (!decreased) {
-      if (result.residual <= options.tolerance) {
-        result.converged = true;
-        return result;
-      }
-      result.message = "no descent along the Newton step: the leg lengths are not reachable";
+      if (result.residual <= options.tolerance) return result;
+      result.status = {StopReason::kPose, 0,
+                       "no descent along the Newton step: the leg lengths are not reachable"};
       return result;
     }
   }
-  result.converged = result.residual <= options.tolerance;
-  if (!result.converged) {
-    result.message = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
+  if (!(result.residual <= options.tolerance)) {
+    result.status = {StopReason::kPose, 0,
+                     "no convergence in " + std::to_string(options.max_iterations) + " iterations"};
   }
   return result;
 }

@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include "stewart/model/platform_model.h"
+#include "stewart/model/status.h"
 #include "stewart/model/types.h"
 
 namespace stewart {
@@ -115,8 +116,7 @@ struct ForwardKinematicsResult {
   Vector6d q = Vector6d::Zero();  // pose found (the last iterate when not converged)
   int iterations = 0;
   double residual = 0;  // m, max |l(q) − l_meas| at q
-  bool converged = false;
-  std::string message;  // why it did not converge; empty when it did
+  Status status;        // ok when converged, else kPose with why it did not
 };
 
 /// Forward kinematics: the pose whose leg lengths are `lengths` (m), by

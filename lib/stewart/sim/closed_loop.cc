@@ -24,22 +24,22 @@ std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
 }
 
 // The checks of a sample's truth that stop a run: a degenerate pose, a leg
-// out of its stroke. Returns an empty quantity when the pose is fine.
-RunStatus CheckPose(const PlatformModel& model, const ScenarioConfig& config, const Vector12d& chi,
+// out of its stroke. Returns an ok status when the pose is fine.
+Status CheckPose(const PlatformModel& model, const ScenarioConfig& config, const Vector12d& chi,
                     double t) {
   const Vector6d l = CalcLegLengths(model, chi.head<6>());
   const int shortest = [&] { Eigen::Index i; l.minCoeff(&i); return static_cast<int>(i); }();
   const int longest = [&] { Eigen::Index i; l.maxCoeff(&i); return static_cast<int>(i); }();
   if (!(l(shortest) > config.monitor.min_leg_length)) {
-    return {false, t, "pose", Format("leg %.0f length %.3g m is not positive (degenerate pose)",
+    return {StopReason::kPose, t, Format("leg %.0f length %.3g m is not positive (degenerate pose)",
                                      shortest + 1, l(shortest))};
   }
   if (l(shortest) < config.actuator.stroke_min) {
-    return {false, t, "stroke", Format("leg %.0f length %.6g m below the stroke range (%.6g m)",
+    return {StopReason::kStroke, t, Format("leg %.0f length %.6g m below the stroke range (%.6g m)",
                                        shortest + 1, l(shortest), config.actuator.stroke_min)};
   }
   if (l(longest) > config.actuator.stroke_max) {
-    return {false, t, "stroke", Format("leg %.0f length %.6g m above the stroke range (%.6g m)",
+    return {StopReason::kStroke, t, Format("leg %.0f length %.6g m above the stroke range (%.6g m)",
                                        longest + 1, l(longest), config.actuator.stroke_max)};
   }
   return {};
@@ -80,7 +80,7 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
   const ReferenceTrajectory reference(config.reference, controller.chi_ref().head<6>());
 
   ClosedLoopResult result;
-  RunStatus& status = result.status;
+  Status& status = result.status;
   long nis_run = 0;  // consecutive samples with the NIS above its limit
   Sample s;
   s.y = sensors.Measure(chi0, load.point(0.0));
@@ -92,17 +92,18 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     s.index = k;
     s.t = static_cast<double>(k) * dt;
     if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
-      status = {false, s.t, "interrupted", "interrupted by a signal"};
+      status = {StopReason::kInterrupted, s.t, "interrupted by a signal"};
       break;
     }
     s.chi = plant.state();
     s.r = load.point(s.t);
-    if (status = CheckPose(model, config, s.chi, s.t); !status.ok) break;
-    if (status = CheckTrueValidity(model, config.monitor, s.chi.head<6>(), s.t); !status.ok) break;
+    if (status = CheckPose(model, config, s.chi, s.t); !status.ok()) break;
+    if (status = CheckTrueValidity(model, config.monitor, s.chi.head<6>(), s.t); !status.ok()) break;
     if (k > 0) {
       s.y = sensors.Measure(s.chi, s.r);
-      if (!estimator->Predict(s.u, dt)) {  // with the u held over the last sample
-        status = {false, s.t, "filter", "the filter prediction became non-finite"};
+      status = estimator->Predict(s.u, dt);  // with the u held over the last sample
+      if (!status.ok()) {
+        status.time = s.t;
         break;
       }
     }
@@ -111,14 +112,15 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     s.P = estimator->covariance();
     s.nis = update.nis;
     s.mode_probability = estimator->diagnostics().mode_probability;
-    if (!update.ok) {
-      status = {false, s.t, "filter", update.failure};
+    if (!update.status.ok()) {
+      status = update.status;
+      status.time = s.t;
       break;
     }
-    if (status = CheckEstimateValidity(config.monitor, s.x_hat, s.t); !status.ok) break;
+    if (status = CheckEstimateValidity(config.monitor, s.x_hat, s.t); !status.ok()) break;
     nis_run = s.nis > config.monitor.nis_limit ? nis_run + 1 : 0;
     if (nis_run >= nis_window_samples) {
-      status = {false, s.t, "filter",
+      status = {StopReason::kFilter, s.t,
                 Format("the filter diverged: NIS above %.6g for %.3g s (now %.3g)",
                        config.monitor.nis_limit, config.monitor.nis_window, s.nis)};
       break;
@@ -136,11 +138,11 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
         }
       }
     } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
-      status = {false, s.t, "pose", e.what()};
+      status = {StopReason::kPose, s.t, e.what()};
       break;
     }
     if (!s.u.allFinite()) {
-      status = {false, s.t, "controller", "non-finite leg forces"};
+      status = {StopReason::kController, s.t, "non-finite leg forces"};
       break;
     }
     s.saturated = (s.u.cwiseAbs().array() > u_limit).any();
@@ -152,16 +154,12 @@ ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
     if (sink != nullptr) sink->OnSample(s);
     ++result.samples;
     if (k + 1 < n_samples) {
-      const PlantStatus ps =
-          plant.Advance(static_cast<double>(k + 1) * dt, actuator.Hold(s.u, s.t), load);
+      status = plant.Advance(static_cast<double>(k + 1) * dt, actuator.Hold(s.u, s.t), load);
       actuator.Advance(s.u, dt);
-      if (!ps.ok) {
-        status = {false, ps.time, "plant", ps.flag_name + ": " + ps.message};
-        break;
-      }
+      if (!status.ok()) break;
     }
   }
-  if (status.ok) status.time = static_cast<double>(n_samples - 1) * dt;
+  if (status.ok()) status.time = static_cast<double>(n_samples - 1) * dt;
   result.counters = plant.counters();
   return result;
 }

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "stewart/model/status.h"
 #include "stewart/sim/scenario.h"
 
 namespace stewart {
@@ -43,26 +44,10 @@ class SampleSink {
   virtual void OnSample(const Sample& sample) = 0;
 };
 
-/// How a run ended: completed, or stopped by a numerical failure at `time`.
-struct RunStatus {
-  bool ok = true;
-  double time = 0;          // s, simulated time reached
-  /// What stopped the run: "plant" (CVODE failure or non-finite state),
-  /// "filter" (a failed prediction or update, a covariance that lost positive
-  /// definiteness, a sustained NIS beyond monitor.nis_limit), "pose" (a leg
-  /// shorter than monitor.min_leg_length, B(q̂) singular), "stroke" (a leg
-  /// outside the actuator's stroke range), "controller" (non-finite leg
-  /// forces), "angle-chart" (the true or estimated θy within
-  /// monitor.angle_chart_margin of ±π/2), "below-base" (a platform joint
-  /// below monitor.min_joint_height), "singular" (σ_min/σ_max of the true
-  /// B(q) below monitor.min_conditioning) or "interrupted" (a signal).
-  std::string quantity;
-  std::string message;      // empty when ok
-};
-
 /// Outcome of RunClosedLoop.
 struct ClosedLoopResult {
-  RunStatus status;
+  /// ok (its time the last sample's), or what stopped the run (model/status.h).
+  Status status;
   long samples = 0;                 // samples delivered to the sink
   long saturated_samples = 0;       // samples whose u was clipped by the force limit
   IntegratorCounters counters;      // of the plant's integrator
@@ -74,7 +59,7 @@ struct ClosedLoopResult {
 /// a ratio within 1e-9 of an integer counts as that integer), delivering each to
 /// `sink` (may be null). Numerical failures are returned in the status. When
 /// `cancel` is non-null and becomes true, the run stops at the next sample
-/// with status quantity "interrupted".
+/// with reason kInterrupted.
 ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
                                const std::atomic<bool>* cancel = nullptr);
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stewart/model/platform_model.h"
+#include "stewart/model/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/external_load.h"
@@ -37,23 +38,6 @@ struct PlantOptions {
   /// "plant.max_steps") when a tolerance is not finite and positive or
   /// max_steps is not positive.
   void Validate() const;
-};
-
-/// Outcome of CvodePlant::Advance. A failure is an expected numerical event
-/// (too much work, step too small, non-finite state), reported here and never
-/// printed.
-struct PlantStatus {
-  bool ok = true;
-  /// CVODE's return flag (negative on a CVODE failure); 0 on success and for
-  /// the plant's own failures (see flag_name).
-  int flag = 0;
-  /// CVODE's flag name ("CV_SUCCESS", "CV_TOO_MUCH_WORK", ...), or
-  /// "NON_FINITE_STATE" when the integrated state stopped being finite.
-  std::string flag_name = "CV_SUCCESS";
-  /// Time reached (s): t1 on success, the last time reached on failure.
-  double time = 0;
-  /// CVODE's error message on failure; empty on success.
-  std::string message;
 };
 
 /// Integrator statistics summed over every (re)initialisation of CVODE.
@@ -114,17 +98,23 @@ class CvodePlant {
   /// t) is taken as one explicit Euler step.
   ///
   /// `load` is used only during the call (no copy is kept). On success the
-  /// state is χ(t1) and time() == t1. On failure the state and time are those
-  /// CVODE last reached (kept only while finite) and the status says why.
+  /// status is ok with time t1, the state is χ(t1) and time() == t1. A
+  /// failure is an expected numerical event (too much work, step too small,
+  /// non-finite state), returned and never printed: reason kPlant, the time
+  /// CVODE last reached, and the message "FLAG: CVODE's message", FLAG being
+  /// CVODE's name of its return flag ("CV_TOO_MUCH_WORK", ...) or
+  /// "NON_FINITE_STATE" when the integrated state stopped being finite (with
+  /// " [plant: non-finite u, f or r]" appended when the input was). The state
+  /// and time are then those CVODE last reached (kept only while finite).
   /// Throws std::invalid_argument if t1 < time() or `load` has an empty
   /// function; rethrows an exception thrown by load.force/load.point.
-  PlantStatus Advance(double t1, const Vector6d& u, const ExternalLoad& load);
+  Status Advance(double t1, const Vector6d& u, const ExternalLoad& load);
 
   /// The same under the time-varying leg forces input.At(t) of a first-order
   /// actuator lag (sim/actuator_lag.h); input.t_start is normally time().
   /// With input.time_constant = 0 this is Advance(t1, input.u_cmd, load),
   /// bit for bit.
-  PlantStatus Advance(double t1, const LaggedInput& input, const ExternalLoad& load);
+  Status Advance(double t1, const LaggedInput& input, const ExternalLoad& load);
 
   /// Restarts from state `chi` at time `t` (s); counters keep accumulating.
   /// Throws InvalidParameter if `chi` or `t` is not finite.

@@ -1,36 +1,27 @@
 #include "stewart/sim/validity_monitor.h"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 
 #include "stewart/model/kinematics.h"
+#include "stewart/model/number_format.h"
 
 namespace stewart {
 namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
 
-std::string Printf(const char* fmt, ...) {
-  char buf[320];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
-
-RunStatus CheckChart(const FailureMonitor& monitor, double theta_y, const char* whose, double t) {
+Status CheckChart(const FailureMonitor& monitor, double theta_y, const char* whose, double t) {
   const double distance = AngleChartDistance(theta_y);
   if (!(distance < monitor.angle_chart_margin)) return {};
-  return {false, t, "angle-chart",
-          Printf("%s θy = %.6g rad is %.3g rad from ±π/2, within monitor.angle_chart_margin = "
-                 "%.3g rad (the X-Y-Z angle chart and E(θ) are singular at ±π/2)",
-                 whose, theta_y, distance, monitor.angle_chart_margin)};
+  return {StopReason::kAngleChart, t,
+          std::string(whose) + " θy = " + FormatNumber(theta_y, 6) + " rad is " +
+              FormatNumber(distance, 3) + " rad from ±π/2, within monitor.angle_chart_margin = " +
+              FormatNumber(monitor.angle_chart_margin, 3) +
+              " rad (the X-Y-Z angle chart and E(θ) are singular at ±π/2)"};
 }
 
 }  // namespace
@@ -65,31 +56,31 @@ double InputMatrixConditioning(const PlatformModel& model, const Vector6d& q) {
   return std::sqrt(std::max(lambda(0), 0.0) / lambda(5));
 }
 
-RunStatus CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monitor,
-                            const Vector6d& q, double t) {
-  if (RunStatus s = CheckChart(monitor, q(state::kAngle + 1), "true", t); !s.ok) return s;
+Status CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monitor,
+                         const Vector6d& q, double t) {
+  if (Status s = CheckChart(monitor, q(state::kAngle + 1), "true", t); !s.ok()) return s;
   int which = 0;
   const double lowest = LowestPlatformHeight(model, q, &which);
   if (!(lowest >= monitor.min_joint_height)) {
-    const std::string part = which == 0 ? "the platform origin" : Printf("platform joint %d", which);
-    return {false, t, "below-base",
-            Printf("%s is at z = %.6g m, below monitor.min_joint_height = %.6g m (the base "
-                   "plane is z = 0)",
-                   part.c_str(), lowest, monitor.min_joint_height)};
+    const std::string part =
+        which == 0 ? "the platform origin" : "platform joint " + std::to_string(which);
+    return {StopReason::kBelowBase, t,
+            part + " is at z = " + FormatNumber(lowest, 6) + " m, below monitor.min_joint_height = " +
+                FormatNumber(monitor.min_joint_height, 6) + " m (the base plane is z = 0)"};
   }
   if (monitor.min_conditioning > 0) {  // skip the eigenvalues when off
     const double conditioning = InputMatrixConditioning(model, q);
     if (!(conditioning >= monitor.min_conditioning)) {
-      return {false, t, "singular",
-              Printf("B(q) has σ_min/σ_max = %.3g, below monitor.min_conditioning = %.3g (near "
-                     "a singular configuration of the legs)",
-                     conditioning, monitor.min_conditioning)};
+      return {StopReason::kSingular, t,
+              "B(q) has σ_min/σ_max = " + FormatNumber(conditioning, 3) +
+                  ", below monitor.min_conditioning = " + FormatNumber(monitor.min_conditioning, 3) +
+                  " (near a singular configuration of the legs)"};
     }
   }
   return {};
 }
 
-RunStatus CheckEstimateValidity(const FailureMonitor& monitor, const Vector18d& x_hat, double t) {
+Status CheckEstimateValidity(const FailureMonitor& monitor, const Vector18d& x_hat, double t) {
   return CheckChart(monitor, x_hat(state::kAngle + 1), "estimated", t);
 }
 
@@ -97,17 +88,18 @@ void ValidateValidityMonitor(const FailureMonitor& monitor) {
   const double margin = monitor.angle_chart_margin;
   if (!(margin >= 0 && margin < kHalfPi)) {
     throw InvalidParameter("monitor.angle_chart_margin",
-                           Printf("must be in [0, π/2) rad (0: off), got %g", margin));
+                           "must be in [0, π/2) rad (0: off), got " + FormatNumber(margin, 6));
   }
   if (std::isnan(monitor.min_joint_height) ||
       monitor.min_joint_height == std::numeric_limits<double>::infinity()) {
     throw InvalidParameter("monitor.min_joint_height",
-                           Printf("must be finite or -.inf (off), got %g", monitor.min_joint_height));
+                           "must be finite or -.inf (off), got " +
+                               FormatNumber(monitor.min_joint_height, 6));
   }
   const double c = monitor.min_conditioning;
   if (!(c >= 0 && c < 1)) {
     throw InvalidParameter("monitor.min_conditioning",
-                           Printf("must be in [0, 1) (0: off), got %g", c));
+                           "must be in [0, 1) (0: off), got " + FormatNumber(c, 6));
   }
 }
 

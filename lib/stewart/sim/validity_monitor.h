@@ -8,8 +8,9 @@
 #pragma once
 
 #include "stewart/model/platform_model.h"
+#include "stewart/model/status.h"
 #include "stewart/model/types.h"
-#include "stewart/sim/closed_loop.h"
+#include "stewart/sim/scenario.h"
 
 namespace stewart {
 
@@ -31,12 +32,12 @@ double InputMatrixConditioning(const PlatformModel& model, const Vector6d& q);
 /// joint or the origin below monitor.min_joint_height) and "singular"
 /// (σ_min/σ_max of B(q) below monitor.min_conditioning). Returns an ok
 /// status when none trips.
-RunStatus CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monitor,
-                            const Vector6d& q, double t);
+Status CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monitor,
+                         const Vector6d& q, double t);
 
 /// The check of the filter's estimate x̂ at time t: "angle-chart" when its
 /// θy is within monitor.angle_chart_margin of ±π/2.
-RunStatus CheckEstimateValidity(const FailureMonitor& monitor, const Vector18d& x_hat, double t);
+Status CheckEstimateValidity(const FailureMonitor& monitor, const Vector18d& x_hat, double t);
 
 /// Throws InvalidParameter ("monitor.angle_chart_margin",
 /// "monitor.min_joint_height", "monitor.min_conditioning") for a margin

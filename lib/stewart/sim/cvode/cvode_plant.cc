@@ -305,21 +305,16 @@ struct CvodePlant::Impl {
     totals.jacobian_evals += c.jacobian_evals;
   }
 
-  PlantStatus Failure(int flag, std::string flag_name, double t_reached) {
-    PlantStatus status;
-    status.ok = false;
-    status.flag = flag;
-    status.flag_name = std::move(flag_name);
-    status.time = t_reached;
-    status.message = message;
-    if (non_finite_input) {
-      status.message += " [plant: non-finite u, f or r]";
-    }
+  // A failure: "FLAG_NAME: CVODE's message" (flag_name: CVODE's name of its
+  // return flag, or NON_FINITE_STATE when the state stopped being finite).
+  Status Failure(const std::string& flag_name, double t_reached) const {
+    Status status{StopReason::kPlant, t_reached, flag_name + ": " + message};
+    if (non_finite_input) status.message += " [plant: non-finite u, f or r]";
     return status;
   }
 
   // Integrates the piece [a, b) (a == time) under the current u and load.
-  PlantStatus IntegratePiece(double a, double b) {
+  Status IntegratePiece(double a, double b) {
     message.clear();
     non_finite_input = false;
     piece_last = std::nextafter(b, a);
@@ -329,13 +324,13 @@ struct CvodePlant::Impl {
       if (EvalRhs(a, state.data(), chi_dot.data()) != kRhsOk) {
         if (pending_exception) std::rethrow_exception(std::exchange(pending_exception, nullptr));
         message = "plant: right-hand side failed on a sub-ulp piece";
-        return Failure(CV_RHSFUNC_FAIL, FlagName(CV_RHSFUNC_FAIL), a);
+        return Failure(FlagName(CV_RHSFUNC_FAIL), a);
       }
       const Vector12d next = state + (b - a) * chi_dot;
-      if (!next.allFinite()) return Failure(0, "NON_FINITE_STATE", a);
+      if (!next.allFinite()) return Failure("NON_FINITE_STATE", a);
       state = next;
       time = b;
-      return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", b, {}};
+      return Status{StopReason::kNone, b, {}};
     }
 
     YMap() = state;
@@ -357,15 +352,15 @@ struct CvodePlant::Impl {
         state = YMap();
         time = t_reached;
       }
-      return Failure(flag, FlagName(flag), t_reached);
+      return Failure(FlagName(flag), t_reached);
     }
     if (!finite) {
       message = "plant: CVODE returned a non-finite state";
-      return Failure(0, "NON_FINITE_STATE", t_reached);
+      return Failure("NON_FINITE_STATE", t_reached);
     }
     state = YMap();
     time = b;  // exactly b: CVODE stops at tstop, never at a rounded time
-    return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", b, {}};
+    return Status{StopReason::kNone, b, {}};
   }
 
   // Declaration order is destruction order reversed: CVODE memory goes first,
@@ -405,11 +400,11 @@ CvodePlant::~CvodePlant() = default;
 CvodePlant::CvodePlant(CvodePlant&&) noexcept = default;
 CvodePlant& CvodePlant::operator=(CvodePlant&&) noexcept = default;
 
-PlantStatus CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad& load) {
+Status CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad& load) {
   return Advance(t1, LaggedInput{u, u, impl_->time, 0.0}, load);
 }
 
-PlantStatus CvodePlant::Advance(double t1, const LaggedInput& input, const ExternalLoad& load) {
+Status CvodePlant::Advance(double t1, const LaggedInput& input, const ExternalLoad& load) {
   Impl& impl = *impl_;
   if (!(std::isfinite(t1) && t1 >= impl.time)) {
     throw std::invalid_argument("CvodePlant::Advance: t1 = " + std::to_string(t1) +
@@ -418,7 +413,7 @@ PlantStatus CvodePlant::Advance(double t1, const LaggedInput& input, const Exter
   if (!load.force || !load.point) {
     throw std::invalid_argument("CvodePlant::Advance: load.force and load.point must be set");
   }
-  if (t1 == impl.time) return PlantStatus{true, CV_SUCCESS, "CV_SUCCESS", t1, {}};
+  if (t1 == impl.time) return Status{StopReason::kNone, t1, {}};
 
   impl.u = input.u_cmd;
   impl.input = input;
@@ -438,8 +433,8 @@ PlantStatus CvodePlant::Advance(double t1, const LaggedInput& input, const Exter
   while (true) {
     while (next_jump != jumps.end() && *next_jump <= a) ++next_jump;  // repeated entries
     const double b = (next_jump != jumps.end() && *next_jump < t1) ? *next_jump : t1;
-    PlantStatus status = impl.IntegratePiece(a, b);
-    if (!status.ok || b == t1) return status;
+    Status status = impl.IntegratePiece(a, b);
+    if (!status.ok() || b == t1) return status;
     a = b;
   }
 }
