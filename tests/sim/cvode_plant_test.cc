@@ -380,6 +380,18 @@ TEST(PlantFailure, BadArgumentsThrow) {
   EXPECT_THROW(CvodePlant(model, PlantOptions{}, nan_state, 0), InvalidParameter);
 }
 
+TEST(PlantCounters, SumFieldByField) {
+  IntegratorCounters a{1, 2, 3, 4, 5, 6, 7, 8};
+  const IntegratorCounters b{10, 20, 30, 40, 50, 60, 70, 80};
+  a += b;
+  const long expected[] = {11, 22, 33, 44, 55, 66, 77, 88};  // in the order of Named()
+  const auto named = a.Named();
+  ASSERT_EQ(named.size(), 8u);
+  for (std::size_t i = 0; i < named.size(); ++i) {
+    EXPECT_EQ(named[i].second, expected[i]) << named[i].first;
+  }
+}
+
 TEST(PlantCounters, AccumulateAcrossReinits) {
   const PlatformModel model;
   const Vector6d u0 = CalcHoverForces(model, model.home());

@@ -1,7 +1,7 @@
 // The simulated plant: the platform's rigid-body dynamics (model/dynamics.h)
 // integrated by SUNDIALS CVODE under a zero-order-hold input. SUNDIALS stays
-// behind a pImpl: only cvode_plant.cc includes its headers, so users of the
-// plant depend on Eigen alone.
+// behind a pImpl: only the files of sim/cvode/ include its headers, so users
+// of the plant depend on Eigen alone.
 #pragma once
 
 #include <memory>
@@ -50,6 +50,19 @@ struct IntegratorCounters {
   long nonlinear_conv_fails = 0;
   long jacobian_evals = 0;        // BDF only
   long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
+
+  /// Adds every counter of `other`.
+  IntegratorCounters& operator+=(const IntegratorCounters& other) {
+    steps += other.steps;
+    rhs_evals += other.rhs_evals;
+    linear_solver_setups += other.linear_solver_setups;
+    error_test_fails += other.error_test_fails;
+    nonlinear_iterations += other.nonlinear_iterations;
+    nonlinear_conv_fails += other.nonlinear_conv_fails;
+    jacobian_evals += other.jacobian_evals;
+    reinits += other.reinits;
+    return *this;
+  }
 
   /// (name, value) in the order of the HDF5 `metrics` group.
   std::vector<std::pair<std::string, long>> Named() const {

@@ -1,38 +1,34 @@
-// The only translation unit that sees SUNDIALS: every handle is owned by a
-// unique_ptr with a deleter, and CVODE talks to the plant through the RHS and
-// Jacobian callbacks and one error handler, all fed the Impl through
-// user_data. The vector operations, the Newton matrix and its direct solver
-// are this file's fixed-size implementations of SUNDIALS' interfaces (see
-// UseFixedSizeVectorOps and NewtonLu for why).
+// The plant: CVODE integrating the platform's dynamics (model/dynamics.h)
+// under a held input. CVODE talks to it through the RHS and Jacobian
+// callbacks and one error handler, all fed the Impl through user_data; its
+// handles (sundials_handles.h), vectors (fixed_size_vector.h) and Newton
+// solver (newton_solver.h) are this folder's.
 #include "stewart/sim/cvode_plant.h"
-#include "stewart/sim/cvode/newton_solver.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdlib>
 #include <exception>
 #include <limits>
-#include <new>
 #include <stdexcept>
-#include <type_traits>
 #include <utility>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
+#include "stewart/model/number_format.h"
+#include "stewart/sim/cvode/fixed_size_vector.h"
+#include "stewart/sim/cvode/newton_solver.h"
+#include "stewart/sim/cvode/sundials_handles.h"
 
 namespace stewart {
 
 void PlantOptions::Validate() const {
   auto require_positive = [](const char* field, double value) {
     if (!(std::isfinite(value) && value > 0)) {
-      throw InvalidParameter(field, "expected a finite value > 0, got " + std::to_string(value));
+      throw InvalidParameter(field, "expected a finite value > 0, got " + FormatNumber(value));
     }
   };
   require_positive("plant.rtol", rtol);
@@ -44,9 +40,8 @@ void PlantOptions::Validate() const {
 
 namespace {
 
-using cvode_detail::NewNewtonMatrix;
-using cvode_detail::NewNewtonSolver;
-using cvode_detail::NewtonMatrixOf;
+using cvode::FlagName;
+using cvode::NewtonMatrixOf;
 
 // RHS return codes understood by CVODE: > 0 asks it to retry with a smaller
 // step, < 0 stops the integration.
@@ -58,94 +53,6 @@ constexpr int kRhsUnrecoverable = -1;
 // first step would underflow just above that; a piece this short (≲1e-14 s at
 // t ~ 1 s) is taken as one Euler step, whose O(h²) error is far below rounding.
 constexpr double kMinPieceUlps = 64;
-
-struct ContextDeleter {
-  void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
-};
-struct VectorDeleter {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-struct MatrixDeleter {
-  void operator()(SUNMatrix a) const { SUNMatDestroy(a); }
-};
-struct LinearSolverDeleter {
-  void operator()(SUNLinearSolver ls) const { SUNLinSolFree(ls); }
-};
-struct NonlinearSolverDeleter {
-  void operator()(SUNNonlinearSolver nls) const { SUNNonlinSolFree(nls); }
-};
-struct CvodeDeleter {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
-using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
-using NonlinearSolverPtr =
-    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
-using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
-
-// CVODE's name for a flag; the string it returns is malloc'ed. Called only on
-// failure, never on the hot path.
-std::string FlagName(int flag) {
-  char* name = CVodeGetReturnFlagName(flag);
-  std::string result = name != nullptr ? name : "UNKNOWN";
-  std::free(name);
-  return result;
-}
-
-// CVODE's vector arithmetic on the 12 entries of χ with fixed-size Eigen
-// expressions. The SUNDIALS of Debian 12 is built without optimisation: its
-// serial vector operations spill every value to the stack and cost ~20
-// instructions per entry; callgrind put ~40% of a BDF sample's instructions
-// in them once the Jacobian and the linear algebra below were fast. The
-// overrides compute the same thing entry by entry (the norms may sum in
-// another order, a change at the ulp level). CVODE clones all its work
-// vectors, ops table included, from the state vector given to CVodeInit, so
-// every vector of this integrator has kPlantSize entries and these ops.
-Eigen::Map<Vector12d> Entries(N_Vector v) { return Eigen::Map<Vector12d>(NV_DATA_S(v)); }
-
-void UseFixedSizeVectorOps(N_Vector v) {
-  N_Vector_Ops ops = v->ops;
-  ops->nvlinearsum = [](sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
-    Entries(z) = a * Entries(x) + b * Entries(y);
-  };
-  ops->nvconst = [](sunrealtype c, N_Vector z) { Entries(z).setConstant(c); };
-  ops->nvprod = [](N_Vector x, N_Vector y, N_Vector z) {
-    Entries(z) = Entries(x).cwiseProduct(Entries(y));
-  };
-  ops->nvdiv = [](N_Vector x, N_Vector y, N_Vector z) {
-    Entries(z) = Entries(x).cwiseQuotient(Entries(y));
-  };
-  ops->nvscale = [](sunrealtype c, N_Vector x, N_Vector z) { Entries(z) = c * Entries(x); };
-  ops->nvabs = [](N_Vector x, N_Vector z) { Entries(z) = Entries(x).cwiseAbs(); };
-  ops->nvinv = [](N_Vector x, N_Vector z) { Entries(z) = Entries(x).cwiseInverse(); };
-  ops->nvaddconst = [](N_Vector x, sunrealtype b, N_Vector z) {
-    Entries(z) = Entries(x).array() + b;
-  };
-  ops->nvmaxnorm = [](N_Vector x) { return Entries(x).cwiseAbs().maxCoeff(); };
-  ops->nvmin = [](N_Vector x) { return Entries(x).minCoeff(); };
-  ops->nvwrmsnorm = [](N_Vector x, N_Vector w) {
-    return std::sqrt(Entries(x).cwiseProduct(Entries(w)).squaredNorm() / state::kPlantSize);
-  };
-  // The fused operations, in the order of SUNDIALS' fallbacks (a loop of
-  // N_VScale / N_VLinearSum), so that they round alike.
-  ops->nvlinearcombination = [](int n, sunrealtype* c, N_Vector* x, N_Vector z) {
-    Vector12d sum = c[0] * Entries(x[0]);
-    for (int i = 1; i < n; ++i) sum += c[i] * Entries(x[i]);
-    Entries(z) = sum;
-    return 0;
-  };
-  ops->nvscaleaddmulti = [](int n, sunrealtype* a, N_Vector x, N_Vector* y, N_Vector* z) {
-    const Vector12d xv = Entries(x);
-    for (int i = 0; i < n; ++i) Entries(z[i]) = a[i] * xv + Entries(y[i]);
-    return 0;
-  };
-}
-
-// The Newton systems of BDF are solved in newton_solver.cc.
-constexpr int kN = state::kPlantSize;  // order of the Newton systems
 
 void RequireFiniteState(const Vector12d& chi, double t) {
   if (!chi.allFinite()) throw InvalidParameter("plant.chi0", "state must be finite");
@@ -166,7 +73,7 @@ struct CvodePlant::Impl {
     ctx.reset(raw_ctx);
     y.reset(N_VNew_Serial(state::kPlantSize, ctx.get()));
     if (!y) Fail("N_VNew_Serial");
-    UseFixedSizeVectorOps(y.get());  // before CVodeInit clones it
+    cvode::UseFixedSizeVectorOps(y.get());  // before CVodeInit clones it
     y_data = N_VGetArrayPointer(y.get());
     YMap() = chi0;
 
@@ -182,9 +89,9 @@ struct CvodePlant::Impl {
     if (bdf) {
       // Newton on the dense 12×12 system with the exact Jacobian (EvalJacobian),
       // solved directly by LU (NewNewtonSolver).
-      matrix.reset(NewNewtonMatrix(ctx.get()));
+      matrix.reset(cvode::NewNewtonMatrix(ctx.get()));
       if (!matrix) Fail("NewNewtonMatrix");
-      linear_solver.reset(NewNewtonSolver(ctx.get()));
+      linear_solver.reset(cvode::NewNewtonSolver(ctx.get()));
       if (!linear_solver) Fail("NewNewtonSolver");
       Check(CVodeSetLinearSolver(cvode.get(), linear_solver.get(), matrix.get()),
             "CVodeSetLinearSolver");
@@ -262,7 +169,7 @@ struct CvodePlant::Impl {
     Vector3d f, r;
     if (const int flag = EvalLoad(t, &f, &r); flag != kRhsOk) return flag;
     *jac = CalcClosedFormJ_chidot_x(model, Vector12d(chi), lagged ? input.At(t) : u, f, r)
-               .leftCols<kN>();
+               .leftCols<state::kPlantSize>();
     return jac->allFinite() ? kRhsOk : kRhsRecoverable;
   }
 
@@ -292,17 +199,6 @@ struct CvodePlant::Impl {
       if (CVodeGetNumLinRhsEvals(mem, &value) >= 0) c.rhs_evals += value;
     }
     return c;
-  }
-
-  void AccumulateCounters() {
-    const IntegratorCounters c = ReadCounters();
-    totals.steps += c.steps;
-    totals.rhs_evals += c.rhs_evals;
-    totals.linear_solver_setups += c.linear_solver_setups;
-    totals.error_test_fails += c.error_test_fails;
-    totals.nonlinear_iterations += c.nonlinear_iterations;
-    totals.nonlinear_conv_fails += c.nonlinear_conv_fails;
-    totals.jacobian_evals += c.jacobian_evals;
   }
 
   // A failure: "FLAG_NAME: CVODE's message" (flag_name: CVODE's name of its
@@ -335,7 +231,7 @@ struct CvodePlant::Impl {
 
     YMap() = state;
     // CVodeReInit zeroes CVODE's counters: bank them first.
-    AccumulateCounters();
+    totals += ReadCounters();
     int flag = CVodeReInit(cvode.get(), a, y.get());
     ++totals.reinits;
     // The stop time outlives ReInit and there is no way to clear it: set it
@@ -383,13 +279,13 @@ struct CvodePlant::Impl {
   std::exception_ptr pending_exception;
   std::string message;
 
-  ContextPtr ctx;
-  VectorPtr y;
+  cvode::ContextPtr ctx;
+  cvode::VectorPtr y;
   double* y_data = nullptr;
-  MatrixPtr matrix;
-  LinearSolverPtr linear_solver;
-  NonlinearSolverPtr nonlinear_solver;
-  CvodePtr cvode;
+  cvode::MatrixPtr matrix;
+  cvode::LinearSolverPtr linear_solver;
+  cvode::NonlinearSolverPtr nonlinear_solver;
+  cvode::CvodePtr cvode;
 };
 
 CvodePlant::CvodePlant(const PlatformModel& model, const PlantOptions& options,
@@ -407,8 +303,8 @@ Status CvodePlant::Advance(double t1, const Vector6d& u, const ExternalLoad& loa
 Status CvodePlant::Advance(double t1, const LaggedInput& input, const ExternalLoad& load) {
   Impl& impl = *impl_;
   if (!(std::isfinite(t1) && t1 >= impl.time)) {
-    throw std::invalid_argument("CvodePlant::Advance: t1 = " + std::to_string(t1) +
-                                " must be finite and >= time() = " + std::to_string(impl.time));
+    throw std::invalid_argument("CvodePlant::Advance: t1 = " + FormatNumber(t1) +
+                                " must be finite and >= time() = " + FormatNumber(impl.time));
   }
   if (!load.force || !load.point) {
     throw std::invalid_argument("CvodePlant::Advance: load.force and load.point must be set");
@@ -451,16 +347,8 @@ const PlantOptions& CvodePlant::options() const { return impl_->options; }
 const PlatformModel& CvodePlant::model() const { return impl_->model; }
 
 IntegratorCounters CvodePlant::counters() const {
-  IntegratorCounters c = impl_->ReadCounters();  // since the last ReInit
-  const IntegratorCounters& t = impl_->totals;
-  c.steps += t.steps;
-  c.rhs_evals += t.rhs_evals;
-  c.linear_solver_setups += t.linear_solver_setups;
-  c.error_test_fails += t.error_test_fails;
-  c.nonlinear_iterations += t.nonlinear_iterations;
-  c.nonlinear_conv_fails += t.nonlinear_conv_fails;
-  c.jacobian_evals += t.jacobian_evals;
-  c.reinits = t.reinits;
+  IntegratorCounters c = impl_->ReadCounters();  // since the last ReInit (reinits 0)
+  c += impl_->totals;
   return c;
 }
 

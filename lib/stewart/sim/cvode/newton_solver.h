@@ -1,7 +1,10 @@
-// The Newton iteration's linear algebra for CVODE's BDF: I − γJ held as a
-// fixed-size Eigen matrix (a SUNMatrix) and factored by an LU that repeats
-// SUNDIALS' dense GETRF/GETRS operation for operation (a SUNLinearSolver).
-// Internal to sim/cvode/.
+// The Newton systems (I − γJ) x = b of BDF, solved directly on the 12×12
+// matrix. SUNDIALS' dense SUNMatrix and SUNLinSol_Dense, built without
+// optimisation and written for any n, took ~120k of the ~270k instructions
+// of a 1 ms sample (callgrind) for the J copy, I − γJ, LU and solves. These
+// are SUNDIALS' documented custom implementations (an empty object from
+// SUNMatNewEmpty / SUNLinSolNewEmpty given content and ops) running the same
+// algorithm at a fixed size (newton_lu.h), ~8× fewer instructions.
 #pragma once
 
 #include <sundials/sundials_linearsolver.h>
@@ -9,17 +12,17 @@
 
 #include "stewart/model/types.h"
 
-namespace stewart {
-namespace cvode_detail {
+namespace stewart::cvode {
 
-/// The 12×12 matrix inside a SUNMatrix made by NewNewtonMatrix.
-Matrix12d& NewtonMatrixOf(SUNMatrix a);
-
-/// A SUNMatrix holding a Matrix12d; null on allocation failure.
+/// A new 12×12 matrix (zero) for CVODE's Jacobian and Newton matrix; CVODE
+/// clones it for its saved copy of J. Null when out of memory.
 SUNMatrix NewNewtonMatrix(SUNContext ctx);
 
-/// A direct SUNLinearSolver on NewNewtonMatrix's matrices; null on failure.
+/// The entries of a matrix made by NewNewtonMatrix.
+inline Matrix12d& NewtonMatrixOf(SUNMatrix a) { return *static_cast<Matrix12d*>(a->content); }
+
+/// A direct solver (LU with partial pivoting) of the matrices made by
+/// NewNewtonMatrix. Null when out of memory.
 SUNLinearSolver NewNewtonSolver(SUNContext ctx);
 
-}  // namespace cvode_detail
-}  // namespace stewart
+}  // namespace stewart::cvode

@@ -1,0 +1,27 @@
+// CVODE's vector arithmetic on the 12 entries of χ with fixed-size Eigen
+// expressions. The SUNDIALS of Debian 12 is built without optimisation: its
+// serial vector operations spill every value to the stack and cost ~20
+// instructions per entry; callgrind put ~40% of a BDF sample's instructions
+// in them once the Jacobian and the linear algebra (newton_solver.h) were
+// fast. The overrides compute the same thing entry by entry (the norms may
+// sum in another order, a change at the ulp level). CVODE clones all its
+// work vectors, ops table included, from the state vector given to
+// CVodeInit, so every vector of the plant's integrator has kPlantSize
+// entries and these ops.
+#pragma once
+
+#include <Eigen/Core>
+#include <nvector/nvector_serial.h>
+
+#include "stewart/model/types.h"
+
+namespace stewart::cvode {
+
+/// The entries of a serial N_Vector of kPlantSize entries.
+inline Eigen::Map<Vector12d> Entries(N_Vector v) { return Eigen::Map<Vector12d>(NV_DATA_S(v)); }
+
+/// Replaces the ops of `v` (a serial N_Vector of kPlantSize entries) that
+/// CVODE calls by fixed-size ones; call it before CVodeInit clones `v`.
+void UseFixedSizeVectorOps(N_Vector v);
+
+}  // namespace stewart::cvode
