@@ -1,32 +1,35 @@
 // Scenario checks of the closed loop (doc/model.md "Scenarios", "Metrics"), each
-// band written beside it with its reason.
+// band written beside it with its reason; the sample order of ClosedLoop
+// against the plant, filter and controller stepped by hand.
 #include "stewart/sim/closed_loop.h"
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <vector>
 
-#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
+#include "sample_recorder.h"
 #include "stewart/sim/metrics.h"
 
 namespace stewart {
 namespace {
 
 // Records what the checks need from every sample, and whether P stayed
-// symmetric positive definite throughout.
+// symmetric throughout. (Not whether P stayed positive definite: the loop
+// stops the run as "filter" when it does not, so a run that ends ok has.)
 class Recorder : public SampleSink {
  public:
   void OnSample(const Sample& s) override {
     ++samples;
     const double asym = (s.P - s.P.transpose()).cwiseAbs().maxCoeff();
     max_asymmetry = std::max(max_asymmetry, asym);
-    if (Eigen::LLT<Matrix18d>(s.P).info() != Eigen::Success) ++not_positive_definite;
     y_sum += s.y.sum();
     x_hat_last = s.x_hat;
     if (s.index == 1) y1 = s.y;
   }
-  long samples = 0, not_positive_definite = 0;
+  long samples = 0;
   double max_asymmetry = 0, y_sum = 0;
   Vector18d x_hat_last;
   Vector9d y1;
@@ -66,13 +69,15 @@ const ScenarioRun& Scenario(const std::string& name) {
   return it->second;
 }
 
+// t_0 … t_N with N = duration / Δt, for durations that are whole multiples of Δt.
+long WholeSamples(const ScenarioConfig& c) { return std::lround(c.duration / c.sample_period) + 1; }
+
 void ExpectHealthy(const ScenarioRun& run, long expected_samples) {
   ASSERT_TRUE(run.result.status.ok()) << run.result.status.message;
   EXPECT_EQ(run.result.samples, expected_samples);
   EXPECT_EQ(run.recorder.samples, expected_samples);
-  // P symmetric (the filter symmetrises after each update: exactly 0) and
-  // positive definite (Cholesky succeeds) at every sample.
-  EXPECT_EQ(run.recorder.not_positive_definite, 0);
+  // P symmetric at every sample (the filter symmetrises after each update:
+  // exactly 0).
   EXPECT_LE(run.recorder.max_asymmetry, 0.0);
   // Consistent or cautious, never overconfident (doc/model.md mean_nees: ≈ 12
   // for a consistent filter of the 12 motion states, less when cautious).
@@ -88,7 +93,7 @@ TEST(Scenario, LinearRegimeReproducesThePapersNoFeedforwardPeaks) {
   ScenarioConfig c = PaperScenario("step-without-feedforward");
   c.force.vector *= 0.01;
   const ScenarioRun run = RunScenario(c);
-  ExpectHealthy(run, 8001);
+  ExpectHealthy(run, WholeSamples(c));  // 8 s / 1 ms + 1
   EXPECT_NEAR(100 * run.metrics.peak_z, 0.75, 0.03 * 0.75);
   EXPECT_NEAR(100 * run.metrics.peak_theta_y, -0.4, 0.03 * 0.4);
 }
@@ -98,7 +103,7 @@ TEST(Scenario, FullForceWithoutFeedforwardPeaksInTheNonlinearBand) {
   // geometry and gravity's moment change along the way, so the peaks depart
   // from the linear figures. Band from the issue: 0.55–0.80 m, −0.50 to −0.35 rad.
   const ScenarioRun& run = Scenario("step-without-feedforward");
-  ExpectHealthy(run, 8001);
+  ExpectHealthy(run, WholeSamples(PaperScenario("step-without-feedforward")));
   std::printf("full force, no feedforward: peak z %.4f m, peak theta_y %.4f rad\n",
               run.metrics.peak_z, run.metrics.peak_theta_y);
   EXPECT_GE(run.metrics.peak_z, 0.55);
@@ -110,7 +115,7 @@ TEST(Scenario, FullForceWithoutFeedforwardPeaksInTheNonlinearBand) {
 TEST(Scenario, FeedforwardShrinksThePeaksAndTheForceEstimateSettles) {
   const ScenarioRun& off = Scenario("step-without-feedforward");
   const ScenarioRun& on = Scenario("step-with-feedforward");
-  ExpectHealthy(on, 8001);
+  ExpectHealthy(on, WholeSamples(PaperScenario("step-with-feedforward")));
   std::printf("feedforward: peak z %.4f m, peak theta_y %.4f rad, settle %.3f s\n",
               on.metrics.peak_z, on.metrics.peak_theta_y, on.metrics.force_settle_time);
   // The paper reports ≈ 8×; at least 6× per the issue.
@@ -125,7 +130,7 @@ TEST(Scenario, FeedforwardShrinksThePeaksAndTheForceEstimateSettles) {
 
 TEST(Scenario, CircleFollowingErrorIsSmall) {
   const ScenarioRun& run = Scenario("circle");
-  ExpectHealthy(run, 10001);
+  ExpectHealthy(run, WholeSamples(PaperScenario("circle")));  // 10 s / 1 ms + 1
   std::printf("circle: steady angle error %.5f rad\n", run.metrics.steady_angle_error);
   // The paper: "varies around 0.005 rad"; the issue's bound is < 0.005.
   EXPECT_LT(run.metrics.steady_angle_error, 0.005);
@@ -133,7 +138,7 @@ TEST(Scenario, CircleFollowingErrorIsSmall) {
 
 TEST(Scenario, NoisyCircleFollowingErrorIsSmall) {
   const ScenarioRun& run = Scenario("circle-noisy");
-  ExpectHealthy(run, 10001);
+  ExpectHealthy(run, WholeSamples(PaperScenario("circle-noisy")));
   std::printf("noisy circle: steady angle error %.5f rad\n", run.metrics.steady_angle_error);
   // 50 mm of point noise: worse than the clean circle, bound 0.02 rad (issue).
   EXPECT_LT(run.metrics.steady_angle_error, 0.02);
@@ -160,6 +165,78 @@ TEST(Scenario, ForceSwitchesOnSampleBoundaries) {
   EXPECT_EQ(load.force(1999 * 1e-3), Vector3d::Zero());
   EXPECT_EQ(load.force(2000 * 1e-3), f.vector);
   EXPECT_EQ(load.force(4000 * 1e-3), Vector3d::Zero());
+}
+
+TEST(ClosedLoop, CountsTheSamplesUpToTheDuration) {
+  // t_N = N·Δt ≤ duration: N = ⌊duration / Δt⌋, the samples t_0 … t_N.
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.duration = 0.3;  // 0.3 / 0.001 = 299.99999999999994 in floating point: still 300 periods
+  EXPECT_EQ(CountSamples(c), 301);
+  c.duration = 0.0105;  // t_10 = 0.010 ≤ 0.0105 < t_11
+  EXPECT_EQ(CountSamples(c), 11);
+  c.duration = 1.0;
+  c.sample_period = 0.3;  // 0, 0.3, 0.6, 0.9
+  EXPECT_EQ(CountSamples(c), 4);
+  c.sample_period = 2.0;  // longer than the run: t_0 alone
+  EXPECT_EQ(CountSamples(c), 1);
+}
+
+TEST(ClosedLoop, StepMakesEverySampleAtItsTimeThenIsDone) {
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.duration = 0.0105;
+  ClosedLoop loop(c);
+  long k = 0;
+  while (!loop.done()) {
+    ASSERT_TRUE(loop.Step().ok()) << loop.status().message;
+    EXPECT_EQ(loop.sample().index, k);
+    EXPECT_EQ(loop.sample().t, static_cast<double>(k) * 1e-3);  // k·Δt, not a running sum
+    ++k;
+    EXPECT_EQ(loop.samples(), k);
+  }
+  EXPECT_EQ(k, 11);  // t_0 … t_10 (0.010 s ≤ 0.0105 s)
+  EXPECT_EQ(loop.status().time, 0.010);
+  EXPECT_THROW(loop.Step(), std::logic_error);
+}
+
+TEST(ClosedLoop, PartsOutOfOrderAreRefused) {
+  ClosedLoop loop(PaperScenario("step-with-feedforward"));
+  EXPECT_THROW(loop.Estimate(), std::logic_error);  // before AdvancePlant and Sense
+  loop.AdvancePlant();
+  EXPECT_THROW(loop.Control(), std::logic_error);
+}
+
+TEST(ClosedLoop, SamplesFollowThePlantFilterAndControllerSteppedByHand) {
+  // The loop's order (doc/model.md): u_k computed from x̂ after the update with
+  // y_k, held over [t_k, t_k+1) by the plant; the filter predicted with u_{k−1}
+  // before that update. Replayed here with separate objects from each
+  // sample's recorded y and u: the same operations on the same values, so
+  // the same bits (tolerance 0).
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.duration = 0.05;
+  c.force.on = 0.01;  // the force acts inside the window
+  const std::vector<Sample> samples = RunAndRecord(c);
+  ASSERT_EQ(samples.size(), 51u);
+  const PlatformModel model(c.platform);
+  const ExternalLoad load = c.force.MakeLoad(c.sample_period);
+  CvodePlant plant(model, c.plant, samples[0].chi, 0.0);
+  const std::unique_ptr<Estimator> filter =
+      MakeEstimator(model, c.estimator, c.sensors, samples[0].y, c.sample_period);
+  const LinearController controller(model, c.controller);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const Sample& s = samples[k];
+    if (k > 0) {
+      const Sample& prev = samples[k - 1];
+      plant.Reset(prev.chi, prev.t);
+      ASSERT_TRUE(plant.Advance(s.t, prev.u, load).ok());
+      EXPECT_EQ(plant.state(), s.chi) << "k = " << k;
+      ASSERT_TRUE(filter->Predict(prev.u, c.sample_period).ok());
+    }
+    ASSERT_TRUE(filter->Update(s.y).status.ok());
+    EXPECT_EQ(filter->estimate(), s.x_hat) << "k = " << k;
+    Vector6d u_ff;
+    EXPECT_EQ(controller.Compute(s.x_hat, &u_ff), s.u) << "k = " << k;
+    EXPECT_EQ(s.f, load.force(s.t)) << "k = " << k;
+  }
 }
 
 }  // namespace

@@ -2,47 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
+#include <utility>
 
 #include "stewart/control/reference_feedforward.h"
-#include "stewart/estimation/estimator.h"
-#include "stewart/model/kinematics.h"
-#include "stewart/sim/actuator_lag.h"
-#include "stewart/sim/sensors.h"
-#include "stewart/sim/validity_monitor.h"
 
 namespace stewart {
 namespace {
 
-std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, a, b, c);
-  return buf;
+const ScenarioConfig& Validated(const ScenarioConfig& config) {
+  config.Validate();
+  return config;
 }
 
-// The checks of a sample's truth that stop a run: a degenerate pose, a leg
-// out of its stroke. Returns an ok status when the pose is fine.
-Status CheckPose(const PlatformModel& model, const ScenarioConfig& config, const Vector12d& chi,
-                    double t) {
-  const Vector6d l = CalcLegLengths(model, chi.head<6>());
-  const int shortest = [&] { Eigen::Index i; l.minCoeff(&i); return static_cast<int>(i); }();
-  const int longest = [&] { Eigen::Index i; l.maxCoeff(&i); return static_cast<int>(i); }();
-  if (!(l(shortest) > config.monitor.min_leg_length)) {
-    return {StopReason::kPose, t, Format("leg %.0f length %.3g m is not positive (degenerate pose)",
-                                     shortest + 1, l(shortest))};
-  }
-  if (l(shortest) < config.actuator.stroke_min) {
-    return {StopReason::kStroke, t, Format("leg %.0f length %.6g m below the stroke range (%.6g m)",
-                                       shortest + 1, l(shortest), config.actuator.stroke_min)};
-  }
-  if (l(longest) > config.actuator.stroke_max) {
-    return {StopReason::kStroke, t, Format("leg %.0f length %.6g m above the stroke range (%.6g m)",
-                                       longest + 1, l(longest), config.actuator.stroke_max)};
-  }
-  return {};
+// The true initial state: initial.pose (default: home) and initial.twist.
+Vector12d InitialTruth(const PlatformModel& model, const InitialState& initial) {
+  Vector12d chi0 = Vector12d::Zero();
+  chi0.head<6>() = model.home();
+  if (!initial.pose.array().isNaN().all()) chi0.head<6>() = initial.pose;
+  chi0.tail<6>() = initial.twist;
+  return chi0;
 }
 
 }  // namespace
@@ -57,110 +36,132 @@ long CountSamples(const ScenarioConfig& config) {
   return n + 1;
 }
 
+ClosedLoop::ClosedLoop(const ScenarioConfig& config, const std::atomic<bool>* cancel)
+    : config_(Validated(config)),
+      model_(config_.platform),
+      design_(config_.DesignPlatform()),
+      dt_(config_.sample_period),
+      n_samples_(CountSamples(config_)),
+      load_(config_.force.MakeLoad(dt_)),
+      plant_(model_, config_.plant, InitialTruth(model_, config_.initial), 0.0),
+      sensors_(model_, config_.sensors, config_.seed),
+      controller_(design_, config_.controller),
+      actuator_(config_.actuator.time_constant, controller_.u0()),
+      reference_(config_.reference, controller_.chi_ref().head<6>()),
+      monitor_(model_, config_, cancel) {
+  const Vector12d chi0 = plant_.state();
+  s_.y = sensors_.Measure(chi0, load_.point(0.0));
+  // initial.filter_from_truth: the filter starts from the true motion state.
+  estimator_ = MakeEstimator(design_, config_.estimator, config_.sensors, s_.y, dt_,
+                             config_.initial.filter_from_truth ? &chi0 : nullptr);
+}
+
+const Status& ClosedLoop::Step() {
+  if (done()) throw std::logic_error("ClosedLoop::Step: the run is over");
+  AdvancePlant();
+  Sense();
+  Estimate();
+  return Control();
+}
+
+void ClosedLoop::Enter(Part part) {
+  if (part != next_ || samples_ == n_samples_) {
+    throw std::logic_error("ClosedLoop: the parts of a sample are AdvancePlant, Sense, Estimate, "
+                           "Control, in this order, until done()");
+  }
+  next_ = part == Part::kControl ? Part::kAdvancePlant : static_cast<Part>(static_cast<int>(part) + 1);
+}
+
+const Status& ClosedLoop::Stop(Status status) {
+  status_ = std::move(status);
+  return status_;
+}
+
+const Status& ClosedLoop::AdvancePlant() {
+  if (!status_.ok()) return status_;
+  Enter(Part::kAdvancePlant);
+  if (samples_ == 0) return status_;
+  // u_{k−1} (in the sample still) over [t_{k−1}, t_k), through the actuator lag.
+  const double t1 = static_cast<double>(samples_) * dt_;
+  Status plant = plant_.Advance(t1, actuator_.Hold(s_.u, s_.t), load_);
+  actuator_.Advance(s_.u, dt_);
+  return plant.ok() ? status_ : Stop(std::move(plant));
+}
+
+const Status& ClosedLoop::Sense() {
+  if (!status_.ok()) return status_;
+  Enter(Part::kSense);
+  s_.index = samples_;
+  s_.t = static_cast<double>(samples_) * dt_;
+  if (Status s = monitor_.CheckInterruption(s_.t); !s.ok()) return Stop(std::move(s));
+  s_.chi = plant_.state();
+  s_.r = load_.point(s_.t);
+  if (Status s = monitor_.CheckTruth(s_); !s.ok()) return Stop(std::move(s));
+  if (s_.index > 0) s_.y = sensors_.Measure(s_.chi, s_.r);
+  return status_;
+}
+
+const Status& ClosedLoop::Estimate() {
+  if (!status_.ok()) return status_;
+  Enter(Part::kEstimate);
+  if (s_.index > 0) {  // with the u held over the last sample
+    Status predicted = SampleMonitor::CheckFilter(estimator_->Predict(s_.u, dt_), s_.t);
+    if (!predicted.ok()) return Stop(std::move(predicted));
+  }
+  EstimatorUpdate update = estimator_->Update(s_.y);
+  s_.x_hat = estimator_->estimate();
+  s_.P = estimator_->covariance();
+  s_.nis = update.nis;
+  s_.mode_probability = estimator_->diagnostics().mode_probability;
+  if (Status s = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !s.ok()) {
+    return Stop(std::move(s));
+  }
+  if (Status s = monitor_.CheckEstimate(s_); !s.ok()) return Stop(std::move(s));
+  return status_;
+}
+
+const Status& ClosedLoop::Control() {
+  if (!status_.ok()) return status_;
+  Enter(Part::kControl);
+  const ReferencePoint ref = reference_.At(s_.t);
+  s_.q_ref = ref.q;
+  try {
+    if (reference_.holds()) {
+      s_.u = controller_.Compute(s_.x_hat, &s_.u_ff);
+    } else {
+      s_.u = controller_.Compute(s_.x_hat, ref.Chi(), &s_.u_ff);
+      if (config_.controller.reference_feedforward) {
+        s_.u += CalcReferenceFeedforward(controller_.model(), controller_.u0(), ref.q, ref.twist,
+                                         ref.acceleration);
+      }
+    }
+  } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
+    return Stop({StopReason::kPose, s_.t, e.what()});
+  }
+  if (Status s = SampleMonitor::CheckControl(s_); !s.ok()) return Stop(std::move(s));
+  const double u_limit = config_.actuator.force_limit;
+  s_.saturated = (s_.u.cwiseAbs().array() > u_limit).any();
+  if (s_.saturated) {
+    s_.u = s_.u.cwiseMax(-u_limit).cwiseMin(u_limit);
+    ++saturated_samples_;
+  }
+  s_.f = load_.force(s_.t);  // the paper's step: the vector exactly when k_on <= k < k_off
+  ++samples_;
+  status_.time = s_.t;
+  return status_;
+}
+
 ClosedLoopResult RunClosedLoop(const ScenarioConfig& config, SampleSink* sink,
                                const std::atomic<bool>* cancel) {
-  config.Validate();
-  const PlatformModel model(config.platform);
-  const double dt = config.sample_period;
-  const long n_samples = CountSamples(config);
-  const ExternalLoad load = config.force.MakeLoad(dt);
-  const long nis_window_samples = std::max(1L, std::lround(config.monitor.nis_window / dt));
-  const double u_limit = config.actuator.force_limit;
-
-  Vector12d chi0 = Vector12d::Zero();
-  chi0.head<6>() = model.home();
-  if (!config.initial.pose.array().isNaN().all()) chi0.head<6>() = config.initial.pose;
-  chi0.tail<6>() = config.initial.twist;
-  CvodePlant plant(model, config.plant, chi0, 0.0);
-  SensorSimulator sensors(model, config.sensors, config.seed);
-  // The controller and the filter know the design model, the plant is `platform`.
-  const PlatformModel design(config.DesignPlatform());
-  const LinearController controller(design, config.controller);
-  ActuatorLag actuator(config.actuator.time_constant, controller.u0());
-  const ReferenceTrajectory reference(config.reference, controller.chi_ref().head<6>());
-
-  ClosedLoopResult result;
-  Status& status = result.status;
-  long nis_run = 0;  // consecutive samples with the NIS above its limit
-  Sample s;
-  s.y = sensors.Measure(chi0, load.point(0.0));
-  // initial.filter_from_truth: the filter starts from the true motion state.
-  const Vector12d* initial_motion = config.initial.filter_from_truth ? &chi0 : nullptr;
-  const auto estimator =
-      MakeEstimator(design, config.estimator, config.sensors, s.y, dt, initial_motion);
-  for (long k = 0; k < n_samples; ++k) {
-    s.index = k;
-    s.t = static_cast<double>(k) * dt;
-    if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
-      status = {StopReason::kInterrupted, s.t, "interrupted by a signal"};
-      break;
-    }
-    s.chi = plant.state();
-    s.r = load.point(s.t);
-    if (status = CheckPose(model, config, s.chi, s.t); !status.ok()) break;
-    if (status = CheckTrueValidity(model, config.monitor, s.chi.head<6>(), s.t); !status.ok()) break;
-    if (k > 0) {
-      s.y = sensors.Measure(s.chi, s.r);
-      status = estimator->Predict(s.u, dt);  // with the u held over the last sample
-      if (!status.ok()) {
-        status.time = s.t;
-        break;
-      }
-    }
-    const EstimatorUpdate update = estimator->Update(s.y);
-    s.x_hat = estimator->estimate();
-    s.P = estimator->covariance();
-    s.nis = update.nis;
-    s.mode_probability = estimator->diagnostics().mode_probability;
-    if (!update.status.ok()) {
-      status = update.status;
-      status.time = s.t;
-      break;
-    }
-    if (status = CheckEstimateValidity(config.monitor, s.x_hat, s.t); !status.ok()) break;
-    nis_run = s.nis > config.monitor.nis_limit ? nis_run + 1 : 0;
-    if (nis_run >= nis_window_samples) {
-      status = {StopReason::kFilter, s.t,
-                Format("the filter diverged: NIS above %.6g for %.3g s (now %.3g)",
-                       config.monitor.nis_limit, config.monitor.nis_window, s.nis)};
-      break;
-    }
-    const ReferencePoint ref = reference.At(s.t);
-    s.q_ref = ref.q;
-    try {
-      if (reference.holds()) {
-        s.u = controller.Compute(s.x_hat, &s.u_ff);
-      } else {
-        s.u = controller.Compute(s.x_hat, ref.Chi(), &s.u_ff);
-        if (config.controller.reference_feedforward) {
-          s.u += CalcReferenceFeedforward(controller.model(), controller.u0(), ref.q, ref.twist,
-                                          ref.acceleration);
-        }
-      }
-    } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
-      status = {StopReason::kPose, s.t, e.what()};
-      break;
-    }
-    if (!s.u.allFinite()) {
-      status = {StopReason::kController, s.t, "non-finite leg forces"};
-      break;
-    }
-    s.saturated = (s.u.cwiseAbs().array() > u_limit).any();
-    if (s.saturated) {
-      s.u = s.u.cwiseMax(-u_limit).cwiseMin(u_limit);
-      ++result.saturated_samples;
-    }
-    s.f = load.force(s.t);  // the paper's step: the vector exactly when k_on <= k < k_off
-    if (sink != nullptr) sink->OnSample(s);
-    ++result.samples;
-    if (k + 1 < n_samples) {
-      status = plant.Advance(static_cast<double>(k + 1) * dt, actuator.Hold(s.u, s.t), load);
-      actuator.Advance(s.u, dt);
-      if (!status.ok()) break;
-    }
+  ClosedLoop loop(config, cancel);
+  while (!loop.done()) {
+    if (loop.Step().ok() && sink != nullptr) sink->OnSample(loop.sample());
   }
-  if (status.ok()) status.time = static_cast<double>(n_samples - 1) * dt;
-  result.counters = plant.counters();
+  ClosedLoopResult result;
+  result.status = loop.status();
+  result.samples = loop.samples();
+  result.saturated_samples = loop.saturated_samples();
+  result.counters = loop.counters();
   return result;
 }
 

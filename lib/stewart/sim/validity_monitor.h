@@ -3,8 +3,9 @@
 // chart nears its singularity θy = ±π/2 (for the truth or the filter's
 // estimate), when the platform goes below the base plane, or when the true
 // leg Jacobian B(q) nears a singular configuration. Each is a numerical
-// failure of the run, like a CVODE error: RunClosedLoop calls these once per
-// sample, so a failure is caught at the first sample past its threshold.
+// failure of the run, like a CVODE error: the closed loop's SampleMonitor
+// (sim/sample_monitor.h) calls these once per sample, so a failure is caught
+// at the first sample past its threshold.
 #pragma once
 
 #include "stewart/model/platform_model.h"
