@@ -112,11 +112,14 @@ struct ExperimentOutcome {
 /// flight, the progress line counts points done / total with elapsed time and
 /// ETA instead of one run's simulated time.
 ///
-/// Without a sweep, the first numerical failure stops the other runs and the
-/// file is removed. In a sweep, a failed point does not stop the others: its
-/// group keeps status "failed", `/summary` (one row per point, written after
-/// every point ran) has status_ok = 0, and the file is committed. A signal
-/// (`cancel`) stops every run and removes the file.
+/// A numerical failure (a status not ok, sim/closed_loop.h) ends that run
+/// only, with or without a sweep: its group keeps the samples up to the
+/// failure and is marked status "failed" with status_quantity, status_time
+/// and message; the other runs carry on and the file is committed. In a
+/// sweep, `/summary` (one row per point, written after every point ran) has
+/// status_ok = 0 for the failed points. A signal (`cancel`) stops every run
+/// at its next sample and removes the file (with --resume, the points
+/// finished before stay in the resume folder).
 ///
 /// Throws OutputError (io/hdf5_writer.h) before any simulation when the
 /// output cannot be written, std::invalid_argument for a bad shard; an

@@ -1,14 +1,14 @@
-// The `/summary` table of a sweep and the root attributes of a trace
-// (README "Trace layout"), split from runner.cc.
 #include "stewart/experiment/runner_summary.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
+#include <utility>
 
-namespace stewart {
-namespace runner_detail {
+namespace stewart::runner {
 namespace {
 
 // How a swept key's values are stored in `/summary`: as integers when every
@@ -59,8 +59,6 @@ bool IsCountMetric(const std::string& name) { return name == "saturated_samples"
 
 }  // namespace
 
-// `/summary` of a sweep: one row per point of `runs`, in their order. The
-// column types depend on the whole experiment only, so that shards agree.
 SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const RunSpec*>& runs,
                           const std::vector<RunOutcome>& outcomes) {
   SummaryTable table;
@@ -120,19 +118,4 @@ SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const Ru
   return table;
 }
 
-// The root attributes of a trace (see root_attribute in the header).
-void WriteRootAttributes(const ExperimentSpec& spec, const std::optional<Shard>& shard,
-                         TraceFile* file) {
-  file->WriteStringAttribute("/", root_attribute::kSpecHash, ExperimentHash(spec));
-  if (!shard) return;
-  std::string names;
-  for (const RunSpec& run : spec.runs) names += run.name + "\n";
-  file->WriteIntegerAttribute("/", root_attribute::kShardIndex, shard->index);
-  file->WriteIntegerAttribute("/", root_attribute::kShardCount, shard->count);
-  file->WriteIntegerAttribute("/", root_attribute::kShardTotalPoints,
-                              static_cast<std::int64_t>(spec.runs.size()));
-  file->WriteStringAttribute("/", root_attribute::kShardAllPoints, names);
-}
-
-}  // namespace runner_detail
-}  // namespace stewart
+}  // namespace stewart::runner

@@ -1,0 +1,20 @@
+// RunExperiment with --resume (experiment/runner.h): every point into its
+// own file of the resume folder, committed as it ends; the points found there
+// are kept, and the output is assembled from the folder once every point is.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <vector>
+
+#include "stewart/experiment/runner.h"
+
+namespace stewart::runner {
+
+/// Runs the points at `positions` of `spec.runs` on `jobs` threads through
+/// options.resume_dir (see RunnerOptions::resume_dir).
+ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& options,
+                               const std::vector<std::size_t>& positions, int jobs,
+                               const std::atomic<bool>* cancel);
+
+}  // namespace stewart::runner
