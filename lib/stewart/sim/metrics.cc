@@ -34,21 +34,22 @@ MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from,
 
 void MetricsAccumulator::OnSample(const Sample& s) {
   using namespace state;
-  const Vector3d dt = s.chi.segment<3>(kPosition) - home_.head<3>();
-  const Vector3d dth = s.chi.segment<3>(kAngle) - home_.tail<3>();
+  // The true pose's offsets from home: position (m, W) and X-Y-Z angles (rad).
+  const Vector3d position_error = s.chi.segment<3>(kPosition) - home_.head<3>();
+  const Vector3d angle_error = s.chi.segment<3>(kAngle) - home_.tail<3>();
   ++n_;
   if (s.saturated) m_.saturated_samples += 1;
-  m_.peak_z = std::max(m_.peak_z, std::abs(dt.z()));
-  if (std::abs(dth.y()) > std::abs(m_.peak_theta_y)) m_.peak_theta_y = dth.y();
-  m_.peak_angle = std::max(m_.peak_angle, dth.cwiseAbs().maxCoeff());
-  sum_pos2_ += dt.squaredNorm();
-  sum_ang2_ += dth.squaredNorm();
+  m_.peak_z = std::max(m_.peak_z, std::abs(position_error.z()));
+  if (std::abs(angle_error.y()) > std::abs(m_.peak_theta_y)) m_.peak_theta_y = angle_error.y();
+  m_.peak_angle = std::max(m_.peak_angle, angle_error.cwiseAbs().maxCoeff());
+  sum_pos2_ += position_error.squaredNorm();
+  sum_ang2_ += angle_error.squaredNorm();
   sum_track_pos2_ += (s.chi.segment<3>(kPosition) - s.q_ref.head<3>()).squaredNorm();
   sum_track_ang2_ += (s.chi.segment<3>(kAngle) - s.q_ref.tail<3>()).squaredNorm();
   sum_w2_ += (s.x_hat.segment<3>(kAngularVelocity) - s.chi.segment<3>(kAngularVelocity)).squaredNorm();
   if (s.t >= steady_from_ - 1e-9) {
     ++n_steady_;
-    sum_steady2_ += dth.squaredNorm();
+    sum_steady2_ += angle_error.squaredNorm();
   }
 
   const bool force_on = s.f.squaredNorm() > 0;
