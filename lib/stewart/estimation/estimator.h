@@ -87,9 +87,9 @@ class EkfEstimator : public Estimator {
   /// The update of a PlatformEkf with y (NaN where unmeasured), the checks
   /// of the closed loop (a failed update, a covariance that lost positive
   /// definiteness) turned into EstimatorUpdate. Shared with mh-ekf's H1.
-  /// PredictionFailure: the status of a prediction that became non-finite.
   static EstimatorUpdate UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
                                       PlatformEkf::UpdateResult* result = nullptr);
+  /// The status of a prediction that became non-finite. Shared with mh-ekf.
   static Status PredictionFailure();
 
  private:

@@ -93,10 +93,10 @@ const Status& ClosedLoop::Sense() {
   Enter(Part::kSense);
   s_.index = samples_;
   s_.t = static_cast<double>(samples_) * dt_;
-  if (Status s = monitor_.CheckInterruption(s_.t); !s.ok()) return Stop(std::move(s));
+  if (Status stop = monitor_.CheckInterruption(s_.t); !stop.ok()) return Stop(std::move(stop));
   s_.chi = plant_.state();
   s_.r = load_.point(s_.t);
-  if (Status s = monitor_.CheckTruth(s_); !s.ok()) return Stop(std::move(s));
+  if (Status stop = monitor_.CheckTruth(s_); !stop.ok()) return Stop(std::move(stop));
   if (s_.index > 0) s_.y = sensors_.Measure(s_.chi, s_.r);
   return status_;
 }
@@ -113,10 +113,10 @@ const Status& ClosedLoop::Estimate() {
   s_.P = estimator_->covariance();
   s_.nis = update.nis;
   s_.mode_probability = estimator_->diagnostics().mode_probability;
-  if (Status s = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !s.ok()) {
-    return Stop(std::move(s));
+  if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
+    return Stop(std::move(stop));
   }
-  if (Status s = monitor_.CheckEstimate(s_); !s.ok()) return Stop(std::move(s));
+  if (Status stop = monitor_.CheckEstimate(s_); !stop.ok()) return Stop(std::move(stop));
   return status_;
 }
 
@@ -138,7 +138,7 @@ const Status& ClosedLoop::Control() {
   } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
     return Stop({StopReason::kPose, s_.t, e.what()});
   }
-  if (Status s = SampleMonitor::CheckControl(s_); !s.ok()) return Stop(std::move(s));
+  if (Status stop = SampleMonitor::CheckControl(s_); !stop.ok()) return Stop(std::move(stop));
   const double u_limit = config_.actuator.force_limit;
   s_.saturated = (s_.u.cwiseAbs().array() > u_limit).any();
   if (s_.saturated) {

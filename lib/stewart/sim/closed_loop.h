@@ -40,7 +40,7 @@ long CountSamples(const ScenarioConfig& config);
 ///   Control       u_k (reference, controller, feedforward), its monitor,
 ///                 the saturation, f(t_k).
 /// The first part whose status is not ok stops the run: done(), and status()
-/// says why. Non-copyable and non-movable (the parts refer to each other).
+/// says why. Not copyable (it owns the plant's integrator and the filter).
 class ClosedLoop {
  public:
   /// Validates `config` (throws InvalidParameter), builds the plant at its
