@@ -1,7 +1,7 @@
 // The simulated plant: the platform's rigid-body dynamics (model/dynamics.h)
 // integrated by SUNDIALS CVODE under a zero-order-hold input. SUNDIALS stays
-// behind a pImpl: only cvode_plant.cc includes its headers, so users of the
-// plant depend on Eigen alone.
+// behind a pImpl: only the files of sim/cvode/ include its headers, so users
+// of the plant depend on Eigen alone.
 #pragma once
 
 #include <memory>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stewart/model/platform_model.h"
+#include "stewart/model/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/external_load.h"
@@ -26,7 +27,7 @@ struct PlantOptions {
   /// scenarios Adams is 3–4× more accurate than BDF at the same tolerances
   /// (one-sample max |Δq| 6.5e-9 against 1.9e-8 on the step without
   /// feedforward) at half the plant's cost (bench/plant_accuracy.cc,
-  /// doc/model.md "Sampling, plant and noise"). BDF stays one key away: plant.method: bdf.
+  /// doc/model.md "Integration"). BDF stays one key away: plant.method: bdf.
   enum class Method { kBdf, kAdams };
   Method method = Method::kAdams;
   double rtol = 1e-8;       // relative tolerance, dimensionless
@@ -37,23 +38,6 @@ struct PlantOptions {
   /// "plant.max_steps") when a tolerance is not finite and positive or
   /// max_steps is not positive.
   void Validate() const;
-};
-
-/// Outcome of CvodePlant::Advance. A failure is an expected numerical event
-/// (too much work, step too small, non-finite state), reported here and never
-/// printed.
-struct PlantStatus {
-  bool ok = true;
-  /// CVODE's return flag (negative on a CVODE failure); 0 on success and for
-  /// the plant's own failures (see flag_name).
-  int flag = 0;
-  /// CVODE's flag name ("CV_SUCCESS", "CV_TOO_MUCH_WORK", ...), or
-  /// "NON_FINITE_STATE" when the integrated state stopped being finite.
-  std::string flag_name = "CV_SUCCESS";
-  /// Time reached (s): t1 on success, the last time reached on failure.
-  double time = 0;
-  /// CVODE's error message on failure; empty on success.
-  std::string message;
 };
 
 /// Integrator statistics summed over every (re)initialisation of CVODE.
@@ -67,16 +51,16 @@ struct IntegratorCounters {
   long jacobian_evals = 0;        // BDF only
   long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
 
-  /// Field-by-field sum (integration pieces add up to a run).
-  IntegratorCounters& operator+=(const IntegratorCounters& o) {
-    steps += o.steps;
-    rhs_evals += o.rhs_evals;
-    linear_solver_setups += o.linear_solver_setups;
-    error_test_fails += o.error_test_fails;
-    nonlinear_iterations += o.nonlinear_iterations;
-    nonlinear_conv_fails += o.nonlinear_conv_fails;
-    jacobian_evals += o.jacobian_evals;
-    reinits += o.reinits;
+  /// Adds every counter of `other`.
+  IntegratorCounters& operator+=(const IntegratorCounters& other) {
+    steps += other.steps;
+    rhs_evals += other.rhs_evals;
+    linear_solver_setups += other.linear_solver_setups;
+    error_test_fails += other.error_test_fails;
+    nonlinear_iterations += other.nonlinear_iterations;
+    nonlinear_conv_fails += other.nonlinear_conv_fails;
+    jacobian_evals += other.jacobian_evals;
+    reinits += other.reinits;
     return *this;
   }
 
@@ -127,17 +111,23 @@ class CvodePlant {
   /// t) is taken as one explicit Euler step.
   ///
   /// `load` is used only during the call (no copy is kept). On success the
-  /// state is χ(t1) and time() == t1. On failure the state and time are those
-  /// CVODE last reached (kept only while finite) and the status says why.
+  /// status is ok with time t1, the state is χ(t1) and time() == t1. A
+  /// failure is an expected numerical event (too much work, step too small,
+  /// non-finite state), returned and never printed: reason kPlant, the time
+  /// CVODE last reached, and the message "FLAG: CVODE's message", FLAG being
+  /// CVODE's name of its return flag ("CV_TOO_MUCH_WORK", ...) or
+  /// "NON_FINITE_STATE" when the integrated state stopped being finite (with
+  /// " [plant: non-finite u, f or r]" appended when the input was). The state
+  /// and time are then those CVODE last reached (kept only while finite).
   /// Throws std::invalid_argument if t1 < time() or `load` has an empty
   /// function; rethrows an exception thrown by load.force/load.point.
-  PlantStatus Advance(double t1, const Vector6d& u, const ExternalLoad& load);
+  Status Advance(double t1, const Vector6d& u, const ExternalLoad& load);
 
   /// The same under the time-varying leg forces input.At(t) of a first-order
   /// actuator lag (sim/actuator_lag.h); input.t_start is normally time().
   /// With input.time_constant = 0 this is Advance(t1, input.u_cmd, load),
   /// bit for bit.
-  PlantStatus Advance(double t1, const LaggedInput& input, const ExternalLoad& load);
+  Status Advance(double t1, const LaggedInput& input, const ExternalLoad& load);
 
   /// Restarts from state `chi` at time `t` (s); counters keep accumulating.
   /// Throws InvalidParameter if `chi` or `t` is not finite.
