@@ -50,6 +50,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
+include(cmake/third_party.cmake)  # stewart::cvode, ::hdf5, ::zlib, ::yaml_cpp
 
 add_subdirectory(lib)
 add_subdirectory(app)

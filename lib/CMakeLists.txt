@@ -4,7 +4,8 @@
 #   model  <-  control, estimation  <-  sim  <-  io  <-  experiment  <-  app
 #
 # Each third-party library stays private to one folder: SUNDIALS to sim/cvode/,
-# HDF5 and zlib to io/, yaml-cpp to experiment/spec/ (CLI11 to app/).
+# HDF5 and zlib to io/, yaml-cpp to experiment/spec/ (CLI11 to app/); the
+# stewart:: targets are defined in cmake/third_party.cmake (static by default).
 function(stewart_folder_library name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/stewart/${folder}/*.cc)
@@ -30,26 +31,21 @@ target_link_libraries(stewart_estimation PUBLIC stewart_model)
 # closed loop, its monitors and metrics.
 stewart_folder_library(stewart_sim sim)
 target_link_libraries(stewart_sim PUBLIC stewart_control stewart_estimation
-                                  PRIVATE SUNDIALS::cvode)
+                                  PRIVATE stewart::cvode)
 
-# io: the HDF5 trace file. Both HDF5 targets are needed (hdf5_cpp alone fails
-# to link with "H5check_version ... DSO missing"); zlib compresses the
-# chunks before HDF5 writes them.
-find_package(HDF5 REQUIRED COMPONENTS C CXX)
-find_package(ZLIB REQUIRED)
+# io: the HDF5 trace file; zlib compresses the chunks before HDF5 writes them.
 stewart_folder_library(stewart_io io)
-target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE hdf5::hdf5_cpp hdf5::hdf5 ZLIB::ZLIB)
+target_link_libraries(stewart_io PUBLIC stewart_sim PRIVATE stewart::hdf5 stewart::zlib)
 
 # experiment/spec: the YAML experiment spec (experiment/spec.h), its
 # diagnostics and CSV force profiles. A target of its own so that the fuzzer
 # instruments only it (see the top-level CMakeLists.txt).
-find_package(yaml-cpp 0.7 REQUIRED)
 add_library(stewart_spec STATIC)
 file(GLOB_RECURSE STEWART_SPEC_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/stewart/experiment/spec/*.cc)
 target_sources(stewart_spec PRIVATE ${STEWART_SPEC_SOURCES})
 target_include_directories(stewart_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_spec PUBLIC stewart_sim PRIVATE yaml-cpp)
+target_link_libraries(stewart_spec PUBLIC stewart_sim PRIVATE stewart::yaml_cpp)
 
 # experiment: runs specs into trace files (the CLI's library): the runner,
 # shards and merge, analysis reports, show, CSV export.

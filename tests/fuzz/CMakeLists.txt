@@ -11,4 +11,4 @@ target_compile_options(spec_fuzz PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(spec_fuzz PRIVATE stewart_spec)
 target_link_options(spec_fuzz PRIVATE -fsanitize=fuzzer)
 # yaml-cpp: only for the target's work-budget estimate (spec_fuzz.cc).
-target_link_libraries(spec_fuzz PRIVATE yaml-cpp)
+target_link_libraries(spec_fuzz PRIVATE stewart::yaml_cpp)
