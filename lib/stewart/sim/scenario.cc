@@ -77,6 +77,65 @@ void ValidateDesignPlatform(const PlatformParameters& design) {
   }
 }
 
+namespace {
+
+// The actuator, the force and its point of application, in the order
+// ScenarioConfig::Validate reports them.
+void ValidateActuator(const ActuatorLimits& actuator) {
+  if (std::isnan(actuator.force_limit) || !(actuator.force_limit > 0)) {
+    throw InvalidParameter("actuator.force_limit",
+                           "must be positive (or .inf: no limit), got " + Str(actuator.force_limit));
+  }
+  if (!std::isfinite(actuator.stroke_min) || actuator.stroke_min < 0) {
+    throw InvalidParameter("actuator.stroke_min",
+                           "must be finite and >= 0, got " + Str(actuator.stroke_min));
+  }
+  if (std::isnan(actuator.stroke_max) || !(actuator.stroke_max > actuator.stroke_min)) {
+    throw InvalidParameter("actuator.stroke_max", "must exceed actuator.stroke_min = " +
+                                                      Str(actuator.stroke_min) + ", got " +
+                                                      Str(actuator.stroke_max));
+  }
+  if (!std::isfinite(actuator.time_constant) || actuator.time_constant < 0) {
+    throw InvalidParameter("actuator.time_constant",
+                           "must be finite and >= 0 (0: ideal), got " + Str(actuator.time_constant));
+  }
+}
+
+void ValidateForce(const ForceProfile& force) {
+  if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
+  if (!std::isfinite(force.on) || force.on < 0) {
+    throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));
+  }
+  if (std::isnan(force.off) || !(force.on < force.off)) {
+    throw InvalidParameter("force.off", "must be later than force.on = " + Str(force.on) +
+                                            ", got " + Str(force.off));
+  }
+  ValidateForceEvents(force.events, force.ramp, force.oscillation);
+  if (force.events.empty() && 2 * force.ramp > force.off - force.on) {
+    throw InvalidParameter("force.ramp", "rise and fall of " + Str(force.ramp) +
+                                             " s do not fit between force.on and force.off");
+  }
+  if (!force.profile_file.empty() && !force.profile) {
+    throw InvalidParameter("force.profile", "the file has not been read");
+  }
+}
+
+void ValidateForcePoint(const ForcePointPath& point) {
+  if (point.kind == ForcePointPath::Kind::kFixed) {
+    if (!point.position.allFinite()) {
+      throw InvalidParameter("force.point.position", "must be finite");
+    }
+  } else {
+    RequirePositive("force.point.radius", point.radius);
+    RequirePositive("force.point.period", point.period);
+    if (!std::isfinite(point.phase)) {
+      throw InvalidParameter("force.point.phase", "must be finite");
+    }
+  }
+}
+
+}  // namespace
+
 void ScenarioConfig::Validate() const {
   platform.Validate();
   if (design) ValidateDesignPlatform(*design);
@@ -102,23 +161,7 @@ void ScenarioConfig::Validate() const {
   if (!std::isfinite(steady_from) || steady_from < 0) {
     throw InvalidParameter("metrics.steady_from", "must be finite and >= 0, got " + Str(steady_from));
   }
-  if (std::isnan(actuator.force_limit) || !(actuator.force_limit > 0)) {
-    throw InvalidParameter("actuator.force_limit",
-                           "must be positive (or .inf: no limit), got " + Str(actuator.force_limit));
-  }
-  if (!std::isfinite(actuator.stroke_min) || actuator.stroke_min < 0) {
-    throw InvalidParameter("actuator.stroke_min",
-                           "must be finite and >= 0, got " + Str(actuator.stroke_min));
-  }
-  if (std::isnan(actuator.stroke_max) || !(actuator.stroke_max > actuator.stroke_min)) {
-    throw InvalidParameter("actuator.stroke_max", "must exceed actuator.stroke_min = " +
-                                                      Str(actuator.stroke_min) + ", got " +
-                                                      Str(actuator.stroke_max));
-  }
-  if (!std::isfinite(actuator.time_constant) || actuator.time_constant < 0) {
-    throw InvalidParameter("actuator.time_constant",
-                           "must be finite and >= 0 (0: ideal), got " + Str(actuator.time_constant));
-  }
+  ValidateActuator(actuator);
   RequirePositive("monitor.nis_limit", monitor.nis_limit);
   RequirePositive("monitor.nis_window", monitor.nis_window);
   if (!std::isfinite(monitor.min_leg_length) || monitor.min_leg_length < 0) {
@@ -126,38 +169,13 @@ void ScenarioConfig::Validate() const {
                            "must be finite and >= 0, got " + Str(monitor.min_leg_length));
   }
   ValidateValidityMonitor(monitor);
-  if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
-  if (!std::isfinite(force.on) || force.on < 0) {
-    throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));
-  }
-  if (std::isnan(force.off) || !(force.on < force.off)) {
-    throw InvalidParameter("force.off", "must be later than force.on = " + Str(force.on) +
-                                            ", got " + Str(force.off));
-  }
-  ValidateForceEvents(force.events, force.ramp, force.oscillation);
-  if (force.events.empty() && 2 * force.ramp > force.off - force.on) {
-    throw InvalidParameter("force.ramp", "rise and fall of " + Str(force.ramp) +
-                                             " s do not fit between force.on and force.off");
-  }
-  if (!force.profile_file.empty() && !force.profile) {
-    throw InvalidParameter("force.profile", "the file has not been read");
-  }
+  ValidateForce(force);
   if (!initial.pose.array().isNaN().all() && !initial.pose.allFinite()) {
     throw InvalidParameter("initial.pose", "must be finite (or null: home)");
   }
   if (!initial.twist.allFinite()) throw InvalidParameter("initial.twist", "must be finite");
   reference.Validate();
-  if (force.point.kind == ForcePointPath::Kind::kFixed) {
-    if (!force.point.position.allFinite()) {
-      throw InvalidParameter("force.point.position", "must be finite");
-    }
-  } else {
-    RequirePositive("force.point.radius", force.point.radius);
-    RequirePositive("force.point.period", force.point.period);
-    if (!std::isfinite(force.point.phase)) {
-      throw InvalidParameter("force.point.phase", "must be finite");
-    }
-  }
+  ValidateForcePoint(force.point);
 }
 
 std::vector<std::string> PaperScenarioNames() {
