@@ -87,24 +87,6 @@ void EstimatorOptions::Validate() const {
   }
 }
 
-void SensorOptions::Validate() const {
-  if (!std::isfinite(leg_length_std) || leg_length_std < 0) {
-    throw InvalidParameter("sensors.leg_length_std",
-                           "must be finite and >= 0, got " + Str(leg_length_std));
-  }
-  if (!std::isfinite(point_std) || point_std < 0) {
-    throw InvalidParameter("sensors.point_std", "must be finite and >= 0, got " + Str(point_std));
-  }
-  if (!std::isfinite(leg_length_resolution) || leg_length_resolution < 0) {
-    throw InvalidParameter("sensors.leg_length_resolution",
-                           "must be finite and >= 0 (0: none), got " + Str(leg_length_resolution));
-  }
-  if (delay < 0) {
-    throw InvalidParameter("sensors.delay",
-                           "must be a whole number of samples >= 0, got " + std::to_string(delay));
-  }
-}
-
 PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps,
                                          std::array<bool, 3> point_axes)
     : model_(model),

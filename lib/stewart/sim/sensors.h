@@ -7,8 +7,8 @@
 #include <deque>
 #include <random>
 
-#include "stewart/estimation/platform_filter.h"
 #include "stewart/model/platform_model.h"
+#include "stewart/model/sensor_options.h"
 
 namespace stewart {
 
