@@ -28,6 +28,13 @@ double LowestPlatformHeight(const PlatformModel& model, const Vector6d& q, int* 
 /// configuration).
 double InputMatrixConditioning(const PlatformModel& model, const Vector6d& q);
 
+/// A sufficient test of σ_min/σ_max ≥ min_conditioning for the B whose Gram
+/// matrix is `BtB` = BᵀB, without its eigenvalues: G − s·I positive definite
+/// (a Cholesky), s = (c² + 1e-12)·trace G. True proves the ratio, as the
+/// eigenvalues would compute it, is ≥ c (the argument is in the .cc); false
+/// decides nothing.
+bool ConditioningCertified(const Matrix6d& BtB, double min_conditioning);
+
 /// The checks of the true pose q at time t, in this order: "angle-chart"
 /// (θy within monitor.angle_chart_margin of ±π/2), "below-base" (a platform
 /// joint or the origin below monitor.min_joint_height) and "singular"

@@ -1,0 +1,59 @@
+// The loop Cholesky of model/small_cholesky.h against Eigen::LLT (its
+// factor) and against matrices of known eigenvalues (its decision).
+#include "stewart/model/small_cholesky.h"
+
+#include <limits>
+#include <random>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <gtest/gtest.h>
+
+namespace stewart {
+namespace {
+
+// Q·diag(lambda)·Qᵀ with a random orthogonal Q.
+template <int N>
+Eigen::Matrix<double, N, N> WithEigenvalues(const Eigen::Matrix<double, N, 1>& lambda,
+                                            std::mt19937_64* rng) {
+  std::normal_distribution<double> g;
+  Eigen::Matrix<double, N, N> a;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) a(i, j) = g(*rng);
+  const Eigen::Matrix<double, N, N> q = Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(a).householderQ();
+  return q * lambda.asDiagonal() * q.transpose();
+}
+
+TEST(SmallCholesky, FactorIsEigensOnRandomPositiveDefiniteMatrices) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.01, 10);
+  for (int k = 0; k < 200; ++k) {
+    Eigen::Matrix<double, 6, 1> lambda;
+    for (int i = 0; i < 6; ++i) lambda(i) = u(rng);
+    const Eigen::Matrix<double, 6, 6> a = WithEigenvalues<6>(lambda, &rng);
+    Eigen::Matrix<double, 6, 6> l = a;
+    ASSERT_TRUE(CholeskyInPlace<6>(&l));
+    const Eigen::Matrix<double, 6, 6> expected = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).matrixL();
+    const Eigen::Matrix<double, 6, 6> got = l.triangularView<Eigen::Lower>();
+    // Two backward-stable factorisations of a matrix of condition ≤ 1000:
+    // factors equal to ~1e-12 relative.
+    EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm()) << k;
+    EXPECT_EQ(l(0, 5), a(0, 5));  // the strict upper triangle is not touched
+  }
+}
+
+TEST(SmallCholesky, DecidesPositiveDefinitenessByTheSmallestEigenvalue) {
+  std::mt19937_64 rng(4);
+  for (const double smallest : {1e-3, -1e-3, 0.5, -0.5}) {
+    Eigen::Matrix<double, 3, 1> lambda(2.0, smallest, 1.0);
+    EXPECT_EQ(IsPositiveDefinite<3>(WithEigenvalues<3>(lambda, &rng)), smallest > 0) << smallest;
+  }
+  Eigen::Matrix2d nan = Eigen::Matrix2d::Identity();
+  nan(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(IsPositiveDefinite<2>(nan));
+  EXPECT_FALSE(IsPositiveDefinite<2>(Eigen::Matrix2d::Zero()));
+  EXPECT_TRUE(IsPositiveDefinite<1>(Eigen::Matrix<double, 1, 1>(4.0)));
+}
+
+}  // namespace
+}  // namespace stewart
