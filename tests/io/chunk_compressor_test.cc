@@ -37,6 +37,8 @@ TEST(ChunkCompressor, SettingsAreTodays) {
   EXPECT_EQ(kTraceChunks.deflate_level, 1);
   EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
   EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.80);
+  EXPECT_EQ(kTraceChunks.window_bits, 12);
+  EXPECT_EQ(kTraceChunks.mem_level, 5);
   EXPECT_EQ(kTraceChunks.threads, 1);
 }
 
@@ -123,7 +125,8 @@ TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
 
   // Random bit patterns: every plane near 8 bits, so all are stored: at
   // least the raw bytes, plus zlib's header and checksum (6 bytes) and 5
-  // bytes for each stored block of up to 64 KiB.
+  // bytes for each stored block: one or more a plane, a block holding at
+  // least a window (2^window_bits bytes) when zlib copies through it.
   std::mt19937_64 rng(3);
   std::vector<double> noise(kCount);
   for (double& v : noise) {
@@ -132,7 +135,8 @@ TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
   }
   compressor.Compress(noise.data(), noise.size(), &out);  // the stream is reused
   EXPECT_GE(out.size(), raw);
-  EXPECT_LE(out.size(), raw + 6 + 5 * 8);
+  const std::size_t window = std::size_t{1} << kTraceChunks.window_bits;
+  EXPECT_LE(out.size(), raw + 6 + 5 * (8 + raw / window));
 
   // Compressing the constant chunk again gives the same bytes as the first
   // time: nothing carries over from chunk to chunk.

@@ -81,7 +81,10 @@ struct ChunkCompressor::Stream {
 
 ChunkCompressor::ChunkCompressor(const ChunkSettings& settings)
     : settings_(settings), stream_(std::make_unique<Stream>()) {
-  if (deflateInit(&stream_->z, settings_.deflate_level) != Z_OK) throw std::bad_alloc();
+  if (deflateInit2(&stream_->z, settings_.deflate_level, Z_DEFLATED, settings_.window_bits,
+                   settings_.mem_level, Z_DEFAULT_STRATEGY) != Z_OK) {
+    throw std::bad_alloc();
+  }
 }
 
 ChunkCompressor::~ChunkCompressor() { deflateEnd(&stream_->z); }

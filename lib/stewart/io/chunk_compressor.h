@@ -47,6 +47,16 @@
 // would take the 21 k of compression off the run's thread, so off a --jobs 1
 // run's wall time on an idle core, but not off the process's CPU time: not
 // implemented.
+//
+// zlib's window and hash (issue #16; the same run; ChunkCompressor::Compress
+// a sample: the file): windowBits 15 / memLevel 8 (zlib's default) 21.2 k:
+// 3.797 MB; 15/6 20.6 k; 14/6 19.0 k; 13/6 17.2 k; 13/5 16.8 k; 12/6 17.9
+// k; 12/5 16.5 k: 3.794 MB (taken); 12/4 17.4 k: 3.802 MB; 11/5 17.7 k;
+// 11/8 41.7 k; 9/8 124 k. zlib slides its window (rewriting every hash head
+// and chain link) each window's worth of input, and clears the hash heads
+// at every deflateReset and every switch back from a stored plane: a small
+// window with a hash to match costs the least, and the rows repeat within a
+// few hundred bytes, so the file does not grow.
 #pragma once
 
 #include <cstddef>
@@ -70,6 +80,12 @@ struct ChunkSettings {
   /// at least this fraction of 8 bits a byte is stored (level 0), not
   /// deflated (measurements above).
   double stored_entropy_fraction = 0.80;
+  /// zlib's window (2^window_bits bytes, 8 … 15) and hash size (memLevel,
+  /// 2^(mem_level + 7) heads): a 4 KiB window and 4096 heads, not zlib's
+  /// 32 KiB and 32768 (measurements above). The stream stays a standard
+  /// zlib stream, which any inflate (HDF5's deflate filter) reads.
+  int window_bits = 12;
+  int mem_level = 5;
   /// Threads compressing the chunks of one run: 1, the run's own thread
   /// (the only value implemented; a sweep's runs compress in parallel).
   int threads = 1;
