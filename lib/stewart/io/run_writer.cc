@@ -27,7 +27,7 @@ RunWriter::State::State(std::shared_ptr<TraceFile::Impl> file_in, std::string gr
       every(every_in) {
   for (int i = 0; i < kNumColumns; ++i) {
     columns[i].spec = &kColumns[i];
-    columns[i].buffer.reserve(kTraceChunks.chunk_rows * static_cast<std::size_t>(kColumns[i].width));
+    columns[i].buffer.resize(kTraceChunks.chunk_rows * static_cast<std::size_t>(kColumns[i].width));
   }
 }
 
@@ -60,16 +60,20 @@ void RunWriter::State::WriteStartAttributes(const std::string& resolved_yaml, st
 }
 
 void RunWriter::State::Append(const Sample& s) {
+  if (rows_buffered >= kTraceChunks.chunk_rows) {  // OnSample flushes at a chunk's rows
+    throw std::logic_error("RunWriter: a chunk's rows buffered and not flushed for " + Describe());
+  }
   const bool first = rows_written == 0 && rows_buffered == 0;
   for (Column& c : columns) {
     if (!c.enabled) continue;
-    const std::size_t before = c.buffer.size();
-    c.spec->append(s, &c.buffer);
+    const std::size_t width = static_cast<std::size_t>(c.spec->width);
+    double* row = c.buffer.data() + static_cast<std::size_t>(rows_buffered) * width;
+    c.spec->fill(s, row);
     if (first && c.spec->optional &&
-        !std::all_of(c.buffer.begin() + static_cast<std::ptrdiff_t>(before), c.buffer.end(),
-                     [](double v) { return std::isfinite(v); })) {
+        !std::all_of(row, row + width, [](double v) { return std::isfinite(v); })) {
       c.enabled = false;  // not this run's: never written
       c.buffer.clear();
+      c.buffer.shrink_to_fit();
     }
   }
   ++rows_buffered;
@@ -87,8 +91,11 @@ void RunWriter::State::Compress() {
   for (Column& c : columns) {
     if (!c.enabled) continue;
     const std::size_t width = static_cast<std::size_t>(c.spec->width);
-    c.buffer.resize(static_cast<std::size_t>(chunk_rows) * width, 0.0);
-    compressor->Compress(c.buffer.data(), c.buffer.size(), &c.compressed);
+    const std::size_t values = static_cast<std::size_t>(chunk_rows) * width;
+    const std::size_t filled = static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
+    std::fill(c.buffer.begin() + static_cast<std::ptrdiff_t>(filled),
+              c.buffer.begin() + static_cast<std::ptrdiff_t>(values), 0.0);
+    compressor->Compress(c.buffer.data(), values, &c.compressed);
   }
   compressed = true;
 }
@@ -128,7 +135,6 @@ void RunWriter::State::Flush() {
       throw H5::DataSetIException("H5Dwrite_chunk", "cannot write a chunk of " +
                                                         std::string(c.spec->name));
     }
-    c.buffer.clear();
   }
   rows_written += rows_buffered;
   rows_buffered = 0;

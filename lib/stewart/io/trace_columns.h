@@ -4,7 +4,6 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include "stewart/sim/closed_loop.h"
 
@@ -21,8 +20,9 @@ struct ColumnSpec {
   // Optional columns are written only when the run's first sample has them
   // finite (mode_probability: mh-ekf only).
   bool optional;
-  // Appends the `width` values of `s` to `row`.
-  void (*append)(const Sample& s, std::vector<double>* row);
+  // Writes the `width` values of `s` to row[0 … width): straight into the
+  // chunk buffer (issue #16: no per-sample vector growth).
+  void (*fill)(const Sample& s, double* row);
 };
 
 /// Every dataset of a run, in the order written (a dataset added later adds
