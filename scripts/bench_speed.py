@@ -11,7 +11,9 @@
      getrusage, and wall) of the 8 s step with feedforward and every sample
      in the trace (output.every 1), --repeat times, interleaved with the same
      run without a trace (output.every 10⁹ keeps sample 0 only) and with
-     estimator.kind mh-ekf; the median and the spread (min–max) of each.
+     estimator.kind mh-ekf, and with duration 0.001 (the process's start-up:
+     loading, the spec, the controller design, the file); the median and the
+     spread (min–max) of each.
   4. A sweep (--sweep) on --jobs 1 and --jobs 2: the wall-time ratio, and
      whether the two traces are bit-identical (scripts/compare_traces.py).
 
@@ -148,7 +150,8 @@ def whole_process(a, out_dir, table, floor_us):
     with open(spec, "w") as f:
         f.write(STEP_SPEC)
     binary = os.path.join(a.build, "app", "stewart-run")
-    variants = {"traced": [], "untraced": NO_TRACE, "mh": ["--set", "estimator.kind=mh-ekf"]}
+    variants = {"traced": [], "untraced": NO_TRACE, "mh": ["--set", "estimator.kind=mh-ekf"],
+                "start": ["--set", "duration=0.001"]}  # start-up: samples t_0 and t_1 only
     cpu = {v: [] for v in variants}
     wall = {v: [] for v in variants}
     for i in range(a.repeat):
@@ -165,6 +168,11 @@ def whole_process(a, out_dir, table, floor_us):
     table.add("whole process without the trace (output.every 10⁹)", per_sample("untraced"),
               "µs/sample")
     table.add("whole process with mh-ekf (traced)", per_sample("mh"), "µs/sample")
+    table.add("whole process start-up (the same spec, duration 0.001)",
+              [1e3 * c for c in cpu["start"]], "ms")
+    loop = [1e6 * (t - s0) / (STEP_SAMPLES - 2) for t, s0 in zip(cpu["traced"], cpu["start"])]
+    table.add("loop per sample (traced − start-up)", loop, "µs/sample")
+    table.add("loop / floor (start-up left out; no target)", [v / floor_us for v in loop], "×")
     ratio = [c / STEP_SAMPLES * 1e6 / floor_us for c in cpu["traced"]]
     med = statistics.median(ratio)
     table.add("**whole / floor**", ratio, "×", "≤ 1.5", med <= 1.5)
