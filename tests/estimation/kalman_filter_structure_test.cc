@@ -151,6 +151,50 @@ TEST(KalmanFilterStructure, MeasuredStatesProductsEqualDenseJosephUpdate) {
   }
 }
 
+TEST(KalmanFilterStructure, DiagonalNoiseJosephUpdateEqualsDenseAndIsExactlySymmetric) {
+  // R diagonal (as the platform's always is): K R Kᵀ is formed as
+  // (K diag(r)) Kᵀ. Against the dense update; the reduced products compute
+  // one triangle and mirror it, so P⁻ and P⁺ come out exactly symmetric
+  // without a symmetrisation; and νᵀS⁻¹ν from the Cholesky factor equals the
+  // dense solve.
+  std::mt19937 gen(65);
+  std::normal_distribution<double> z(0, 1);
+  std::uniform_real_distribution<double> variance(0.1, 2.0);
+  for (int n = 0; n < 10; ++n) {
+    const StructuredLinearModel model = RandomStructuredModel(gen);
+    StateVector x;
+    MeasVector y, r;
+    for (int k = 0; k < kN; ++k) x(k) = z(gen);
+    for (int k = 0; k < kM; ++k) y(k) = z(gen);
+    for (int k = 0; k < kM; ++k) r(k) = variance(gen);
+    const MeasMatrix R = r.asDiagonal();
+    const StateMatrix P = RandomSpd<kN>(gen), Q = 0.01 * RandomSpd<kN>(gen);
+    StructuredEkf ekf(model, x, P, Q, R);
+    ASSERT_TRUE(ekf.measurement_noise_is_diagonal());
+    ekf.Predict(0.0, 1e-3);
+    const StateMatrix P_pred = DensePredictedCovariance(model.Phi, P, Q);
+    const StateVector x_pred = model.Phi * x;
+    EXPECT_TRUE(NearRelativeToLargest(ekf.covariance(), P_pred));
+    EXPECT_TRUE(ekf.covariance() == ekf.covariance().transpose());
+    const auto result = ekf.Update(y);
+    const MeasVector innovation = y - model.H * x_pred;
+    const DenseUpdate dense = DenseJosephUpdate(x_pred, P_pred, model.H, R, innovation);
+    EXPECT_TRUE(NearRelativeToLargest(ekf.state(), dense.x));
+    EXPECT_TRUE(NearRelativeToLargest(ekf.covariance(), dense.P));
+    EXPECT_TRUE(ekf.covariance() == ekf.covariance().transpose());
+    const MeasMatrix S = Symmetrised(MeasMatrix(model.H * P_pred * model.H.transpose() + R));
+    const double nis = innovation.dot(S.llt().solve(innovation));
+    // The same quadratic form by two triangular solves against one of
+    // Eigen's; cond(S) ≲ 1e2: a few ulps, within kStructureTol of it.
+    EXPECT_NEAR(result.nis, nis, kStructureTol * nis);
+  }
+  // A full R is not taken as diagonal (it goes through K R).
+  std::mt19937 gen_full(66);
+  const StructuredEkf full(RandomStructuredModel(gen_full), StateVector::Zero(),
+                           RandomSpd<kN>(gen_full), StateMatrix::Zero(), RandomSpd<kM>(gen_full));
+  EXPECT_FALSE(full.measurement_noise_is_diagonal());
+}
+
 TEST(KalmanFilterStructure, BrokenStructureFallsBackToDenseProducts) {
   // A Φ or H that does not have the declared zeros must be detected and take
   // the dense path: with a reduced product the results would be O(1) off.

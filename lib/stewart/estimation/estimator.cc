@@ -3,32 +3,17 @@
 #include <cmath>
 
 #include "stewart/estimation/mh_ekf.h"
+#include "stewart/estimation/small_cholesky.h"
 
 namespace stewart {
 namespace {
 
-// Whether the symmetric P is positive definite: the Cholesky factorisation
-// P = LLᵀ (lower triangle only) completes with every pivot > 0, the test of
-// Eigen::LLT's info() == Success. Written out on the fixed 18×18 size
-// because Eigen's LLT also computes the L1 norm and works on dynamic-size
-// blocks: 9.5 k instructions per call against ~6.8 k here (callgrind), and
-// only the verdict is used.
+// Whether the symmetric P is positive definite: its Cholesky factorisation
+// completes with every pivot > 0 (small_cholesky.h), the test of Eigen::LLT's
+// info() == Success; only the verdict is used.
 bool IsPositiveDefinite(const Matrix18d& P) {
-  constexpr int n = 18;
   Matrix18d L = P;
-  for (int k = 0; k < n; ++k) {
-    double pivot = L(k, k);
-    for (int j = 0; j < k; ++j) pivot -= L(k, j) * L(k, j);
-    if (pivot <= 0.0) return false;
-    const double l_kk = std::sqrt(pivot);
-    L(k, k) = l_kk;
-    for (int i = k + 1; i < n; ++i) {
-      double s = L(i, k);
-      for (int j = 0; j < k; ++j) s -= L(i, j) * L(k, j);
-      L(i, k) = s / l_kk;
-    }
-  }
-  return true;
+  return FactorCholeskyInPlace(&L);
 }
 
 }  // namespace
@@ -46,6 +31,20 @@ bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_boun
     changed = true;
   }
   return changed;
+}
+
+void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound,
+                          PlatformEkf* ekf) {
+  const Matrix18d& P = ekf->covariance();
+  bool any = false;
+  for (int a = 0; a < 3; ++a) {
+    const int i = state::kPoint + a;
+    any = any || (!point_axes[a] && P(i, i) > std_bound * std_bound);
+  }
+  if (!any) return;
+  Matrix18d P_bounded = P;
+  BoundUnmeasuredPoint(point_axes, std_bound, &P_bounded);
+  ekf->set_covariance(P_bounded);
 }
 
 EkfEstimator::EkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
@@ -67,8 +66,7 @@ Status EkfEstimator::PredictionFailure() {
 
 Status EkfEstimator::Predict(const Vector6d& u, double dt) {
   if (!ekf_.Predict(u, dt)) return PredictionFailure();
-  Matrix18d P = ekf_.covariance();
-  if (BoundUnmeasuredPoint(point_axes_, point_bound_, &P)) ekf_.set_covariance(P);
+  BoundUnmeasuredPoint(point_axes_, point_bound_, &ekf_);
   return {};
 }
 

@@ -69,6 +69,10 @@ std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
 /// positive, which keeps P symmetric positive semi-definite and the
 /// correlations unchanged. Returns true if P changed.
 bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P);
+/// The same on the filter's covariance, replaced (set_covariance) only when
+/// it changes: no copy of P in the common case of nothing to bound.
+void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound,
+                          PlatformEkf* ekf);
 
 /// The paper's EKF behind the interface; with every point axis measured,
 /// exactly MakePlatformEkf's filter (the same operations, the same numbers).

@@ -34,6 +34,8 @@
 
 #include <Eigen/Dense>
 
+#include "stewart/estimation/small_cholesky.h"
+#include "stewart/estimation/small_products.h"
 #include "stewart/model/status.h"
 
 namespace stewart {
@@ -138,15 +140,17 @@ class ExtendedKalmanFilter {
   /// Time update over dt with the input u held over the step:
   ///   x⁻ = model.Predict(x⁺, u, dt, &Φ),   P⁻ = Φ P⁺ Φᵀ + Q,
   /// then P⁻ is symmetrised (rounding in the products breaks symmetry at the
-  /// ulp level and would otherwise accumulate). Returns false, leaving the
+  /// ulp level and would otherwise accumulate; the reduced product of
+  /// kConstantStates is symmetric by construction, and so is Q). Returns false, leaving the
   /// state and covariance unchanged, when x⁻, Φ or P⁻ is non-finite (e.g. a
   /// diverged estimate). The model may throw for an invalid dt.
   bool Predict(const Input& u, double dt) {
     StateMatrix Phi;
     const StateVector x_pred = model_.Predict(x_, u, dt, &Phi);
     if (!x_pred.allFinite() || !Phi.allFinite()) return false;
-    StateMatrix P_pred = PropagateCovariance(Phi) + Q_;
-    Symmetrise(&P_pred);
+    const bool reduced = HasConstantStateRows(Phi);
+    StateMatrix P_pred = PropagateCovariance(Phi, reduced) + Q_;
+    if (!reduced) Symmetrise(&P_pred);
     if (!P_pred.allFinite()) return false;
     x_ = x_pred;
     P_ = P_pred;
@@ -158,7 +162,8 @@ class ExtendedKalmanFilter {
   ///   explicit inverse),  x⁺ = x⁻ + Kν,
   ///   P⁺ = (I − KH)P⁻(I − KH)ᵀ + KRKᵀ (Joseph form: symmetric positive
   ///   semi-definite by construction, for any gain and despite rounding),
-  /// then P⁺ is symmetrised. See UpdateResult for the failure outcome; no
+  /// then P⁺ is symmetrised (the reduced products of kMeasuredStates compute
+  /// one triangle and mirror it: symmetric by construction). See UpdateResult for the failure outcome; no
   /// exception is thrown for bad data.
   UpdateResult Update(const MeasVector& y) {
     UpdateResult result;
@@ -180,13 +185,13 @@ class ExtendedKalmanFilter {
       return failed();
     }
     Symmetrise(&result.innovation_covariance);
-    const Eigen::LLT<MeasMatrix> llt(result.innovation_covariance);
-    if (llt.info() != Eigen::Success) return failed();
-    const GainMatrix K = SolveGain(llt, PHt);
-    const double nis = result.innovation.dot(llt.solve(result.innovation));
+    MeasMatrix L = result.innovation_covariance;  // S = LLᵀ
+    if (!FactorCholeskyInPlace(&L)) return failed();
+    const GainMatrix K = SolveGain(L, PHt);
+    const double nis = InverseQuadraticForm(L, result.innovation);  // νᵀS⁻¹ν
     const StateVector x_new = x_ + K * result.innovation;
     StateMatrix P_new = JosephForm(K, H, sparse_H);
-    Symmetrise(&P_new);
+    if (!sparse_H) Symmetrise(&P_new);
     if (!std::isfinite(nis) || !K.allFinite() || !x_new.allFinite() || !P_new.allFinite()) {
       return failed();
     }
@@ -250,23 +255,33 @@ class ExtendedKalmanFilter {
   /// positive definite (S must be invertible even when P⁻ is singular).
   void set_measurement_noise(const MeasMatrix& R) {
     R_ = CheckedCovariance(R, "measurement noise", true);
+    r_diagonal_ = R_ == MeasMatrix(R_.diagonal().asDiagonal());
   }
+  /// Whether R is exactly diagonal (then the Joseph form's K R Kᵀ is
+  /// Σ_j r_j k_j k_jᵀ, without the product K R).
+  bool measurement_noise_is_diagonal() const { return r_diagonal_; }
 
  private:
   // ΦPΦᵀ. When the model declares its last c states constant and Φ's last c
   // rows are indeed [0 I], Φ = [Φ₁; 0 I] with Φ₁ its top n − c rows, and
   //   ΦPΦᵀ = [Y Φ₁ᵀ, Y₂; Y₂ᵀ, P₂₂],  Y = Φ₁P, Y₂ = Y's last c columns
   // (P symmetric): the products of Φ₁ alone, about 45% fewer operations for
-  // 6 constant states of 18. Otherwise, the dense product.
-  StateMatrix PropagateCovariance(const StateMatrix& Phi) const {
+  // 6 constant states of 18. Y Φ₁ᵀ is symmetric: its lower blocks are
+  // computed and mirrored, so the result is exactly symmetric (small_products.h
+  // for the products). Otherwise (reduced false), the dense product.
+  StateMatrix PropagateCovariance(const StateMatrix& Phi, bool reduced) const {
     if constexpr (kConstantStates > 0) {
       constexpr int c = kConstantStates;
       constexpr int d = kStates - c;
-      if (HasConstantStateRows(Phi)) {
-        const auto Phi1 = Phi.template topRows<d>();
-        const Eigen::Matrix<double, d, kStates> Y = Phi1 * P_;
+      if (reduced) {
+        using TopRows = Eigen::Matrix<double, d, kStates>;
+        const TopRows Phi1 = Phi.template topRows<d>();
+        const TopRows Y = internal::ProductByColumns(Phi1, P_);
+        Eigen::Matrix<double, d, d> top_left = Eigen::Matrix<double, d, d>::Zero();  // Y Φ₁ᵀ
+        internal::AddLowerProduct(Y, Phi1, &top_left);
+        internal::MirrorLower(&top_left);
         StateMatrix result;
-        result.template topLeftCorner<d, d>().noalias() = Y * Phi1.transpose();
+        result.template topLeftCorner<d, d>() = top_left;
         result.template topRightCorner<d, c>() = Y.template rightCols<c>();
         result.template bottomLeftCorner<c, d>() = Y.template rightCols<c>().transpose();
         result.template bottomRightCorner<c, c>() = P_.template bottomRightCorner<c, c>();
@@ -276,13 +291,13 @@ class ExtendedKalmanFilter {
     return Phi * P_ * Phi.transpose();
   }
 
-  // K = P⁻HᵀS⁻¹ from the Cholesky factor S = LLᵀ: Y Lᵀ = P⁻Hᵀ by forward
+  // K = P⁻HᵀS⁻¹ from the lower Cholesky factor L of S = LLᵀ (its lower
+  // triangle read only): Y Lᵀ = P⁻Hᵀ by forward
   // substitution, then K L = Y by back substitution, column by column (each
   // step an operation on a whole column of kStates entries; Eigen's blocked
   // triangular solve of the transposed system takes twice the instructions
   // at these sizes).
-  static GainMatrix SolveGain(const Eigen::LLT<MeasMatrix>& llt, const GainMatrix& PHt) {
-    const MeasMatrix L = llt.matrixL();
+  static GainMatrix SolveGain(const MeasMatrix& L, const GainMatrix& PHt) {
     GainMatrix K = PHt;
     for (int j = 0; j < kMeasurements; ++j) {
       for (int i = 0; i < j; ++i) K.col(j) -= L(j, i) * K.col(i);
@@ -301,9 +316,8 @@ class ExtendedKalmanFilter {
   // has A(:, Z) = I(:, Z) for the other states Z, so that A P =
   // A(:, M) P(M, :) + [P's rows Z in rows Z] and likewise for (A P) Aᵀ. For
   // the platform (9 of 18 states) that is ~40% fewer multiply-adds, in
-  // products of inner size m, which Eigen's coefficient-based lazyProduct
-  // runs in ~25–30% fewer instructions than its blocked kernel. Otherwise,
-  // the dense products as written in Update's doc.
+  // products of inner size m, written column by column (small_products.h).
+  // Otherwise, the dense products as written in Update's doc.
   static constexpr bool kHasMeasuredStates = internal::HasMeasuredStates<Model>::value;
 
   // P Hᵀ (kStates × kMeasurements).
@@ -313,7 +327,7 @@ class ExtendedKalmanFilter {
       if (sparse_H) {
         const Eigen::Matrix<double, kStates, S::m> P_M = P(Eigen::all, S::kMeasured);
         const Eigen::Matrix<double, kMeasurements, S::m> H_M = H(Eigen::all, S::kMeasured);
-        return P_M.lazyProduct(H_M.transpose());
+        return internal::ProductByColumns(P_M, H_M.transpose());
       }
     }
     return P * H.transpose();
@@ -326,29 +340,43 @@ class ExtendedKalmanFilter {
       if (sparse_H) {
         const Eigen::Matrix<double, kMeasurements, S::m> H_M = H(Eigen::all, S::kMeasured);
         const Eigen::Matrix<double, S::m, kMeasurements> X_M = X(S::kMeasured, Eigen::all);
-        return H_M.lazyProduct(X_M);
+        return internal::ProductByColumns(H_M, X_M);
       }
     }
     return H * X;
   }
 
-  // (I − KH) P (I − KH)ᵀ + K R Kᵀ with the current P and R.
+  // (I − KH) P (I − KH)ᵀ + K R Kᵀ with the current P and R. With sparse_H,
+  // A = I − KH = [A_M on the columns M, I on the columns Z], so
+  //   A P Aᵀ = A_M P_MM A_Mᵀ + W I_Zᵀ + I_Z Wᵀ + I_Z P_ZZ I_Zᵀ,  W = A_M P_MZ,
+  // (I_Z: the unit columns of Z) and K R Kᵀ = (K R) Kᵀ, K R = K diag(r) when
+  // R is diagonal; only the lower triangle of the sum is formed, then
+  // mirrored (exactly symmetric: no symmetrisation needed).
   StateMatrix JosephForm(const GainMatrix& K, const MeasJacobian& H, bool sparse_H) const {
     if constexpr (kHasMeasuredStates) {
       using S = internal::MeasuredStates<Model, kStates>;
+      constexpr int z_count = kStates - S::m;
       if (sparse_H) {
         using MeasuredColumns = Eigen::Matrix<double, kStates, S::m>;
         const Eigen::Matrix<double, kMeasurements, S::m> H_M = H(Eigen::all, S::kMeasured);
-        MeasuredColumns A_M = -K.lazyProduct(H_M);  // A(:, M) = I(:, M) − K H(:, M)
+        MeasuredColumns A_M = -internal::ProductByColumns(K, H_M);  // I(:, M) − K H(:, M)
         for (int k = 0; k < S::m; ++k) A_M(S::kMeasured[k], k) += 1.0;
-        const Eigen::Matrix<double, S::m, kStates> P_M = P_(S::kMeasured, Eigen::all);
-        StateMatrix AP = A_M.lazyProduct(P_M);
-        for (const int z : S::kOthers) AP.row(z) += P_.row(z);
-        const MeasuredColumns AP_M = AP(Eigen::all, S::kMeasured);
-        StateMatrix result = AP_M.lazyProduct(A_M.transpose());
-        for (const int z : S::kOthers) result.col(z) += AP.col(z);
-        const GainMatrix KR = K.lazyProduct(R_);
-        result.noalias() += KR.lazyProduct(K.transpose());
+        const Eigen::Matrix<double, S::m, S::m> P_MM = P_(S::kMeasured, S::kMeasured);
+        const Eigen::Matrix<double, S::m, z_count> P_MZ = P_(S::kMeasured, S::kOthers);
+        const MeasuredColumns AP_M = internal::ProductByColumns(A_M, P_MM);
+        const Eigen::Matrix<double, kStates, z_count> W = internal::ProductByColumns(A_M, P_MZ);
+        const GainMatrix KR = r_diagonal_ ? GainMatrix(K * R_.diagonal().asDiagonal())
+                                          : internal::ProductByColumns(K, R_);
+        StateMatrix result = StateMatrix::Zero();
+        internal::AddLowerProduct(AP_M, A_M, &result);
+        internal::AddLowerProduct(K, KR, &result);
+        for (int b = 0; b < z_count; ++b) {
+          const int z = S::kOthers[b];
+          for (int i = z; i < kStates; ++i) result(i, z) += W(i, b);  // W I_Zᵀ
+          for (int j = 0; j <= z; ++j) result(z, j) += W(j, b);      // I_Z Wᵀ
+          for (int a = b; a < z_count; ++a) result(S::kOthers[a], z) += P_(S::kOthers[a], z);
+        }
+        internal::MirrorLower(&result);
         return result;
       }
     }
@@ -390,6 +418,7 @@ class ExtendedKalmanFilter {
   StateMatrix P_;
   StateMatrix Q_;
   MeasMatrix R_;
+  bool r_diagonal_ = false;
 };
 
 }  // namespace stewart

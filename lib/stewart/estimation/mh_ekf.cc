@@ -129,8 +129,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   bool Predict(const Vector6d& u, double dt) override {
     last_u_ = u;
     if (!ekf_.Predict(u, dt)) return false;
-    Matrix18d P = ekf_.covariance();
-    if (BoundUnmeasuredPoint(point_axes_, point_bound_, &P)) ekf_.set_covariance(P);
+    BoundUnmeasuredPoint(point_axes_, point_bound_, &ekf_);
     return true;
   }
 

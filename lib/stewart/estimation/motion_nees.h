@@ -6,17 +6,16 @@
 
 #include <limits>
 
-#include <Eigen/Cholesky>
-
+#include "stewart/estimation/small_cholesky.h"
 #include "stewart/model/types.h"
 
 namespace stewart {
 
 inline double MotionNees(const Vector18d& x_hat, const Vector12d& chi, const Matrix18d& P) {
   const Vector12d e = x_hat.head<12>() - chi;
-  const Eigen::LLT<Matrix12d> llt(P.topLeftCorner<12, 12>());
-  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-  return e.dot(llt.solve(e));
+  Matrix12d L = P.topLeftCorner<12, 12>();
+  if (!FactorCholeskyInPlace(&L)) return std::numeric_limits<double>::quiet_NaN();
+  return InverseQuadraticForm(L, e);
 }
 
 }  // namespace stewart

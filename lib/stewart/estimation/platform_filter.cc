@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "stewart/estimation/small_products.h"
+
 namespace stewart {
 namespace {
 
@@ -136,11 +138,11 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
         dt;
     const Matrix12d M11 = M1.leftCols<state::kPlantSize>();
     const Matrix12d I = Matrix12d::Identity();
-    // Coefficient-based products: ~25% fewer instructions than Eigen's
-    // blocked kernel at these sizes (callgrind).
-    const Matrix12d series = I + M11.lazyProduct(0.5 * I + M11 / 6.0);
+    // Column-by-column products (small_products.h): fewer instructions than
+    // Eigen's lazyProduct or blocked kernel at these sizes (callgrind).
+    const Matrix12d series = I + internal::ProductByColumns(M11, Matrix12d(0.5 * I + M11 / 6.0));
     Phi->setIdentity();
-    Phi->topRows<state::kPlantSize>().noalias() += series.lazyProduct(M1);
+    Phi->topRows<state::kPlantSize>() += internal::ProductByColumns(series, M1);
   }
   for (int n = 0; n < substeps_; ++n) {
     if (n > 0) k1 = CalcAugmentedStateDerivative(model_, x_end, u);

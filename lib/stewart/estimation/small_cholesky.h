@@ -1,0 +1,58 @@
+// The Cholesky factorisation A = LLᵀ of a small fixed-size symmetric matrix,
+// written out as loops, and the quadratic form eᵀA⁻¹e from its factor: the
+// filter's S = HP⁻Hᵀ + R (9×9), the estimator's positive-definiteness check
+// of P (18×18) and the motion NEES (12×12). Eigen's LLT works on
+// dynamic-size blocks, computes the L1 norm and solves through its general
+// triangular kernels: about twice the instructions at these sizes
+// (callgrind).
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace stewart {
+
+/// Replaces the lower triangle of *A (n × n, symmetric; only its lower
+/// triangle is read) by the factor L of A = LLᵀ; the strict upper triangle
+/// is overwritten by intermediate values (read the result as the
+/// lower-triangular L). Left-looking, column by column: column k of L is
+/// (A(k:n, k) − Σ_{j<k} L(k:n, j) L(k, j)) / L(k, k), j ascending, each
+/// term an operation on a whole fixed-size column (the rows above k are
+/// computed and discarded: fewer instructions than the variable-length
+/// segments, 6.2 k against 6.9 k at n = 18, 2.1 k against 2.8 k at 12;
+/// Eigen's LLT 9.8 k). Returns false, *A then partially overwritten, when a
+/// pivot is not > 0 (A not positive definite, or NaN): the verdict of
+/// Eigen::LLT's info() for finite A.
+template <int n>
+bool FactorCholeskyInPlace(Eigen::Matrix<double, n, n>* A) {
+  Eigen::Matrix<double, n, n>& L = *A;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Matrix<double, n, 1> column = L.col(k);
+    for (int j = 0; j < k; ++j) column -= L.col(j) * L(k, j);
+    const double pivot = column(k);
+    if (!(pivot > 0.0)) return false;
+    const double l_kk = std::sqrt(pivot);
+    column /= l_kk;
+    column(k) = l_kk;
+    L.col(k) = column;
+  }
+  return true;
+}
+
+/// eᵀ(LLᵀ)⁻¹e = |z|² with Lz = e (forward substitution only), for the lower
+/// factor L of FactorCholeskyInPlace (its lower triangle only is read).
+template <int n>
+double InverseQuadraticForm(const Eigen::Matrix<double, n, n>& L,
+                            const Eigen::Matrix<double, n, 1>& e) {
+  Eigen::Matrix<double, n, 1> w = e;
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double z_j = w(j) / L(j, j);
+    sum += z_j * z_j;
+    for (int i = j + 1; i < n; ++i) w(i) -= L(i, j) * z_j;
+  }
+  return sum;
+}
+
+}  // namespace stewart
