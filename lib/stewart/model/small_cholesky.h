@@ -1,8 +1,12 @@
-// A Cholesky factorisation of small fixed-size symmetric matrices written as
-// plain loops (no blocking, no dynamic-size blocks): for the per-sample
-// checks of the closed loop (issue #16), where Eigen::LLT's general code
-// costs more than the arithmetic. In model/, the lowest folder, so that
-// estimation/ and sim/ can both use it.
+// The Cholesky factorisation A = LLᵀ of a small fixed-size symmetric matrix,
+// written out as loops, and the quadratic form eᵀA⁻¹e from its factor: the
+// filter's S = HP⁻Hᵀ + R (9×9), the estimator's positive-definiteness check
+// of P (18×18), the motion NEES (12×12) and the validity monitor's
+// conditioning certificate (6×6). In model/, the lowest folder, so that
+// estimation/ and sim/ both use it. Eigen's LLT works on
+// dynamic-size blocks, computes the L1 norm and solves through its general
+// triangular kernels: about twice the instructions at these sizes
+// (callgrind).
 #pragma once
 
 #include <cmath>
@@ -11,36 +15,53 @@
 
 namespace stewart {
 
-/// Factors the symmetric matrix whose lower triangle is in `*a` as L·Lᵀ, in
-/// place: on return the lower triangle of `*a` holds L (the strict upper
-/// triangle is not read and is left as it was). Returns false, leaving `*a`
-/// partly overwritten, as soon as a pivot is not > 0 (the matrix is not
-/// numerically positive definite, or holds a NaN).
-template <int N>
-bool CholeskyInPlace(Eigen::Matrix<double, N, N>* a) {
-  static_assert(N > 0, "fixed-size matrices only");
-  Eigen::Matrix<double, N, N>& m = *a;
-  for (int j = 0; j < N; ++j) {
-    double d = m(j, j);
-    for (int k = 0; k < j; ++k) d -= m(j, k) * m(j, k);
-    if (!(d > 0)) return false;  // also false for NaN
-    const double l_jj = std::sqrt(d);
-    m(j, j) = l_jj;
-    const double inv = 1.0 / l_jj;
-    for (int i = j + 1; i < N; ++i) {
-      double s = m(i, j);
-      for (int k = 0; k < j; ++k) s -= m(i, k) * m(j, k);
-      m(i, j) = s * inv;
-    }
+/// Replaces the lower triangle of *A (n × n, symmetric; only its lower
+/// triangle is read) by the factor L of A = LLᵀ; the strict upper triangle
+/// is overwritten by intermediate values (read the result as the
+/// lower-triangular L). Left-looking, column by column: column k of L is
+/// (A(k:n, k) − Σ_{j<k} L(k:n, j) L(k, j)) / L(k, k), j ascending, each
+/// term an operation on a whole fixed-size column (the rows above k are
+/// computed and discarded: fewer instructions than the variable-length
+/// segments, 6.2 k against 6.9 k at n = 18, 2.1 k against 2.8 k at 12;
+/// Eigen's LLT 9.8 k). Returns false, *A then partially overwritten, when a
+/// pivot is not > 0 (A not positive definite, or NaN): the verdict of
+/// Eigen::LLT's info() for finite A.
+template <int n>
+bool FactorCholeskyInPlace(Eigen::Matrix<double, n, n>* A) {
+  Eigen::Matrix<double, n, n>& L = *A;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Matrix<double, n, 1> column = L.col(k);
+    for (int j = 0; j < k; ++j) column -= L.col(j) * L(k, j);
+    const double pivot = column(k);
+    if (!(pivot > 0.0)) return false;
+    const double l_kk = std::sqrt(pivot);
+    column /= l_kk;
+    column(k) = l_kk;
+    L.col(k) = column;
   }
   return true;
 }
 
-/// Whether the symmetric matrix `a` (its lower triangle is read) is
-/// numerically positive definite: its Cholesky factorisation completes.
-template <int N>
-bool IsPositiveDefinite(Eigen::Matrix<double, N, N> a) {
-  return CholeskyInPlace<N>(&a);
+/// eᵀ(LLᵀ)⁻¹e = |z|² with Lz = e (forward substitution only), for the lower
+/// factor L of FactorCholeskyInPlace (its lower triangle only is read).
+template <int n>
+double InverseQuadraticForm(const Eigen::Matrix<double, n, n>& L,
+                            const Eigen::Matrix<double, n, 1>& e) {
+  Eigen::Matrix<double, n, 1> w = e;
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double z_j = w(j) / L(j, j);
+    sum += z_j * z_j;
+    for (int i = j + 1; i < n; ++i) w(i) -= L(i, j) * z_j;
+  }
+  return sum;
+}
+
+/// Whether the symmetric `A` (its lower triangle is read) is numerically
+/// positive definite: FactorCholeskyInPlace completes (false for a NaN).
+template <int n>
+bool IsPositiveDefinite(Eigen::Matrix<double, n, n> A) {
+  return FactorCholeskyInPlace(&A);
 }
 
 }  // namespace stewart
