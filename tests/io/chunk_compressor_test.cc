@@ -113,6 +113,45 @@ TEST(ChunkCompressor, EntropyAndChoiceOfSkewedPlanes) {
   EXPECT_EQ(PlaneEntropyBits(nullptr, 0), 0.0);
 }
 
+// HDF5's shuffle byte by byte: byte j of element i to byte j·count + i.
+std::vector<unsigned char> ReferenceShuffle(const std::vector<double>& values) {
+  const std::size_t count = values.size();
+  std::vector<unsigned char> shuffled(count * sizeof(double));
+  for (std::size_t i = 0; i < count; ++i) {
+    unsigned char element[sizeof(double)];
+    std::memcpy(element, &values[i], sizeof element);
+    for (std::size_t j = 0; j < sizeof(double); ++j) shuffled[j * count + i] = element[j];
+  }
+  return shuffled;
+}
+
+TEST(ChunkCompressor, ShuffleIsHdf5sOnEverySize) {
+  // Random bit patterns (every byte distinct from its neighbours with high
+  // probability), counts of 0, 1, under, at and past one 8-element block,
+  // rows × columns of odd row counts: every byte equals the reference's.
+  std::mt19937_64 rng(5);
+  std::vector<std::size_t> counts = {0, 1, 2, 7, 8, 9, 15, 16, 17, 63, 64, 65};
+  for (const std::size_t columns : {1u, 3u, 6u, 7u, 12u}) {
+    for (const std::size_t rows : {1u, 5u, 999u, 1023u, 1024u}) counts.push_back(rows * columns);
+  }
+  for (const std::size_t count : counts) {
+    std::vector<double> values(count);
+    for (double& v : values) {
+      const std::uint64_t bits = rng();
+      std::memcpy(&v, &bits, sizeof v);
+    }
+    // Guard bytes past the end stay untouched.
+    std::vector<unsigned char> shuffled(count * sizeof(double) + 16, 0xA5);
+    ShuffleBytes(values.data(), count, shuffled.data());
+    const std::vector<unsigned char> expected = ReferenceShuffle(values);
+    ASSERT_TRUE(std::equal(expected.begin(), expected.end(), shuffled.begin()))
+        << "count " << count;
+    for (std::size_t k = expected.size(); k < shuffled.size(); ++k) {
+      ASSERT_EQ(shuffled[k], 0xA5) << "count " << count;
+    }
+  }
+}
+
 TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
   constexpr std::size_t kCount = 1024 * 6;  // a chunk of q
   const std::size_t raw = kCount * sizeof(double);
@@ -145,6 +184,36 @@ TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
   fresh.Compress(constant.data(), constant.size(), &again);
   compressor.Compress(constant.data(), constant.size(), &out);
   EXPECT_EQ(out, again);
+}
+
+TEST(ChunkCompressor, BytesDoNotDependOnEarlierChunks) {
+  // zlib's stored blocks depend on the output room it is given, and the
+  // compressor's buffers keep the size of the largest chunk so far: a small
+  // chunk after a large one is compressed to the same bytes as by a fresh
+  // compressor. Trace-like chunks: smooth signals (deflated planes) with
+  // noisy low mantissas (stored planes), of 1024 × 12 and 37 × 3 values.
+  std::mt19937_64 rng(7);
+  auto trace_like = [&rng](std::size_t count) {
+    std::vector<double> values(count);
+    for (std::size_t i = 0; i < count; ++i) values[i] = std::sin(0.001 * i) + 1e-9 * (rng() % 1000);
+    return values;
+  };
+  const std::vector<double> large = trace_like(1024 * 12);
+  const std::vector<double> small = trace_like(37 * 3);
+  ChunkCompressor reused(kTraceChunks);
+  std::vector<unsigned char> out;
+  reused.Compress(large.data(), large.size(), &out);
+  const std::size_t large_size = out.size();
+  reused.Compress(small.data(), small.size(), &out);
+  std::vector<unsigned char> fresh_out;
+  ChunkCompressor fresh(kTraceChunks);
+  fresh.Compress(small.data(), small.size(), &fresh_out);
+  EXPECT_EQ(out, fresh_out);
+  EXPECT_LT(out.size(), large_size);
+  reused.Compress(large.data(), large.size(), &out);
+  ChunkCompressor fresh_large(kTraceChunks);
+  fresh_large.Compress(large.data(), large.size(), &fresh_out);
+  EXPECT_EQ(out, fresh_out);
 }
 
 }  // namespace

@@ -3,11 +3,16 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 #include <string>
 
 #include <zlib.h>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace stewart::io_detail {
 namespace {
@@ -20,16 +25,73 @@ void Check(int rc, const char* what) {
   if (rc != Z_OK) throw std::logic_error(std::string("zlib ") + what + " failed");
 }
 
-// Byte j of element i to byte j·count + i of `shuffled` (HDF5's shuffle).
-void Shuffle(const double* values, std::size_t count, std::vector<unsigned char>* shuffled) {
-  constexpr std::size_t kSize = sizeof(double);
-  shuffled->resize(count * kSize);
-  const auto* in = reinterpret_cast<const unsigned char*>(values);
-  for (std::size_t j = 0; j < kSize; ++j) {
-    unsigned char* plane = shuffled->data() + j * count;
-    for (std::size_t i = 0; i < count; ++i) plane[i] = in[i * kSize + j];
+// The 8×8 byte matrix of 8 little-endian elements (row i = element i, byte
+// j of a row its byte j) transposed in place: word j then holds byte j of
+// elements 0 … 7, as bytes 0 … 7. Three rounds of swapping blocks across
+// the diagonal (4×4, 2×2, 1×1 bytes), each a shift, an xor and a mask.
+inline void SwapBlocks(std::uint64_t& a, std::uint64_t& b, int shift, std::uint64_t mask) {
+  const std::uint64_t t = ((a >> shift) ^ b) & mask;
+  a ^= t << shift;
+  b ^= t;
+}
+
+void Transpose8x8(std::uint64_t (&w)[8]) {
+  for (int i = 0; i < 4; ++i) SwapBlocks(w[i], w[i + 4], 32, 0x00000000FFFFFFFFull);
+  for (int i : {0, 1, 4, 5}) SwapBlocks(w[i], w[i + 2], 16, 0x0000FFFF0000FFFFull);
+  for (int i : {0, 2, 4, 6}) SwapBlocks(w[i], w[i + 1], 8, 0x00FF00FF00FF00FFull);
+}
+
+#if defined(__SSE2__)
+// 16 elements (128 bytes, two a register) to 16 bytes of each plane with
+// SSE2 (the x86-64 baseline): interleaving bytes, then 16-, 32- and 64-bit
+// words, each round pairing the registers whose halves belong together.
+void Shuffle16(const unsigned char* in, std::size_t count, unsigned char* out) {
+  __m128i x[8];
+  __m128i y[8];
+  for (int k = 0; k < 8; ++k) {  // y[k]: word j = byte j of elements 2k, 2k+1
+    x[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 16 * k));
+    y[k] = _mm_unpacklo_epi8(x[k], _mm_shuffle_epi32(x[k], 0x4e));
+  }
+  for (int m = 0; m < 4; ++m) {  // x[2m], x[2m+1]: dword j = byte j, j + 4 of elements 4m … 4m+3
+    x[2 * m] = _mm_unpacklo_epi16(y[2 * m], y[2 * m + 1]);
+    x[2 * m + 1] = _mm_unpackhi_epi16(y[2 * m], y[2 * m + 1]);
+  }
+  for (int p = 0; p < 2; ++p) {  // y[4p + q]: qword j = byte 2q + j of elements 8p … 8p+7
+    y[4 * p] = _mm_unpacklo_epi32(x[4 * p], x[4 * p + 2]);
+    y[4 * p + 1] = _mm_unpackhi_epi32(x[4 * p], x[4 * p + 2]);
+    y[4 * p + 2] = _mm_unpacklo_epi32(x[4 * p + 1], x[4 * p + 3]);
+    y[4 * p + 3] = _mm_unpackhi_epi32(x[4 * p + 1], x[4 * p + 3]);
+  }
+  for (int q = 0; q < 4; ++q) {  // plane 2q, 2q+1: elements 0 … 7, then 8 … 15
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * q * count),
+                     _mm_unpacklo_epi64(y[q], y[q + 4]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + (2 * q + 1) * count),
+                     _mm_unpackhi_epi64(y[q], y[q + 4]));
   }
 }
+#endif
+
+}  // namespace
+
+void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffled) {
+  constexpr std::size_t kSize = sizeof(double);
+  const auto* in = reinterpret_cast<const unsigned char*>(values);
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i + 16 <= count; i += 16) Shuffle16(in + i * kSize, count, shuffled + i);
+#endif
+  for (; i + 8 <= count; i += 8) {  // 8 elements: one 8×8 transpose
+    std::uint64_t w[8];
+    std::memcpy(w, in + i * kSize, sizeof w);
+    Transpose8x8(w);
+    for (std::size_t j = 0; j < kSize; ++j) std::memcpy(shuffled + j * count + i, &w[j], 8);
+  }
+  for (; i < count; ++i) {  // the last count % 8 elements, byte by byte
+    for (std::size_t j = 0; j < kSize; ++j) shuffled[j * count + i] = in[i * kSize + j];
+  }
+}
+
+namespace {
 
 // std::log2(c), the same values from a table for the counts of planes up to
 // 32 KiB (every 4th byte counted), a chunk of 1024 rows × 32 columns.
@@ -98,7 +160,8 @@ void ChunkCompressor::Compress(const double* values, std::size_t count,
   const std::size_t plane_size = bytes / planes;
   const unsigned char* data = reinterpret_cast<const unsigned char*>(values);
   if (settings_.shuffle) {
-    Shuffle(values, count, &shuffled_);
+    if (shuffled_.size() < bytes) shuffled_.resize(bytes);  // grows once
+    ShuffleBytes(values, count, shuffled_.data());
     data = shuffled_.data();
   }
   // Stored blocks cost 5 bytes per 64 KiB and per level switch: room for

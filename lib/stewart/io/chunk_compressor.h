@@ -57,6 +57,14 @@
 // at every deflateReset and every switch back from a stored plane: a small
 // window with a hash to match costs the least, and the rows repeat within a
 // few hundred bytes, so the file does not grow.
+//
+// The shuffle by SSE2 unpacks of 16 elements (8×8 byte transposes in
+// 64-bit words for a remaining 8) and its buffer grown once, not resized
+// (zero-filled) per chunk (issue #16; the same run, the same bytes):
+// ChunkCompressor::Compress 16.5 k → 15.4 k instructions a sample, the
+// shuffle 1.4 k → 0.45 k. Not taken: zlib's output into a buffer kept at
+// its largest size and copied to `out` (no zero-fill of `out` up to
+// compressBound): the copy cost more than the fill, 15.6 k.
 #pragma once
 
 #include <cstddef>
@@ -106,9 +114,14 @@ double PlaneEntropyBits(const unsigned char* bytes, std::size_t size);
 bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
                          double stored_entropy_fraction);
 
+/// HDF5's shuffle of `count` doubles: byte j of element i to byte
+/// j·count + i of `shuffled` (count·8 bytes), by 8×8 byte transposes.
+void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffled);
+
 /// Compresses chunks of float64 the way HDF5's shuffle (when
 /// settings.shuffle) + deflate filters would read them back. Keeps one zlib
-/// stream and one scratch buffer from chunk to chunk (RAII).
+/// stream and one scratch buffer from chunk to chunk (RAII), sized by the
+/// largest chunk so far.
 class ChunkCompressor {
  public:
   explicit ChunkCompressor(const ChunkSettings& settings);
@@ -125,7 +138,7 @@ class ChunkCompressor {
   struct Stream;  // the zlib stream (zlib.h stays in the .cc)
   ChunkSettings settings_;
   std::unique_ptr<Stream> stream_;
-  std::vector<unsigned char> shuffled_;
+  std::vector<unsigned char> shuffled_;  // the byte planes
 };
 
 }  // namespace stewart::io_detail
