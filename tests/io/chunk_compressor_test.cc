@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 namespace stewart::io_detail {
 namespace {
@@ -214,6 +215,104 @@ TEST(ChunkCompressor, BytesDoNotDependOnEarlierChunks) {
   ChunkCompressor fresh_large(kTraceChunks);
   fresh_large.Compress(large.data(), large.size(), &fresh_out);
   EXPECT_EQ(out, fresh_out);
+}
+
+TEST(ChunkCompressor, Adler32IsRfc1950s) {
+  // Against the definition, reduced at every byte: random bytes and all
+  // 0xFF (the largest sums) of sizes around a 16-byte block and around the
+  // 5552 bytes after which the 32-bit sums must be reduced.
+  auto reference = [](const std::vector<unsigned char>& bytes) {
+    std::uint32_t a = 1;
+    std::uint32_t b = 0;
+    for (unsigned char byte : bytes) {
+      a = (a + byte) % 65521;
+      b = (b + a) % 65521;
+    }
+    return (b << 16) | a;
+  };
+  std::mt19937 rng(13);
+  for (const std::size_t size : {0u, 1u, 15u, 16u, 17u, 5551u, 5552u, 5553u, 11104u, 70001u}) {
+    std::vector<unsigned char> bytes(size);
+    for (unsigned char& byte : bytes) byte = static_cast<unsigned char>(rng());
+    EXPECT_EQ(Adler32(bytes.data(), size), reference(bytes)) << "size " << size;
+    std::fill(bytes.begin(), bytes.end(), 0xFF);
+    EXPECT_EQ(Adler32(bytes.data(), size), reference(bytes)) << "0xFF, size " << size;
+  }
+}
+
+// A chunk compressed as main's compressor did before issue #16 wrote the
+// header and checksum itself: shuffled (ShuffleBytes is tested above), the
+// same plane choices, zlib's own wrapper, the same output room.
+std::vector<unsigned char> ZlibWrapped(const std::vector<double>& values) {
+  const ChunkSettings& settings = kTraceChunks;
+  const std::size_t bytes = values.size() * sizeof(double);
+  std::vector<unsigned char> shuffled(bytes);
+  ShuffleBytes(values.data(), values.size(), shuffled.data());
+  std::vector<unsigned char> out(compressBound(static_cast<uLong>(bytes)) + 64 * sizeof(double));
+  z_stream z{};
+  EXPECT_EQ(deflateInit2(&z, settings.deflate_level, Z_DEFLATED, settings.window_bits,
+                         settings.mem_level, Z_DEFAULT_STRATEGY),
+            Z_OK);
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  const std::size_t plane_size = values.size();
+  int level = settings.deflate_level;
+  for (std::size_t j = 0; j < sizeof(double); ++j) {
+    unsigned char* plane = shuffled.data() + j * plane_size;
+    const int wanted = PlaneWorthDeflating(plane, plane_size, settings.stored_entropy_fraction)
+                           ? settings.deflate_level
+                           : 0;
+    if (wanted != level) {
+      EXPECT_EQ(deflateParams(&z, wanted, Z_DEFAULT_STRATEGY), Z_OK);
+    }
+    level = wanted;
+    z.next_in = plane;
+    z.avail_in = static_cast<uInt>(plane_size);
+    const int rc = deflate(&z, Z_NO_FLUSH);  // an empty plane: no progress after the header
+    EXPECT_TRUE(rc == Z_OK || (plane_size == 0 && rc == Z_BUF_ERROR)) << rc;
+  }
+  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+  out.resize(out.size() - z.avail_out);
+  deflateEnd(&z);
+  return out;
+}
+
+TEST(ChunkCompressor, StreamIsZlibsOwnByteForByte) {
+  // The header and Adler-32 trailer written by the compressor around its
+  // raw deflate stream: every byte as zlib's wrapper writes them, for
+  // chunks whose first plane is deflated (level 1) and stored (level 0),
+  // of random bits, constants and trace-like signals, one of them reusing
+  // the compressor after a larger chunk.
+  std::mt19937_64 rng(17);
+  auto noise = [&rng](std::size_t count) {
+    std::vector<double> values(count);
+    for (double& v : values) {
+      const std::uint64_t bits = rng();
+      std::memcpy(&v, &bits, sizeof v);
+    }
+    return values;
+  };
+  auto trace_like = [&rng](std::size_t count) {
+    std::vector<double> values(count);
+    for (std::size_t i = 0; i < count; ++i) values[i] = std::cos(0.002 * i) + 1e-7 * (rng() % 100);
+    return values;
+  };
+  ChunkCompressor compressor(kTraceChunks);
+  std::vector<unsigned char> out;
+  int first_stored = 0;
+  for (const std::vector<double>& values :
+       {noise(1024 * 6), trace_like(1024 * 12), std::vector<double>(1024 * 3, -2.5), noise(37),
+        trace_like(999 * 7), noise(0), trace_like(1), noise(40000)}) {
+    compressor.Compress(values.data(), values.size(), &out);
+    const std::vector<unsigned char> expected = ZlibWrapped(values);
+    EXPECT_EQ(out, expected) << values.size() << " values";
+    ASSERT_GE(out.size(), 2u);
+    EXPECT_EQ(out[0], 0x48);  // deflate, a 4 KiB window
+    EXPECT_EQ(out[1], 0x0D);  // level flags 0, FCHECK
+    // A first stored block starts with BFINAL/BTYPE bits 00x.
+    if ((out[2] & 0x06) == 0) ++first_stored;
+  }
+  EXPECT_GT(first_stored, 0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "stewart/io/chunk_compressor.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -105,7 +106,79 @@ double Log2(std::size_t c) {
   return c < kTable ? table[c] : std::log2(static_cast<double>(c));
 }
 
+// The 2-byte zlib header (RFC 1950) zlib's deflate writes for this window
+// and the level of the first block: CMF, then FLG with zlib's level flags
+// (0 below level 2, as for levels 0 and 1) and FCHECK making it a multiple
+// of 31.
+void PutZlibHeader(int window_bits, int level, unsigned char* out) {
+  unsigned header = (Z_DEFLATED + ((window_bits - 8) << 4)) << 8;
+  const unsigned level_flags = level < 2 ? 0 : level < 6 ? 1 : level == 6 ? 2 : 3;
+  header |= level_flags << 6;
+  header += 31 - header % 31;
+  out[0] = static_cast<unsigned char>(header >> 8);
+  out[1] = static_cast<unsigned char>(header & 0xff);
+}
+
 }  // namespace
+
+std::uint32_t Adler32(const unsigned char* bytes, std::size_t size) {
+  constexpr std::uint32_t kBase = 65521;
+  // The most bytes before the sums must be reduced (zlib's NMAX), a
+  // multiple of 16.
+  constexpr std::size_t kMaxRun = 5552;
+  std::uint64_t a = 1;
+  std::uint64_t b = 0;
+  while (size > 0) {
+    std::size_t n = std::min(size, kMaxRun);
+    size -= n;
+    // Over blocks of 16 bytes: a gains their sum; b gains 16·a before each
+    // block and Σ (16 − k)·byte k of it.
+    const std::size_t blocks = n / 16;
+    std::uint64_t sum = 0;
+    std::uint64_t prefix = 0;  // Σ over blocks of the sum of the blocks before
+    std::uint64_t weighted = 0;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i weights_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9);
+    const __m128i weights_hi = _mm_setr_epi16(8, 7, 6, 5, 4, 3, 2, 1);
+    __m128i v_sum = zero;  // 32-bit lanes, under 2^32 within a run
+    __m128i v_prefix = zero;
+    __m128i v_weighted = zero;
+    for (std::size_t k = 0; k < blocks; ++k, bytes += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes));
+      v_prefix = _mm_add_epi32(v_prefix, v_sum);
+      v_sum = _mm_add_epi32(v_sum, _mm_sad_epu8(v, zero));
+      v_weighted = _mm_add_epi32(v_weighted,
+                                 _mm_madd_epi16(_mm_unpacklo_epi8(v, zero), weights_lo));
+      v_weighted = _mm_add_epi32(v_weighted,
+                                 _mm_madd_epi16(_mm_unpackhi_epi8(v, zero), weights_hi));
+    }
+    alignas(16) std::uint32_t lanes[3][4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[0]), v_sum);
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[1]), v_prefix);
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[2]), v_weighted);
+    for (int lane = 0; lane < 4; ++lane) {
+      sum += lanes[0][lane];
+      prefix += lanes[1][lane];
+      weighted += lanes[2][lane];
+    }
+#else
+    for (std::size_t k = 0; k < blocks; ++k, bytes += 16) {
+      prefix += sum;
+      for (std::uint32_t i = 0; i < 16; ++i) {
+        sum += bytes[i];
+        weighted += (16 - i) * bytes[i];
+      }
+    }
+#endif
+    b += 16 * (blocks * a + prefix) + weighted;
+    a += sum;
+    for (n -= 16 * blocks; n > 0; --n) b += a += *bytes++;
+    a %= kBase;
+    b %= kBase;
+  }
+  return static_cast<std::uint32_t>((b << 16) | a);
+}
 
 double PlaneEntropyBits(const unsigned char* bytes, std::size_t size) {
   const std::size_t stride = size >= 4096 ? 4 : 1;
@@ -143,7 +216,8 @@ struct ChunkCompressor::Stream {
 
 ChunkCompressor::ChunkCompressor(const ChunkSettings& settings)
     : settings_(settings), stream_(std::make_unique<Stream>()) {
-  if (deflateInit2(&stream_->z, settings_.deflate_level, Z_DEFLATED, settings_.window_bits,
+  // Raw deflate: Compress writes the zlib header and checksum itself.
+  if (deflateInit2(&stream_->z, settings_.deflate_level, Z_DEFLATED, -settings_.window_bits,
                    settings_.mem_level, Z_DEFAULT_STRATEGY) != Z_OK) {
     throw std::bad_alloc();
   }
@@ -165,31 +239,43 @@ void ChunkCompressor::Compress(const double* values, std::size_t count,
     data = shuffled_.data();
   }
   // Stored blocks cost 5 bytes per 64 KiB and per level switch: room for
-  // the worst case of a switch at every plane, with a margin.
+  // the worst case of a switch at every plane, with a margin. zlib's stored
+  // blocks depend on the room left: the raw stream gets what zlib's own
+  // wrapper leaves it after the 2-byte header, so that the bytes are those.
+  constexpr std::size_t kHeader = 2;
+  constexpr std::size_t kTrailer = 4;
   out->resize(compressBound(static_cast<uLong>(bytes)) + 64 * kSize);
   z_stream& z = stream_->z;
   Check(deflateReset(&z), "deflateReset");
-  z.next_out = out->data();
-  z.avail_out = static_cast<uInt>(out->size());
+  z.next_out = out->data() + kHeader;
+  z.avail_out = static_cast<uInt>(out->size() - kHeader);
   int level = -2;  // none yet
   for (std::size_t j = 0; j < planes; ++j) {
     const unsigned char* plane = data + j * plane_size;
     const bool deflated =
         PlaneWorthDeflating(plane, plane_size, settings_.stored_entropy_fraction);
     const int wanted = deflated ? settings_.deflate_level : 0;
+    if (j == 0) PutZlibHeader(settings_.window_bits, wanted, out->data());
     if (wanted != level) {
       Check(deflateParams(&z, wanted, Z_DEFAULT_STRATEGY), "deflateParams");
       level = wanted;
     }
+    if (plane_size == 0) continue;  // raw deflate: no header to write, Z_BUF_ERROR
     z.next_in = const_cast<unsigned char*>(plane);  // zlib does not write its input
     z.avail_in = static_cast<uInt>(plane_size);
     Check(deflate(&z, Z_NO_FLUSH), "deflate");
     if (z.avail_in != 0) throw std::logic_error("deflate: output bound too small");
   }
-  if (deflate(&z, Z_FINISH) != Z_STREAM_END) {
+  if (deflate(&z, Z_FINISH) != Z_STREAM_END || z.avail_out < kTrailer) {
     throw std::logic_error("deflate: output bound too small");
   }
-  out->resize(out->size() - z.avail_out);
+  // The trailer: the Adler-32 of all the planes, big-endian.
+  const std::uint32_t adler = Adler32(data, bytes);
+  unsigned char* trailer = z.next_out;
+  for (std::size_t k = 0; k < kTrailer; ++k) {
+    trailer[k] = static_cast<unsigned char>(adler >> (8 * (kTrailer - 1 - k)));
+  }
+  out->resize(out->size() - z.avail_out + kTrailer);
 }
 
 }  // namespace stewart::io_detail

@@ -64,10 +64,15 @@
 // ChunkCompressor::Compress 16.5 k → 15.4 k instructions a sample, the
 // shuffle 1.4 k → 0.45 k. Not taken: zlib's output into a buffer kept at
 // its largest size and copied to `out` (no zero-fill of `out` up to
-// compressBound): the copy cost more than the fill, 15.6 k.
+// compressBound): the copy cost more than the fill, 15.6 k. Then raw
+// deflate, with the 2-byte zlib header and the Adler-32 trailer written
+// here (the same stream, byte for byte) and the Adler-32 by SSE2 sums of
+// 16-byte blocks: Compress 15.4 k → 13.7 k, the checksum 2.5 k → 0.8 k
+// (zlib's scalar adler32; plain C++ 16-byte blocks were 3.6 k).
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -117,6 +122,10 @@ bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
 /// HDF5's shuffle of `count` doubles: byte j of element i to byte
 /// j·count + i of `shuffled` (count·8 bytes), by 8×8 byte transposes.
 void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffled);
+
+/// The Adler-32 checksum of `size` bytes (RFC 1950), zlib's adler32, by
+/// 16-byte blocks summed in 32 bits.
+std::uint32_t Adler32(const unsigned char* bytes, std::size_t size);
 
 /// Compresses chunks of float64 the way HDF5's shuffle (when
 /// settings.shuffle) + deflate filters would read them back. Keeps one zlib
