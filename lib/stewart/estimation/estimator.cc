@@ -6,13 +6,23 @@
 #include "stewart/model/small_cholesky.h"
 
 namespace stewart {
+namespace {
+
+// Whether point axis a is unmeasured and its variance above `bound` (a NaN
+// variance is not).
+bool AboveBound(const std::array<bool, 3>& point_axes, double bound, const Matrix18d& P, int a) {
+  const int i = state::kPoint + a;
+  return !point_axes[a] && P(i, i) > bound;
+}
+
+}  // namespace
 
 bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P) {
   bool changed = false;
   const double bound = std_bound * std_bound;
   for (int a = 0; a < 3; ++a) {
+    if (!AboveBound(point_axes, bound, *P, a)) continue;
     const int i = state::kPoint + a;
-    if (point_axes[a] || !((*P)(i, i) > bound)) continue;
     const double s = std_bound / std::sqrt((*P)(i, i));
     P->row(i) *= s;
     P->col(i) *= s;
@@ -25,12 +35,11 @@ bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_boun
 void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound,
                           PlatformEkf* ekf) {
   const Matrix18d& P = ekf->covariance();
-  bool any = false;
-  for (int a = 0; a < 3; ++a) {
-    const int i = state::kPoint + a;
-    any = any || (!point_axes[a] && P(i, i) > std_bound * std_bound);
+  const double bound = std_bound * std_bound;
+  if (!AboveBound(point_axes, bound, P, 0) && !AboveBound(point_axes, bound, P, 1) &&
+      !AboveBound(point_axes, bound, P, 2)) {
+    return;  // nothing to bound: no copy of P
   }
-  if (!any) return;
   Matrix18d P_bounded = P;
   BoundUnmeasuredPoint(point_axes, std_bound, &P_bounded);
   ekf->set_covariance(P_bounded);

@@ -34,8 +34,8 @@
 
 #include <Eigen/Dense>
 
-#include "stewart/model/small_cholesky.h"
 #include "stewart/estimation/small_products.h"
+#include "stewart/model/small_cholesky.h"
 #include "stewart/model/status.h"
 
 namespace stewart {
@@ -141,9 +141,10 @@ class ExtendedKalmanFilter {
   ///   x⁻ = model.Predict(x⁺, u, dt, &Φ),   P⁻ = Φ P⁺ Φᵀ + Q,
   /// then P⁻ is symmetrised (rounding in the products breaks symmetry at the
   /// ulp level and would otherwise accumulate; the reduced product of
-  /// kConstantStates is symmetric by construction, and so is Q). Returns false, leaving the
-  /// state and covariance unchanged, when x⁻, Φ or P⁻ is non-finite (e.g. a
-  /// diverged estimate). The model may throw for an invalid dt.
+  /// kConstantStates is symmetric by construction, and so is Q). Returns
+  /// false, leaving the state and covariance unchanged, when x⁻, Φ or P⁻ is
+  /// non-finite (e.g. a diverged estimate). The model may throw for an
+  /// invalid dt.
   bool Predict(const Input& u, double dt) {
     StateMatrix Phi;
     const StateVector x_pred = model_.Predict(x_, u, dt, &Phi);
@@ -163,8 +164,9 @@ class ExtendedKalmanFilter {
   ///   P⁺ = (I − KH)P⁻(I − KH)ᵀ + KRKᵀ (Joseph form: symmetric positive
   ///   semi-definite by construction, for any gain and despite rounding),
   /// then P⁺ is symmetrised (the reduced products of kMeasuredStates compute
-  /// one triangle and mirror it: symmetric by construction). See UpdateResult for the failure outcome; no
-  /// exception is thrown for bad data.
+  /// one triangle and mirror it: symmetric by construction). See
+  /// UpdateResult for the failure outcome; no exception is thrown for bad
+  /// data.
   UpdateResult Update(const MeasVector& y) {
     UpdateResult result;
     result.nis = std::numeric_limits<double>::quiet_NaN();
@@ -292,8 +294,8 @@ class ExtendedKalmanFilter {
   }
 
   // K = P⁻HᵀS⁻¹ from the lower Cholesky factor L of S = LLᵀ (its lower
-  // triangle read only): Y Lᵀ = P⁻Hᵀ by forward
-  // substitution, then K L = Y by back substitution, column by column (each
+  // triangle read only): Y Lᵀ = P⁻Hᵀ by forward substitution, then K L = Y
+  // by back substitution, column by column (each
   // step an operation on a whole column of kStates entries; Eigen's blocked
   // triangular solve of the transposed system takes twice the instructions
   // at these sizes).
