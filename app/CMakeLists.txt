@@ -12,3 +12,13 @@ add_dependencies(stewart-run stewart_version)
 target_include_directories(stewart-run PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(stewart-run PRIVATE stewart_experiment CLI11::CLI11)
 install(TARGETS stewart-run RUNTIME DESTINATION bin)
+
+# The C++ runtime linked into the executable too (issue 16), when the
+# third-party libraries are (cmake/third_party.cmake): the dynamic loader no
+# longer relocates libstdc++ and resolves its symbols at every start, 1.9 M
+# of the 5.2 M instructions of `stewart-run --version` and of the 26.3 M of
+# a 1 ms run (callgrind). GCC's runtime library exception allows it. Not
+# under the sanitizers, whose runtimes replace parts of the C++ runtime.
+if(STEWART_STATIC_THIRD_PARTY AND NOT STEWART_SANITIZE)
+  target_link_options(stewart-run PRIVATE -static-libstdc++ -static-libgcc)
+endif()

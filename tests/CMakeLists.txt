@@ -39,9 +39,9 @@ foreach(source ${STEWART_IO_TESTS})
     STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
     STEWART_PYTHON="/usr/bin/python3")
 endforeach()
-if(TARGET spec_yaml_test)
-  target_link_libraries(spec_yaml_test PRIVATE stewart_spec)
-endif()
+foreach(name spec_yaml_test yaml_number_test)
+  target_link_libraries(${name} PRIVATE stewart_spec)
+endforeach()
 if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash
   target_link_libraries(scenario_profiles_test PRIVATE stewart_experiment)
 endif()

@@ -3,17 +3,89 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <regex>
+#include <string_view>
 
 #include "stewart/model/number_format.h"
 
 namespace stewart::spec_detail {
 namespace {
 
-// Fuzz fix: libstdc++'s std::regex matches recursively, a few stack frames
+// Fuzz fix: libstdc++'s std::regex matched recursively, a few stack frames
 // per character, and overflowed the stack (SIGSEGV) on a number of ~50 000
-// digits. No number needs this many characters: longer text is not a number.
+// digits. The matchers below are loops, but no number needs this many
+// characters: longer text is still not a number.
 constexpr std::size_t kMaxNumberText = 1000;
+
+// The grammars of YAML 1.2's core schema, matched by hand (issue #16: the
+// std::regex objects cost 6.5 M instructions to compile and match at every
+// start, a quarter of a short run's start-up, callgrind):
+//   float  [-+]? ( \.[0-9]+ | [0-9]+ ( \.[0-9]* )? ) ( [eE] [-+]? [0-9]+ )?
+//   inf    [-+]? \. ( inf | Inf | INF )
+//   nan    \. ( nan | NaN | NAN )
+//   int    [-+]? [0-9]+
+// tests/experiment/yaml_number_test.cc checks them against those regular
+// expressions on every short string of the characters involved.
+class Cursor {
+ public:
+  explicit Cursor(std::string_view text) : text_(text) {}
+  bool AtEnd() const { return i_ == text_.size(); }
+  bool Take(char c) {
+    if (AtEnd() || text_[i_] != c) return false;
+    ++i_;
+    return true;
+  }
+  bool TakeSign() { return Take('+') || Take('-'); }
+  /// Consumes [0-9]*; true when at least one digit was there.
+  bool TakeDigits() {
+    const std::size_t start = i_;
+    while (!AtEnd() && text_[i_] >= '0' && text_[i_] <= '9') ++i_;
+    return i_ > start;
+  }
+  /// Consumes the rest when it is one of the three spellings.
+  bool TakeRestIsOneOf(std::string_view a, std::string_view b, std::string_view c) {
+    const std::string_view rest = text_.substr(i_);
+    if (rest != a && rest != b && rest != c) return false;
+    i_ = text_.size();
+    return true;
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t i_ = 0;
+};
+
+bool IsYamlInf(std::string_view text) {
+  Cursor c(text);
+  c.TakeSign();
+  return c.Take('.') && c.TakeRestIsOneOf("inf", "Inf", "INF");
+}
+
+bool IsYamlNan(std::string_view text) {
+  Cursor c(text);
+  return c.Take('.') && c.TakeRestIsOneOf("nan", "NaN", "NAN");
+}
+
+bool IsYamlFloat(std::string_view text) {
+  Cursor c(text);
+  c.TakeSign();
+  if (c.Take('.')) {
+    if (!c.TakeDigits()) return false;
+  } else {
+    if (!c.TakeDigits()) return false;
+    if (c.Take('.')) c.TakeDigits();
+  }
+  if (c.Take('e') || c.Take('E')) {
+    c.TakeSign();
+    if (!c.TakeDigits()) return false;
+  }
+  return c.AtEnd();
+}
+
+bool IsYamlInteger(std::string_view text) {
+  Cursor c(text);
+  c.TakeSign();
+  return c.TakeDigits() && c.AtEnd();
+}
 
 }  // namespace
 
@@ -33,19 +105,16 @@ std::string FormatReal(double v) {
 
 bool ParseRealText(const std::string& text, double* out) {
   if (text.size() > kMaxNumberText) return false;
-  static const std::regex kFloat(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-  static const std::regex kInf(R"([-+]?\.(inf|Inf|INF))");
-  static const std::regex kNan(R"(\.(nan|NaN|NAN))");
-  if (std::regex_match(text, kInf)) {
+  if (IsYamlInf(text)) {
     *out = text[0] == '-' ? -std::numeric_limits<double>::infinity()
                           : std::numeric_limits<double>::infinity();
     return true;
   }
-  if (std::regex_match(text, kNan)) {
+  if (IsYamlNan(text)) {
     *out = std::numeric_limits<double>::quiet_NaN();
     return true;
   }
-  if (!std::regex_match(text, kFloat)) return false;
+  if (!IsYamlFloat(text)) return false;
   const char* first = text.data() + (text[0] == '+' ? 1 : 0);
   const char* last = text.data() + text.size();
   const auto res = std::from_chars(first, last, *out);
@@ -55,8 +124,7 @@ bool ParseRealText(const std::string& text, double* out) {
 
 bool ParseIntegerText(const std::string& text, long long* out) {
   if (text.size() > kMaxNumberText) return false;
-  static const std::regex kInt(R"([-+]?[0-9]+)");
-  if (!std::regex_match(text, kInt)) return false;
+  if (!IsYamlInteger(text)) return false;
   const char* first = text.data() + (text[0] == '+' ? 1 : 0);
   const char* last = text.data() + text.size();
   const auto res = std::from_chars(first, last, *out);
