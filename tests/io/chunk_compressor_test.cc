@@ -38,8 +38,8 @@ TEST(ChunkCompressor, SettingsAreTodays) {
   EXPECT_EQ(kTraceChunks.deflate_level, 1);
   EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
   EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.80);
-  EXPECT_EQ(kTraceChunks.window_bits, 12);
-  EXPECT_EQ(kTraceChunks.mem_level, 5);
+  EXPECT_EQ(kTraceChunks.window_bits, 14);
+  EXPECT_EQ(kTraceChunks.mem_level, 6);
   EXPECT_EQ(kTraceChunks.threads, 1);
 }
 
@@ -163,10 +163,9 @@ TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
   compressor.Compress(constant.data(), constant.size(), &out);
   EXPECT_LT(out.size(), raw / 100);
 
-  // Random bit patterns: every plane near 8 bits, so all are stored: at
-  // least the raw bytes, plus zlib's header and checksum (6 bytes) and 5
-  // bytes for each stored block: one or more a plane, a block holding at
-  // least a window (2^window_bits bytes) when zlib copies through it.
+  // Random bit patterns: every plane near 8 bits, so all are stored: the
+  // raw bytes, zlib's header and checksum (6 bytes) and one stored block's
+  // 5 bytes a plane (6144 bytes, under a block's 65535).
   std::mt19937_64 rng(3);
   std::vector<double> noise(kCount);
   for (double& v : noise) {
@@ -174,9 +173,7 @@ TEST(ChunkCompressor, ConstantChunksShrinkAndNoiseIsStored) {
     std::memcpy(&v, &bits, sizeof v);
   }
   compressor.Compress(noise.data(), noise.size(), &out);  // the stream is reused
-  EXPECT_GE(out.size(), raw);
-  const std::size_t window = std::size_t{1} << kTraceChunks.window_bits;
-  EXPECT_LE(out.size(), raw + 6 + 5 * (8 + raw / window));
+  EXPECT_EQ(out.size(), raw + 6 + 5 * 8);
 
   // Compressing the constant chunk again gives the same bytes as the first
   // time: nothing carries over from chunk to chunk.
@@ -240,49 +237,34 @@ TEST(ChunkCompressor, Adler32IsRfc1950s) {
   }
 }
 
-// A chunk compressed as main's compressor did before issue #16 wrote the
-// header and checksum itself: shuffled (ShuffleBytes is tested above), the
-// same plane choices, zlib's own wrapper, the same output room.
-std::vector<unsigned char> ZlibWrapped(const std::vector<double>& values) {
-  const ChunkSettings& settings = kTraceChunks;
-  const std::size_t bytes = values.size() * sizeof(double);
-  std::vector<unsigned char> shuffled(bytes);
-  ShuffleBytes(values.data(), values.size(), shuffled.data());
-  std::vector<unsigned char> out(compressBound(static_cast<uLong>(bytes)) + 64 * sizeof(double));
-  z_stream z{};
-  EXPECT_EQ(deflateInit2(&z, settings.deflate_level, Z_DEFLATED, settings.window_bits,
-                         settings.mem_level, Z_DEFAULT_STRATEGY),
+// The chunk back from the stream with zlib's own inflate (what HDF5's
+// deflate filter runs), unshuffled by the reference: the values, bit for bit.
+std::vector<double> Inflated(const std::vector<unsigned char>& stream, std::size_t count,
+                             bool shuffled) {
+  std::vector<unsigned char> bytes(count * sizeof(double) + 1);  // + 1: room to overrun
+  uLongf size = static_cast<uLongf>(bytes.size());
+  EXPECT_EQ(uncompress(bytes.data(), &size, stream.data(), static_cast<uLong>(stream.size())),
             Z_OK);
-  z.next_out = out.data();
-  z.avail_out = static_cast<uInt>(out.size());
-  const std::size_t plane_size = values.size();
-  int level = settings.deflate_level;
-  for (std::size_t j = 0; j < sizeof(double); ++j) {
-    unsigned char* plane = shuffled.data() + j * plane_size;
-    const int wanted = PlaneWorthDeflating(plane, plane_size, settings.stored_entropy_fraction)
-                           ? settings.deflate_level
-                           : 0;
-    if (wanted != level) {
-      EXPECT_EQ(deflateParams(&z, wanted, Z_DEFAULT_STRATEGY), Z_OK);
+  EXPECT_EQ(size, count * sizeof(double));
+  std::vector<double> values(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    unsigned char element[sizeof(double)];
+    for (std::size_t j = 0; j < sizeof(double); ++j) {
+      element[j] = shuffled ? bytes[j * count + i] : bytes[i * sizeof(double) + j];
     }
-    level = wanted;
-    z.next_in = plane;
-    z.avail_in = static_cast<uInt>(plane_size);
-    const int rc = deflate(&z, Z_NO_FLUSH);  // an empty plane: no progress after the header
-    EXPECT_TRUE(rc == Z_OK || (plane_size == 0 && rc == Z_BUF_ERROR)) << rc;
+    std::memcpy(&values[i], element, sizeof element);
   }
-  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
-  out.resize(out.size() - z.avail_out);
-  deflateEnd(&z);
-  return out;
+  return values;
 }
 
-TEST(ChunkCompressor, StreamIsZlibsOwnByteForByte) {
-  // The header and Adler-32 trailer written by the compressor around its
-  // raw deflate stream: every byte as zlib's wrapper writes them, for
-  // chunks whose first plane is deflated (level 1) and stored (level 0),
-  // of random bits, constants and trace-like signals, one of them reusing
-  // the compressor after a larger chunk.
+TEST(ChunkCompressor, StreamInflatesToTheChunk) {
+  // Stored planes written here, deflated planes by zlib (a fresh raw stream
+  // each, ended on a byte boundary), the zlib header and the Adler-32
+  // trailer: zlib's inflate (which checks the trailer) gives back every
+  // value bit for bit, for chunks of random bits (all planes stored,
+  // planes over one stored block's 65535 bytes), constants (all deflated),
+  // trace-like signals (both), one value, none, without the shuffle, and
+  // after a larger chunk.
   std::mt19937_64 rng(17);
   auto noise = [&rng](std::size_t count) {
     std::vector<double> values(count);
@@ -297,22 +279,37 @@ TEST(ChunkCompressor, StreamIsZlibsOwnByteForByte) {
     for (std::size_t i = 0; i < count; ++i) values[i] = std::cos(0.002 * i) + 1e-7 * (rng() % 100);
     return values;
   };
-  ChunkCompressor compressor(kTraceChunks);
-  std::vector<unsigned char> out;
-  int first_stored = 0;
-  for (const std::vector<double>& values :
-       {noise(1024 * 6), trace_like(1024 * 12), std::vector<double>(1024 * 3, -2.5), noise(37),
-        trace_like(999 * 7), noise(0), trace_like(1), noise(40000)}) {
-    compressor.Compress(values.data(), values.size(), &out);
-    const std::vector<unsigned char> expected = ZlibWrapped(values);
-    EXPECT_EQ(out, expected) << values.size() << " values";
-    ASSERT_GE(out.size(), 2u);
-    EXPECT_EQ(out[0], 0x48);  // deflate, a 4 KiB window
-    EXPECT_EQ(out[1], 0x0D);  // level flags 0, FCHECK
-    // A first stored block starts with BFINAL/BTYPE bits 00x.
-    if ((out[2] & 0x06) == 0) ++first_stored;
+  ChunkSettings unshuffled = kTraceChunks;
+  unshuffled.shuffle = false;
+  int last_plane_stored = 0;
+  int last_plane_deflated = 0;
+  for (const ChunkSettings& settings : {kTraceChunks, unshuffled}) {
+    ChunkCompressor compressor(settings);
+    std::vector<unsigned char> out;
+    for (const std::vector<double>& values :
+         {noise(1024 * 6), trace_like(1024 * 12), std::vector<double>(1024 * 3, -2.5), noise(37),
+          trace_like(999 * 7), noise(0), trace_like(1), noise(70001), trace_like(1024 * 18)}) {
+      compressor.Compress(values.data(), values.size(), &out);
+      const std::vector<double> back = Inflated(out, values.size(), settings.shuffle);
+      ASSERT_EQ(std::memcmp(back.data(), values.data(), values.size() * sizeof(double)), 0)
+          << values.size() << " values, shuffle " << settings.shuffle;
+      ASSERT_GE(out.size(), 6u);
+      EXPECT_EQ(out[0], 0x68);  // deflate, a 16 KiB window
+      EXPECT_EQ(out[1], 0x05);  // level flags 0, FCHECK
+      if (settings.shuffle && values.size() >= 256) {
+        // Whether the last plane (the sign and exponent bytes) was stored
+        // or deflated: both ways of ending the stream are tried.
+        std::vector<unsigned char> shuffled(values.size() * sizeof(double));
+        ShuffleBytes(values.data(), values.size(), shuffled.data());
+        const bool deflated =
+            PlaneWorthDeflating(shuffled.data() + 7 * values.size(), values.size(),
+                                settings.stored_entropy_fraction);
+        ++(deflated ? last_plane_deflated : last_plane_stored);
+      }
+    }
   }
-  EXPECT_GT(first_stored, 0);
+  EXPECT_GT(last_plane_stored, 0);
+  EXPECT_GT(last_plane_deflated, 0);
 }
 
 }  // namespace

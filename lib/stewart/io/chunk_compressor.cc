@@ -225,6 +225,37 @@ ChunkCompressor::ChunkCompressor(const ChunkSettings& settings)
 
 ChunkCompressor::~ChunkCompressor() { deflateEnd(&stream_->z); }
 
+namespace {
+
+// Stored blocks (RFC 1951 3.2.4) of `size` bytes from `data`, from a byte
+// boundary: a byte holding BFINAL (on the last block when `last`) and BTYPE
+// 00, then LEN and its complement NLEN (little-endian), then the bytes; at
+// most 65535 bytes a block. Returns the end of what was written.
+unsigned char* PutStoredBlocks(const unsigned char* data, std::size_t size, bool last,
+                               unsigned char* out) {
+  constexpr std::size_t kMaxStored = 65535;
+  do {
+    const std::size_t n = std::min(size, kMaxStored);
+    size -= n;
+    *out++ = last && size == 0 ? 1 : 0;
+    const unsigned len = static_cast<unsigned>(n);
+    const unsigned nlen = ~len & 0xffffu;
+    *out++ = static_cast<unsigned char>(len & 0xff);
+    *out++ = static_cast<unsigned char>(len >> 8);
+    *out++ = static_cast<unsigned char>(nlen & 0xff);
+    *out++ = static_cast<unsigned char>(nlen >> 8);
+    std::memcpy(out, data, n);
+    out += n;
+    data += n;
+  } while (size > 0);
+  return out;
+}
+
+// The bytes a stored plane takes: 5 a block of up to 65535 bytes.
+std::size_t StoredSize(std::size_t size) { return size + 5 * (size / 65535 + 1); }
+
+}  // namespace
+
 void ChunkCompressor::Compress(const double* values, std::size_t count,
                                std::vector<unsigned char>* out) {
   constexpr std::size_t kSize = sizeof(double);
@@ -238,44 +269,48 @@ void ChunkCompressor::Compress(const double* values, std::size_t count,
     ShuffleBytes(values, count, shuffled_.data());
     data = shuffled_.data();
   }
-  // Stored blocks cost 5 bytes per 64 KiB and per level switch: room for
-  // the worst case of a switch at every plane, with a margin. zlib's stored
-  // blocks depend on the room left: the raw stream gets what zlib's own
-  // wrapper leaves it after the 2-byte header, so that the bytes are those.
-  constexpr std::size_t kHeader = 2;
-  constexpr std::size_t kTrailer = 4;
-  out->resize(compressBound(static_cast<uLong>(bytes)) + 64 * kSize);
   z_stream& z = stream_->z;
-  Check(deflateReset(&z), "deflateReset");
-  z.next_out = out->data() + kHeader;
-  z.avail_out = static_cast<uInt>(out->size() - kHeader);
-  int level = -2;  // none yet
-  for (std::size_t j = 0; j < planes; ++j) {
+  // Room for every plane the larger of its two forms: zlib's bound for the
+  // stream's settings plus a sync flush's empty stored block (5 bytes) and
+  // a margin, or stored blocks.
+  constexpr std::size_t kHeader = 2;
+  constexpr std::size_t kFinalBlock = 2;
+  constexpr std::size_t kTrailer = 4;
+  const std::size_t deflated_room = deflateBound(&z, static_cast<uLong>(plane_size)) + 16;
+  out->resize(kHeader + planes * std::max(deflated_room, StoredSize(plane_size)) + kFinalBlock +
+              kTrailer);
+  PutZlibHeader(settings_.window_bits, settings_.deflate_level, out->data());
+  unsigned char* next = out->data() + kHeader;
+  for (std::size_t j = 0; j < planes && plane_size > 0; ++j) {
     const unsigned char* plane = data + j * plane_size;
-    const bool deflated =
-        PlaneWorthDeflating(plane, plane_size, settings_.stored_entropy_fraction);
-    const int wanted = deflated ? settings_.deflate_level : 0;
-    if (j == 0) PutZlibHeader(settings_.window_bits, wanted, out->data());
-    if (wanted != level) {
-      Check(deflateParams(&z, wanted, Z_DEFAULT_STRATEGY), "deflateParams");
-      level = wanted;
+    const bool last = j + 1 == planes;
+    if (!PlaneWorthDeflating(plane, plane_size, settings_.stored_entropy_fraction)) {
+      next = PutStoredBlocks(plane, plane_size, last, next);
+      continue;
     }
-    if (plane_size == 0) continue;  // raw deflate: no header to write, Z_BUF_ERROR
+    // A fresh raw deflate stream for each deflated plane, ended on a byte
+    // boundary (a sync flush) or, for the last plane, as the final block.
+    Check(deflateReset(&z), "deflateReset");
     z.next_in = const_cast<unsigned char*>(plane);  // zlib does not write its input
     z.avail_in = static_cast<uInt>(plane_size);
-    Check(deflate(&z, Z_NO_FLUSH), "deflate");
-    if (z.avail_in != 0) throw std::logic_error("deflate: output bound too small");
+    z.next_out = next;
+    z.avail_out = static_cast<uInt>(deflated_room);
+    const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+    if (z.avail_in != 0 || z.avail_out == 0 || rc != (last ? Z_STREAM_END : Z_OK)) {
+      throw std::logic_error("deflate: output bound too small");
+    }
+    next = z.next_out;
   }
-  if (deflate(&z, Z_FINISH) != Z_STREAM_END || z.avail_out < kTrailer) {
-    throw std::logic_error("deflate: output bound too small");
+  if (plane_size == 0) {  // no bytes: one empty final block (fixed codes, end of block)
+    *next++ = 0x03;
+    *next++ = 0x00;
   }
   // The trailer: the Adler-32 of all the planes, big-endian.
   const std::uint32_t adler = Adler32(data, bytes);
-  unsigned char* trailer = z.next_out;
   for (std::size_t k = 0; k < kTrailer; ++k) {
-    trailer[k] = static_cast<unsigned char>(adler >> (8 * (kTrailer - 1 - k)));
+    *next++ = static_cast<unsigned char>(adler >> (8 * (kTrailer - 1 - k)));
   }
-  out->resize(out->size() - z.avail_out + kTrailer);
+  out->resize(static_cast<std::size_t>(next - out->data()));
 }
 
 }  // namespace stewart::io_detail

@@ -69,6 +69,22 @@
 // here (the same stream, byte for byte) and the Adler-32 by SSE2 sums of
 // 16-byte blocks: Compress 15.4 k → 13.7 k, the checksum 2.5 k → 0.8 k
 // (zlib's scalar adler32; plain C++ 16-byte blocks were 3.6 k).
+//
+// Stored planes written here, and a fresh raw deflate stream for each
+// deflated plane (issue #16; the same run). zlib copied stored planes into
+// its window as well as out, and slid the window (rewriting every hash
+// head and chain link) each window's worth of input: fill_window was 4.3 k
+// instructions a sample. Now a stored plane is stored blocks written here
+// (one copy), and each deflated plane is deflated from a deflateReset,
+// ended on a byte boundary by a sync flush (its 5-byte empty stored block)
+// or, for the last plane, as the final block; the stream ends with an empty
+// final block when no plane did. Compress 13.7 k → 10.9 k (window 12, hash
+// 5); the window then large enough for a plane (they are 1024 rows × up to
+// 18 columns) so that it never slides: windowBits / memLevel 13/5 10.5 k,
+// 14/5 10.2 k: 3.796 MB, 14/6 10.2 k: 3.794 MB (taken), 15/5 and 15/6 the
+// same as 14, 15/4 11.6 k. The file is 0.01 % larger than before (the
+// seven experiments within ±0.15 %); the datasets are the same values.
+// The stream is no longer zlib's own byte for byte: a test inflates it.
 #pragma once
 
 #include <cstddef>
@@ -94,11 +110,12 @@ struct ChunkSettings {
   /// deflated (measurements above).
   double stored_entropy_fraction = 0.80;
   /// zlib's window (2^window_bits bytes, 8 … 15) and hash size (memLevel,
-  /// 2^(mem_level + 7) heads): a 4 KiB window and 4096 heads, not zlib's
-  /// 32 KiB and 32768 (measurements above). The stream stays a standard
-  /// zlib stream, which any inflate (HDF5's deflate filter) reads.
-  int window_bits = 12;
-  int mem_level = 5;
+  /// 2^(mem_level + 7) heads): a 16 KiB window, larger than a plane of a
+  /// chunk, and 8192 heads, not zlib's 32 KiB and 32768 (measurements
+  /// above). The stream stays a standard zlib stream, which any inflate
+  /// (HDF5's deflate filter) reads.
+  int window_bits = 14;
+  int mem_level = 6;
   /// Threads compressing the chunks of one run: 1, the run's own thread
   /// (the only value implemented; a sweep's runs compress in parallel).
   int threads = 1;
@@ -128,9 +145,10 @@ void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffl
 std::uint32_t Adler32(const unsigned char* bytes, std::size_t size);
 
 /// Compresses chunks of float64 the way HDF5's shuffle (when
-/// settings.shuffle) + deflate filters would read them back. Keeps one zlib
-/// stream and one scratch buffer from chunk to chunk (RAII), sized by the
-/// largest chunk so far.
+/// settings.shuffle) + deflate filters would read them back: a zlib stream
+/// (RFC 1950) of stored blocks written here and deflated planes, each from
+/// a reset of one raw zlib deflate stream. Keeps that stream and one scratch
+/// buffer from chunk to chunk (RAII), sized by the largest chunk so far.
 class ChunkCompressor {
  public:
   explicit ChunkCompressor(const ChunkSettings& settings);
