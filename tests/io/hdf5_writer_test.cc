@@ -104,9 +104,9 @@ TEST_F(Hdf5Test, MetricsAndCountersRoundTrip) {
   EXPECT_EQ(reader.ListChildren("hover/metrics").size(), MakeMetrics().Named().size() + 8);
 }
 
-// `nees` from a positive definite covariance, against eᵀP⁻¹e computed here
-// for a diagonal P (Σ eᵢ²/Pᵢᵢ), and `mode_probability` written only for a
-// run whose first sample has them (mh-ekf).
+// `nees` is the sample's (the closed loop computes it once: motion_nees_test),
+// written as it is, and `mode_probability` written only for a run whose
+// first sample has them (mh-ekf).
 TEST_F(Hdf5Test, NeesAndModeProbabilities) {
   const std::string path = Path("trace.h5");
   constexpr long kRows = 30;
@@ -116,11 +116,8 @@ TEST_F(Hdf5Test, NeesAndModeProbabilities) {
     auto mh = file.BeginRun("mh", "", 0u, 1);
     for (long k = 0; k < kRows; ++k) {
       Sample s = MakeSample(k);
-      s.P = Matrix18d::Zero();
-      for (int i = 0; i < 18; ++i) s.P(i, i) = 1e-4 * (i + 1) * (1 + 0.1 * k);
-      double sum = 0;
-      for (int i = 0; i < 12; ++i) sum += std::pow(s.x_hat(i) - s.chi(i), 2) / s.P(i, i);
-      nees.push_back(sum);
+      s.nees = 11.5 + 0.37 * k;
+      nees.push_back(s.nees);
       s.mode_probability << 1 - 0.01 * k, 0.01 * k;
       mh->OnSample(s);
     }
@@ -134,15 +131,13 @@ TEST_F(Hdf5Test, NeesAndModeProbabilities) {
   ASSERT_EQ(read_nees.rows(), kRows);
   ASSERT_EQ(probability.rows(), kRows);
   for (long k = 0; k < kRows; ++k) {
-    // A Cholesky solve against a plain sum of 12 terms: rounding only.
-    EXPECT_NEAR(read_nees(k, 0), nees[static_cast<std::size_t>(k)], 1e-12 * nees[static_cast<std::size_t>(k)])
-        << k;
+    EXPECT_EQ(read_nees(k, 0), nees[static_cast<std::size_t>(k)]) << k;
     EXPECT_EQ(probability(k, 0), 1 - 0.01 * k) << k;
     EXPECT_EQ(probability(k, 1), 0.01 * k) << k;
   }
   EXPECT_EQ(reader.ReadStringAttribute("mh/mode_probability", "columns"), "no_force, force");
   EXPECT_FALSE(reader.Exists("ekf/mode_probability"));
-  // MakeSample's covariance is not positive definite: NaN, as documented.
+  // MakeSample leaves nees NaN (a covariance that is not positive definite).
   EXPECT_TRUE(std::isnan(reader.ReadDataset("ekf/nees")(0, 0)));
 }
 

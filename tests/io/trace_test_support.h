@@ -28,7 +28,8 @@ constexpr long kSamples = 2500;  // > 2 chunks of 1024 rows, with a partial last
 constexpr char kVersion[] = "0.1.0-test";
 
 // A synthetic sample whose every entry differs and depends on k. Its
-// covariance is not positive definite (so `nees` is NaN) and it has no mode
+// `nees` is left NaN (as for a covariance that is not positive definite),
+// its covariance is not positive definite, and it has no mode
 // probabilities (so no `mode_probability` dataset).
 inline Sample MakeSample(long k) {
   Sample s;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sample_recorder.h"
+#include "stewart/estimation/motion_nees.h"
 #include "stewart/sim/metrics.h"
 
 namespace stewart {
@@ -233,9 +234,27 @@ TEST(ClosedLoop, SamplesFollowThePlantFilterAndControllerSteppedByHand) {
     }
     ASSERT_TRUE(filter->Update(s.y).status.ok());
     EXPECT_EQ(filter->estimate(), s.x_hat) << "k = " << k;
+    // From the factor of the update's positive-definiteness check: the same
+    // bits as factoring the motion block again.
+    EXPECT_EQ(s.nees, MotionNees(s.x_hat, s.chi, s.P)) << "k = " << k;
     Vector6d u_ff;
     EXPECT_EQ(controller.Compute(s.x_hat, &u_ff), s.u) << "k = " << k;
     EXPECT_EQ(s.f, load.force(s.t)) << "k = " << k;
+  }
+}
+
+TEST(ClosedLoop, MhEkfSamplesCarryTheNeesOfTheirComposedCovariance) {
+  // mh-ekf hands out no factor (its covariance is composed from the
+  // hypotheses): the NEES is that of the sample's own P and x̂.
+  ScenarioConfig c = PaperScenario("step-with-feedforward");
+  c.duration = 0.05;
+  c.force.on = 0.01;
+  c.estimator.kind = EstimatorOptions::Kind::kMhEkf;
+  const std::vector<Sample> samples = RunAndRecord(c);
+  ASSERT_EQ(samples.size(), 51u);
+  for (const Sample& s : samples) {
+    EXPECT_EQ(s.nees, MotionNees(s.x_hat, s.chi, s.P)) << "k = " << s.index;
+    EXPECT_FALSE(std::isnan(s.nees)) << "k = " << s.index;
   }
 }
 

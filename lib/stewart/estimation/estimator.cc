@@ -78,8 +78,11 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
     return out;
   }
   out.nis = update.nis;
-  if (!IsPositiveDefinite<18>(ekf->covariance())) {  // model/small_cholesky.h
+  Matrix18d L = ekf->covariance();
+  if (!FactorCholeskyInPlace(&L)) {  // model/small_cholesky.h
     out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
+  } else {
+    out.covariance_factor = L;
   }
   return out;
 }

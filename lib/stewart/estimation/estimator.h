@@ -7,6 +7,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "stewart/estimation/platform_filter.h"
@@ -22,6 +23,11 @@ struct EstimatorUpdate {
   /// Normalised innovation squared of the update (of the most probable
   /// hypothesis for mh-ekf), over the measured rows. NaN when it failed.
   double nis = std::numeric_limits<double>::quiet_NaN();
+  /// The lower Cholesky factor L of covariance() after this update (LLᵀ =
+  /// P; model/small_cholesky.h), from the positive-definiteness check: the
+  /// closed loop's NEES reuses its leading 12×12 block (motion_nees.h).
+  /// The ekf's; none from mh-ekf, nor when the update failed.
+  std::optional<Matrix18d> covariance_factor;
 };
 
 /// What an estimator tells besides its estimate.

@@ -324,6 +324,7 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
   const int best = bank_.most_probable();
   if (best == kForce) {
     out = static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).last_update();
+    out.covariance_factor.reset();  // the NEES factors the composed covariance itself
   } else {
     const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
     out.nis = h0.nis();

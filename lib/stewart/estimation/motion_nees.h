@@ -18,4 +18,15 @@ inline double MotionNees(const Vector18d& x_hat, const Vector12d& chi, const Mat
   return InverseQuadraticForm(L, e);
 }
 
+/// The same NEES from the lower Cholesky factor L of the whole P
+/// (EstimatorUpdate::covariance_factor): its leading 12×12 block is the
+/// factor of the motion block, so that the value is MotionNees's bit for
+/// bit, without a second factorisation (issue #16: 2.6 k instructions a
+/// sample).
+inline double MotionNeesFromFactor(const Vector18d& x_hat, const Vector12d& chi,
+                                   const Matrix18d& L) {
+  const Vector12d e = x_hat.head<12>() - chi;
+  return InverseQuadraticForm(L, e);
+}
+
 }  // namespace stewart

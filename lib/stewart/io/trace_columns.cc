@@ -2,7 +2,6 @@
 
 #include <map>
 
-#include "stewart/estimation/motion_nees.h"
 
 namespace stewart::io_detail {
 namespace {
@@ -44,7 +43,7 @@ constexpr ColumnSpec kColumns[kNumColumns] = {
     {"q_ref", 6, false, "m, m, m, rad, rad, rad", "x, y, z, θx, θy, θz", false,
      [](const Sample& s, double* r) { Put(s.q_ref, r); }},
     {"nees", 1, true, "1", "nees", false,
-     [](const Sample& s, double* r) { *r = MotionNees(s.x_hat, s.chi, s.P); }},
+     [](const Sample& s, double* r) { *r = s.nees; }},
     {"mode_probability", 2, false, "1", "no_force, force", true,
      [](const Sample& s, double* r) { Put(s.mode_probability, r); }},
 };

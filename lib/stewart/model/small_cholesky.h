@@ -43,10 +43,15 @@ bool FactorCholeskyInPlace(Eigen::Matrix<double, n, n>* A) {
 }
 
 /// eᵀ(LLᵀ)⁻¹e = |z|² with Lz = e (forward substitution only), for the lower
-/// factor L of FactorCholeskyInPlace (its lower triangle only is read).
-template <int n>
-double InverseQuadraticForm(const Eigen::Matrix<double, n, n>& L,
+/// factor L of FactorCholeskyInPlace (its lower triangle only is read). L
+/// may be the factor of a larger N × N matrix: its leading n × n block is
+/// then read, which is, bit for bit, the factor of that matrix's leading
+/// n × n block (column k of L comes from columns 0 … k alone, element by
+/// element in the same order).
+template <int n, int N>
+double InverseQuadraticForm(const Eigen::Matrix<double, N, N>& L,
                             const Eigen::Matrix<double, n, 1>& e) {
+  static_assert(n <= N, "the factor is at least as large as the vector");
   Eigen::Matrix<double, n, 1> w = e;
   double sum = 0.0;
   for (int j = 0; j < n; ++j) {

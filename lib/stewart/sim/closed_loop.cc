@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "stewart/control/reference_feedforward.h"
+#include "stewart/estimation/motion_nees.h"
 
 namespace stewart {
 namespace {
@@ -112,6 +113,9 @@ const Status& ClosedLoop::Estimate() {
   s_.x_hat = estimator_->estimate();
   s_.P = estimator_->covariance();
   s_.nis = update.nis;
+  s_.nees = update.covariance_factor
+                ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.covariance_factor)
+                : MotionNees(s_.x_hat, s_.chi, s_.P);
   s_.mode_probability = estimator_->diagnostics().mode_probability;
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
     return Stop(std::move(stop));

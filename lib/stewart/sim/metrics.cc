@@ -6,7 +6,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "stewart/estimation/motion_nees.h"
 
 namespace stewart {
 
@@ -59,7 +58,7 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   }
   if (!force_seen_) {
     // NEES of the 12 motion states, before the first onset (doc/model.md).
-    const double nees = MotionNees(s.x_hat, s.chi, s.P);
+    const double nees = s.nees;
     if (!std::isnan(nees)) {
       sum_nees_ += nees;
       ++n_nees_;

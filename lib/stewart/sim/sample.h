@@ -17,6 +17,10 @@ struct Sample {
   Vector18d x_hat;         // filter estimate after the update at t_k
   Matrix18d P;             // filter covariance after the update
   double nis = 0;          // normalised innovation squared of the update
+  /// NEES of the 12 motion states, eᵀP_χχ⁻¹e with e = x̂_χ − χ
+  /// (estimation/motion_nees.h), computed once by the closed loop for the
+  /// metrics and the trace; NaN when P_χχ is not positive definite.
+  double nees = std::numeric_limits<double>::quiet_NaN();
   /// Hypothesis probabilities [no force, force] after the update (mh-ekf);
   /// NaN for the ekf.
   Eigen::Vector2d mode_probability{std::numeric_limits<double>::quiet_NaN(),
