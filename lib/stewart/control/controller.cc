@@ -1,5 +1,6 @@
 #include "stewart/control/controller.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -48,9 +49,14 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_
     const Vector3d r = x_hat.segment<3>(state::kPoint);
     Vector6d wrench;
     wrench << f, r.cross(f);
-    const Eigen::FullPivLU<Matrix6d> lu(
+    // LU with partial pivoting (issue #16: 1.0 k instructions a sample
+    // against full pivoting's 3.0 k), singular when a pivot is below FullPivLU's
+    // own threshold for invertibility: 6 ε times the largest pivot.
+    const Eigen::PartialPivLU<Matrix6d> lu(
         CalcInputMatrix(model_, x_hat.segment<6>(state::kPose)));
-    if (!lu.isInvertible()) {
+    const Vector6d pivots = lu.matrixLU().diagonal().cwiseAbs();
+    const double threshold = 6 * std::numeric_limits<double>::epsilon() * pivots.maxCoeff();
+    if (!(pivots.minCoeff() > threshold)) {
       throw std::runtime_error(
           "LinearController::Compute: B(q) is singular at the estimated pose; "
           "the feedforward leg forces are undefined");
