@@ -2,8 +2,9 @@
 // cost at least if done by hand with Eigen fixed-size matrices, compiled at
 // -O2 (bench/CMakeLists.txt):
 //   1. one RK4 step of the plant χ̇ = CalcStateDerivative(model, χ, u, f, r)
-//      over Δt = 1 ms (four evaluations of model/dynamics.h, the reference
-//      platform of model/platform_model.h; doc/model.md "Dynamics");
+//      over Δt = 1 ms (four evaluations of the library's double dynamics,
+//      model/dynamics.cc, the one the plant uses; the reference platform of
+//      model/platform_model.h; doc/model.md "Dynamics");
 //   2. the covariance prediction P⁻ = Φ P Φᵀ + Q with a dense 18×18
 //      Φ = I + A Δt (first order in Δt; A dense 18×18);
 //   3. a dense 9-measurement Joseph update: S = H P Hᵀ + R (LLT),
@@ -33,10 +34,12 @@ using Matrix9d = Mat<double, 9, 9>;
 const Vector3d kForce(1, -0.5, 7);  // N, in W: the paper's force
 const Vector3d kPoint(0.1, 0, 0);   // m, from the platform origin
 
-// χ̇ by the template, instantiated here so that it is compiled at this file's
-// -O2 (the library's CalcStateDerivative(double) overload is built at -O3).
+// χ̇ by the library's CalcStateDerivative(double) overload, the same double
+// dynamics the plant integrates (sim/cvode/cvode_plant.cc): the floor is four
+// evaluations of the plant's χ̇, whatever makes that χ̇ cheap. (Until issue #16's
+// fast path this was the template, instantiated here at -O2.)
 Vector12d Derivative(const PlatformModel& model, const Vector12d& chi, const Vector6d& u) {
-  return CalcStateDerivative<double>(model, chi, u, kForce, kPoint);
+  return CalcStateDerivative(model, chi, u, kForce, kPoint);
 }
 
 // One classical RK4 step: four evaluations of χ̇ under a held u.

@@ -93,6 +93,33 @@ TEST(InputMatrix, TransposeMapsTwistToLegLengthRate) {
   }
 }
 
+// The double fast path (CalcLegRows, CalcLegWrench, CalcLegLengths,
+// CalcInputMatrix: each axis of the six legs a vector) against the template
+// CalcLegGeometry, the reference, at random poses with large angles: lengths
+// of about 1 m and unit vectors, so rounding is a few ulps of 1; the wrench
+// a few ulps of Σ|u_i| (|s_i| = 1, |R p_i × s_i| ≤ ρ < 1).
+TEST(LegRows, MatchLegGeometryAtRandomPosesAndLargeAngles) {
+  const PlatformModel model;
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int n = 0; n < 1000; ++n) {
+    Vector6d q = RandomPose(gen, 0.3, 0.0);
+    q.tail<3>() << M_PI * unit(gen), 1.45 * unit(gen), M_PI * unit(gen);
+    const Vector6d u = 30 * Vector6d::NullaryExpr([&] { return unit(gen); });
+    const LegGeometry<double> g = CalcLegGeometry<double>(model, q);
+    const LegRows legs = CalcLegRows(model, g.R_WP, q.head<3>());
+    for (int i = 0; i < kLegs; ++i) {
+      EXPECT_TRUE(MatrixNear(legs.p_PoPi_W.row(i).transpose(), g.p_PoPi_W[i], kRoundoff));
+      EXPECT_TRUE(MatrixNear(legs.p_BiPi_W.row(i).transpose(), g.p_BiPi_W[i], kRoundoff));
+    }
+    EXPECT_TRUE(MatrixNear(legs.length, g.length, kRoundoff));
+    EXPECT_TRUE(MatrixNear(CalcLegLengths(model, q), g.length, kRoundoff));
+    EXPECT_TRUE(MatrixNear(CalcInputMatrix(model, q), g.B, kRoundoff));
+    EXPECT_TRUE(
+        MatrixNear(CalcLegWrench(legs, u), g.B * u, kRoundoff * u.cwiseAbs().sum()));
+  }
+}
+
 TEST(ForwardKinematics, InvertsInverseKinematicsOnRandomPoses) {
   const PlatformModel model;
   std::mt19937 gen(4);

@@ -50,10 +50,10 @@ Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector1
 Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12d& chi,
                                       const Vector6d& u, const Vector3d& f, const Vector3d& r) {
   using namespace state;
-  const Vector3d theta = chi.segment<3>(kAngle);
   const Vector3d w_WP_W = chi.segment<3>(kAngularVelocity);
-  const LegGeometry<double> g = CalcLegGeometry<double>(model, Vector6d(chi.segment<6>(kPose)));
-  const Matrix3d& R_WP = g.R_WP;
+  const AngleCosSin<double> c = CalcAngleCosSin<double>(chi.segment<3>(kAngle));  // once for all
+  const Matrix3d R_WP = CalcRotation(c);
+  const LegRows legs = CalcLegRows(model, R_WP, chi.segment<3>(kPosition));
   const Matrix3d I_W = R_WP * model.I_P() * R_WP.transpose();  // I' (eq 10)
   const Matrix3d I_W_inv = R_WP * model.I_P_inv() * R_WP.transpose();
 
@@ -61,9 +61,9 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
   Matrix3d dF_dt = Matrix3d::Zero(), dF_dphi = Matrix3d::Zero();
   Matrix3d dM_dt = Matrix3d::Zero(), dM_dphi = Matrix3d::Zero();
   for (int i = 0; i < kLegs; ++i) {
-    const Vector3d& s_i = g.p_hat_BiPi_W[i];
-    const Vector3d& p_i = g.p_PoPi_W[i];
-    const Matrix3d G_i = (u(i) / g.length(i)) * (Matrix3d::Identity() - s_i * s_i.transpose());
+    const Vector3d s_i = legs.p_BiPi_W.row(i).transpose() / legs.length(i);
+    const Vector3d p_i = legs.p_PoPi_W.row(i).transpose();
+    const Matrix3d G_i = (u(i) / legs.length(i)) * (Matrix3d::Identity() - s_i * s_i.transpose());
     const Matrix3d p_i_cross = Skew(p_i);  // [p_i]×
     const Matrix3d p_i_cross_G_i = p_i_cross * G_i;
     net_moment += u(i) * p_i.cross(s_i);
@@ -76,13 +76,10 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
   net_moment -= w_WP_W.cross(h);
   const Vector3d alpha = I_W_inv * net_moment;
   const Matrix3d w_cross = Skew(w_WP_W);  // [ω]×
-  const Matrix3d E = CalcAngularVelocityMap<double>(theta);
+  const Matrix3d E = CalcAngularVelocityMap(c);
 
-  using std::cos;
-  using std::sin;
-  const double cb = cos(theta(1)), sb = sin(theta(1)), tb = sb / cb;
-  const double cg = cos(theta(2)), sg = sin(theta(2));
-  const Vector3d theta_dot = CalcAngleRates<double>(theta, w_WP_W);
+  const double cb = c.cb, tb = c.sb / c.cb, cg = c.cg, sg = c.sg;
+  const Vector3d theta_dot = CalcAngleRates(c, w_WP_W);
 
   Matrix12x18d J_chidot_x = Matrix12x18d::Zero();
   J_chidot_x.block<3, 3>(kPosition, kVelocity).setIdentity();

@@ -2,9 +2,37 @@
 
 namespace stewart {
 
+// The template's equations with fewer operations (the results agree to
+// rounding, tests/model/dynamics_test.cc): the cosines and sines of θ computed
+// once for R and θ̇ (3 sincos, not 5); the leg wrench from the legs alone
+// (CalcLegWrench, not B u); and Euler's equation in P, where I is constant:
+// with ω_P = Rᵀ ω and h_P = I ω_P, ω × (I' ω) = R (ω_P × h_P), so
+// ω̇ = R I⁻¹ (Rᵀ (M + r × f) − ω_P × h_P): three matrix-vector products by R
+// instead of the two 3×3×3 products I' = R I Rᵀ, I'⁻¹ = R I⁻¹ Rᵀ, and I, I⁻¹
+// applied as diagonals (platform_model.h). Issue #16, callgrind of the traced
+// 8 s step (15.2 calls a sample): 1640 → 840 instructions a call, sincos
+// included (about 100 each); the template in double, CalcLegGeometry inside,
+// was 1640.
 Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, const Vector6d& u,
                               const Vector3d& f, const Vector3d& r) {
-  return CalcStateDerivative<double>(model, chi, u, f, r);
+  using namespace state;
+  const Vector3d w = chi.segment<3>(kAngularVelocity);
+  const AngleCosSin<double> c = CalcAngleCosSin<double>(chi.segment<3>(kAngle));
+  const Matrix3d R_WP = CalcRotation(c);
+  const Vector6d wrench = CalcLegWrench(CalcLegRows(model, R_WP, chi.segment<3>(kPosition)), u);
+  const Vector3d w_P = R_WP.transpose() * w;
+  const Vector3d h_P = model.I_P().diagonal().cwiseProduct(w_P);  // I diagonal in P
+  const Vector3d moment_P =
+      R_WP.transpose() * (wrench.tail<3>() + r.cross(f)) - w_P.cross(h_P);
+
+  Vector3d force = wrench.head<3>() + f;
+  force(2) -= model.mass() * model.gravity();
+  Vector12d chi_dot;
+  chi_dot.segment<3>(kPosition) = chi.segment<3>(kVelocity);
+  chi_dot.segment<3>(kAngle) = CalcAngleRates(c, w);
+  chi_dot.segment<3>(kVelocity) = force / model.mass();
+  chi_dot.segment<3>(kAngularVelocity) = R_WP * model.I_P_inv().diagonal().cwiseProduct(moment_P);
+  return chi_dot;
 }
 
 Vector6d CalcHoverForces(const PlatformModel& model, const Vector6d& q0) {

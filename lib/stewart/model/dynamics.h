@@ -2,10 +2,12 @@
 //   m ẗ = B_s u + f − m g_c e_z
 //   I' ω̇ + ω × (I' ω) = B_M u + r × f,   I' = R I Rᵀ
 //   θ̇ = E(θ)⁻¹ ω
-// A template on the scalar: evaluated in double by the plant, the filter and
-// the closed-form Jacobians (model/augmented_model.cc), and in Eigen's AutoDiff
-// scalar for the controller's linearisation A, D (eqs 19–21,
-// CalcAutoDiffJ_chidot_chi_u) and the tests' independent Jacobians.
+// The template on the scalar is the reference implementation: evaluated in
+// Eigen's AutoDiff scalar for the controller's linearisation A, D (eqs 19–21,
+// CalcAutoDiffJ_chidot_chi_u) and the tests' independent Jacobians. In double,
+// the plant, the filter and the sensors call the non-template overload
+// (dynamics.cc): the same equations with fewer operations, equal to the
+// template to rounding (tests/model/dynamics_test.cc).
 #pragma once
 
 #include "stewart/model/kinematics.h"
@@ -41,7 +43,8 @@ Vec<T, 12> CalcStateDerivative(const PlatformModel& model, const Vec<T, 12>& chi
   return chi_dot;
 }
 
-/// χ̇ for doubles (see the template).
+/// χ̇ for doubles, the fast path of the template (see dynamics.cc); what a
+/// call with double arguments and no template argument resolves to.
 Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, const Vector6d& u,
                               const Vector3d& f, const Vector3d& r);
 

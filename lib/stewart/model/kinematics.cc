@@ -4,18 +4,70 @@
 
 namespace stewart {
 
+namespace {
+
+// Axis j of the six cross products a_i × b_i (a leg a row, as in LegRows), an
+// expression that the caller's product or assignment evaluates in place.
+auto CrossAxis(const Matrix6x3d& a, const Matrix6x3d& b, int j) {
+  const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+  return a.col(j1).cwiseProduct(b.col(j2)) - a.col(j2).cwiseProduct(b.col(j1));
+}
+
+LegRows CalcLegRows(const PlatformModel& model, const Vector6d& q) {
+  return CalcLegRows(model, CalcRotation<double>(q.tail<3>()), q.head<3>());
+}
+
+// B = [s_i; (R p_i) × s_i] column by column (eq 6).
+Matrix6d InputMatrixOf(const LegRows& legs) {
+  const Matrix6x3d s = legs.p_BiPi_W.array().colwise() / legs.length.array();  // row i: s_iᵀ
+  Matrix6d B;
+  B.topRows<3>() = s.transpose();
+  for (int j = 0; j < 3; ++j) B.row(3 + j) = CrossAxis(legs.p_PoPi_W, s, j).transpose();
+  return B;
+}
+
+}  // namespace
+
+LegRows CalcLegRows(const PlatformModel& model, const Matrix3d& R_WP, const Vector3d& t) {
+  // Local copies of R and t (the stores into `legs` could alias them, and
+  // each product reloaded them) and t added to a column at a time, not leg by
+  // leg (Eigen's rowwise() +=): 212 → 162 instructions a call (callgrind).
+  const Matrix3d R = R_WP;
+  const Vector3d t_W = t;
+  const Matrix6x3d& p_P = model.p_PP_rows();
+  LegRows legs;
+  for (int j = 0; j < 3; ++j) {  // axis j of the six legs, two legs an SSE2 instruction
+    legs.p_PoPi_W.col(j) = p_P.col(0) * R(j, 0) + p_P.col(1) * R(j, 1) + p_P.col(2) * R(j, 2);
+    legs.p_BiPi_W.col(j) =
+        (Vector6d::Constant(t_W(j)) + legs.p_PoPi_W.col(j)) - model.p_WB_rows().col(j);
+  }
+  legs.length = legs.p_BiPi_W.rowwise().squaredNorm().cwiseSqrt();
+  return legs;
+}
+
+Vector6d CalcLegWrench(const LegRows& legs, const Vector6d& u) {
+  const Vector6d u_over_l = u.cwiseQuotient(legs.length);
+  Vector6d wrench;
+  for (int j = 0; j < 3; ++j) {
+    wrench(j) = legs.p_BiPi_W.col(j).dot(u_over_l);
+    wrench(3 + j) = CrossAxis(legs.p_PoPi_W, legs.p_BiPi_W, j).dot(u_over_l);
+  }
+  return wrench;
+}
+
 Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q) {
-  return CalcLegGeometry<double>(model, q).length;
+  return CalcLegRows(model, q).length;
 }
 
 Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q) {
-  return CalcLegGeometry<double>(model, q).B;
+  return InputMatrixOf(CalcLegRows(model, q));
 }
 
 Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q) {
-  const Matrix6d Bt = CalcInputMatrix(model, q).transpose();
+  const AngleCosSin<double> c = CalcAngleCosSin<double>(q.tail<3>());  // R and E share them
+  const Matrix6d Bt = InputMatrixOf(CalcLegRows(model, CalcRotation(c), q.head<3>())).transpose();
   Matrix6d J = Bt;
-  J.rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap<double>(q.tail<3>());
+  J.rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap(c);
   return J;
 }
 

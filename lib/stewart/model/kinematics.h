@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -26,43 +27,76 @@ std::pair<T, T> CosSin(const T& a) {
   return {cos(a), sin(a)};
 }
 
-/// R_WP = Rz(θz)·Ry(θy)·Rx(θx): maps P into W (paper eq 1 with erratum 1).
+/// The cosines and sines of θ = (α, β, γ), each computed once: R_WP (eq 1)
+/// uses all six, E(θ) and θ̇ = E⁻¹ ω (eq 2) those of β and γ.
 template <typename T>
-Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
-  const auto [ca, sa] = CosSin(theta(0));
+struct AngleCosSin {
+  T ca, sa;  // α = θx
+  T cb, sb;  // β = θy
+  T cg, sg;  // γ = θz
+};
+
+/// Those of β and γ only (α's left at cos 0 = 1, sin 0 = 0): E(θ) and θ̇ do
+/// not depend on θx.
+template <typename T>
+AngleCosSin<T> CalcAngleCosSinYZ(const Vec<T, 3>& theta) {
   const auto [cb, sb] = CosSin(theta(1));
   const auto [cg, sg] = CosSin(theta(2));
+  return {T(1), T(0), cb, sb, cg, sg};
+}
+
+template <typename T>
+AngleCosSin<T> CalcAngleCosSin(const Vec<T, 3>& theta) {
+  AngleCosSin<T> c = CalcAngleCosSinYZ<T>(theta);
+  std::tie(c.ca, c.sa) = CosSin(theta(0));
+  return c;
+}
+
+/// R_WP = Rz(θz)·Ry(θy)·Rx(θx): maps P into W (paper eq 1 with erratum 1).
+template <typename T>
+Mat<T, 3, 3> CalcRotation(const AngleCosSin<T>& c) {
   Mat<T, 3, 3> R;
-  R << cg * cb, cg * sb * sa - sg * ca, cg * sb * ca + sg * sa,  //
-      sg * cb, sg * sb * sa + cg * ca, sg * sb * ca - cg * sa,   //
-      -sb, cb * sa, cb * ca;
+  R << c.cg * c.cb, c.cg * c.sb * c.sa - c.sg * c.ca, c.cg * c.sb * c.ca + c.sg * c.sa,  //
+      c.sg * c.cb, c.sg * c.sb * c.sa + c.cg * c.ca, c.sg * c.sb * c.ca - c.cg * c.sa,   //
+      -c.sb, c.cb * c.sa, c.cb * c.ca;
   return R;
+}
+
+template <typename T>
+Mat<T, 3, 3> CalcRotation(const Vec<T, 3>& theta) {
+  return CalcRotation<T>(CalcAngleCosSin<T>(theta));
 }
 
 /// E(θ) with ω = E(θ) θ̇, ω in W: columns Rz·Ry·e_x, Rz·e_y, e_z (doc/model.md,
 /// erratum 2: ω ≠ θ̇ away from θ = 0).
 template <typename T>
-Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
-  const auto [cb, sb] = CosSin(theta(1));
-  const auto [cg, sg] = CosSin(theta(2));
+Mat<T, 3, 3> CalcAngularVelocityMap(const AngleCosSin<T>& c) {
   Mat<T, 3, 3> E;
-  E << cg * cb, -sg, T(0),  //
-      sg * cb, cg, T(0),    //
-      -sb, T(0), T(1);
+  E << c.cg * c.cb, -c.sg, T(0),  //
+      c.sg * c.cb, c.cg, T(0),    //
+      -c.sb, T(0), T(1);
   return E;
+}
+
+template <typename T>
+Mat<T, 3, 3> CalcAngularVelocityMap(const Vec<T, 3>& theta) {
+  return CalcAngularVelocityMap<T>(CalcAngleCosSinYZ<T>(theta));
 }
 
 /// θ̇ = E(θ)⁻¹ ω in closed form (doc/model.md eq 2, corrected; singular at
 /// θy = ±90°, where cos θy = 0).
 template <typename T>
-Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
-  const auto [cb, sb] = CosSin(theta(1));
-  const auto [cg, sg] = CosSin(theta(2));
+Vec<T, 3> CalcAngleRates(const AngleCosSin<T>& c, const Vec<T, 3>& w_WP_W) {
   Vec<T, 3> theta_dot;
-  theta_dot(0) = (cg * w_WP_W(0) + sg * w_WP_W(1)) / cb;
-  theta_dot(1) = -sg * w_WP_W(0) + cg * w_WP_W(1);
-  theta_dot(2) = w_WP_W(2) + sb * theta_dot(0);
+  theta_dot(0) = (c.cg * w_WP_W(0) + c.sg * w_WP_W(1)) / c.cb;
+  theta_dot(1) = -c.sg * w_WP_W(0) + c.cg * w_WP_W(1);
+  theta_dot(2) = w_WP_W(2) + c.sb * theta_dot(0);
   return theta_dot;
+}
+
+template <typename T>
+Vec<T, 3> CalcAngleRates(const Vec<T, 3>& theta, const Vec<T, 3>& w_WP_W) {
+  return CalcAngleRates<T>(CalcAngleCosSinYZ<T>(theta), w_WP_W);
 }
 
 /// Everything the legs define at one pose q (paper eqs 3–6). Points: Po the
@@ -93,6 +127,25 @@ LegGeometry<T> CalcLegGeometry(const PlatformModel& model, const Vec<T, 6>& q) {
   }
   return g;
 }
+
+/// The six legs at one pose, in double, each 3-vector of a leg a row of a
+/// 6×3 matrix (the quantities of LegGeometry that χ̇ needs, eqs 3–4): each
+/// axis of the six legs is one vector, which the compiler computes two legs to
+/// an SSE2 instruction. The fast path of the plant, the filter and the sensors
+/// (CalcStateDerivative(double), CalcLegLengths, CalcInputMatrix); the template
+/// CalcLegGeometry stays the reference (tests/model/kinematics_test.cc).
+struct LegRows {
+  Matrix6x3d p_PoPi_W;  // row i: R p_i, platform origin → joint i, in W (eq 3)
+  Matrix6x3d p_BiPi_W;  // row i: S_i = t + R p_i − L_i, in W (eq 4)
+  Vector6d length;      // l_i = |S_i|, m (eqs 4, 17)
+};
+
+/// The legs at the pose with rotation R_WP (CalcRotation) and position t.
+LegRows CalcLegRows(const PlatformModel& model, const Matrix3d& R_WP, const Vector3d& t);
+
+/// The leg wrench B(q) u = [Σ u_i s_i; Σ (R p_i) × u_i s_i] (eq 6) from the legs
+/// alone, without forming B: u_i s_i = (u_i / l_i) S_i.
+Vector6d CalcLegWrench(const LegRows& legs, const Vector6d& u);
 
 /// Inverse kinematics: the six leg lengths l(q) (m) at pose q (paper eq 17).
 Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q);

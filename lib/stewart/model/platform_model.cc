@@ -89,6 +89,8 @@ PlatformModel::PlatformModel(const PlatformParameters& params) : params_(params)
   for (int i = 0; i < kLegs; ++i) {
     p_WB_[i] = JointOnCircle(params_.base_radius, params_.base_angles_deg[i]);
     p_PP_[i] = JointOnCircle(params_.platform_radius, params_.platform_angles_deg[i]);
+    p_WB_rows_.row(i) = p_WB_[i].transpose();
+    p_PP_rows_.row(i) = p_PP_[i].transpose();
   }
   I_P_ = Vector3d(params_.inertia[0], params_.inertia[1], params_.inertia[2]).asDiagonal();
   I_P_inv_ = I_P_.inverse();

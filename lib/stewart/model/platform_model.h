@@ -53,8 +53,15 @@ class PlatformModel {
   const Vector3d& p_WB(int i) const { return p_WB_[i]; }
   /// Platform joint i, p_i, in P (m).
   const Vector3d& p_PP(int i) const { return p_PP_[i]; }
+  /// All six L_i, row i = p_WB(i)ᵀ, and all six p_i, row i = p_PP(i)ᵀ: the
+  /// layout of CalcLegRows, which treats each axis of the six legs as one
+  /// vector.
+  const Matrix6x3d& p_WB_rows() const { return p_WB_rows_; }
+  const Matrix6x3d& p_PP_rows() const { return p_PP_rows_; }
   double mass() const { return params_.mass; }
-  /// Inertia about the centre of mass in P, I (kg·m²).
+  /// Inertia about the centre of mass in P, I (kg·m²): diagonal, P's axes
+  /// being the principal axes (PlatformParameters::inertia), which the double
+  /// CalcStateDerivative uses (I ω_P as a product of diagonals).
   const Matrix3d& I_P() const { return I_P_; }
   /// I⁻¹ in P.
   const Matrix3d& I_P_inv() const { return I_P_inv_; }
@@ -66,6 +73,8 @@ class PlatformModel {
   PlatformParameters params_;
   std::array<Vector3d, kLegs> p_WB_;
   std::array<Vector3d, kLegs> p_PP_;
+  Matrix6x3d p_WB_rows_;
+  Matrix6x3d p_PP_rows_;
   Matrix3d I_P_;
   Matrix3d I_P_inv_;
   Vector6d home_;

@@ -45,4 +45,7 @@ inline constexpr int kSize = 9;
 
 inline constexpr int kLegs = 6;
 
+/// One 3-vector of each leg, leg i in row i (a column holds one axis of all six).
+using Matrix6x3d = Mat<double, kLegs, 3>;
+
 }  // namespace stewart
