@@ -39,6 +39,10 @@ Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector1
 // leg wrench F = Σ u_i s_i, M = Σ u_i p_i × s_i (B u, eq 6) has
 //   ∂F/∂t = Σ G_i,          ∂F/∂φ = −Σ G_i [p_i]×,
 //   ∂M/∂t = Σ [p_i]× G_i,   ∂M/∂φ = Σ (u_i [s_i]× [p_i]× − [p_i]× G_i [p_i]×).
+// With m_i = p_i × s_i, a_i = u_i / l_i, [a]× [b]× = b aᵀ − (a·b) I and
+// sᵀ [p]× = −(p × s)ᵀ these are sums of outer products:
+//   ∂F/∂t = Σ a_i (I − s_i s_iᵀ),   ∂M/∂t = Σ a_i ([p_i]× − m_i s_iᵀ) = (∂F/∂φ)ᵀ,
+//   ∂M/∂φ = Σ (u_i (p_i s_iᵀ − (s_i·p_i) I) − a_i (p_i p_iᵀ − |p_i|² I + m_i m_iᵀ)).
 // The angular acceleration α = I'⁻¹ N, N = M + r × f − ω × h, h = I' ω
 // (eq 11b), with δI' = [δφ]× I' − I' [δφ]× (and likewise for I'⁻¹), has
 //   ∂α/∂φ = −[α]× + I'⁻¹ ([N]× + ∂M/∂φ + [ω]× [h]× − [ω]× I' [ω]×),
@@ -57,21 +61,26 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
   const Matrix3d I_W = R_WP * model.I_P() * R_WP.transpose();  // I' (eq 10)
   const Matrix3d I_W_inv = R_WP * model.I_P_inv() * R_WP.transpose();
 
-  Vector3d net_moment = r.cross(f);  // N, completed below
-  Matrix3d dF_dt = Matrix3d::Zero(), dF_dphi = Matrix3d::Zero();
-  Matrix3d dM_dt = Matrix3d::Zero(), dM_dphi = Matrix3d::Zero();
-  for (int i = 0; i < kLegs; ++i) {
-    const Vector3d s_i = legs.p_BiPi_W.row(i).transpose() / legs.length(i);
-    const Vector3d p_i = legs.p_PoPi_W.row(i).transpose();
-    const Matrix3d G_i = (u(i) / legs.length(i)) * (Matrix3d::Identity() - s_i * s_i.transpose());
-    const Matrix3d p_i_cross = Skew(p_i);  // [p_i]×
-    const Matrix3d p_i_cross_G_i = p_i_cross * G_i;
-    net_moment += u(i) * p_i.cross(s_i);
-    dF_dt += G_i;
-    dF_dphi += p_i_cross_G_i.transpose();  // −G_i [p_i]×, as G_i is symmetric and [p_i]× skew
-    dM_dt += p_i_cross_G_i;
-    dM_dphi += u(i) * Skew(s_i) * p_i_cross - p_i_cross_G_i * p_i_cross;
-  }
+  // The sums over the legs as products of 3×6 and 6×3 matrices (the
+  // identities are in the comment above); a_i = u_i / l_i. Issue #16,
+  // callgrind: 5190 → 4380 instructions a call with the sines of θ once and
+  // CalcLegRows (4720 with those and the per-leg 3×3 products of [p_i]×).
+  const Matrix6d B = CalcInputMatrix(legs);  // column i: [s_i; m_i]
+  const auto s = B.topRows<3>();
+  const auto m = B.bottomRows<3>();
+  const Matrix6x3d& p = legs.p_PoPi_W;  // row i: p_iᵀ
+  const Vector6d a = u.cwiseQuotient(legs.length);
+  const Mat<double, 6, 3> a_st = a.asDiagonal() * s.transpose();  // row i: a_i s_iᵀ
+  const Matrix3d dF_dt = a.sum() * Matrix3d::Identity() - s * a_st;
+  const Matrix3d dM_dt = Skew(p.transpose() * a) - m * a_st;
+  const Matrix3d dF_dphi = dM_dt.transpose();
+  const Mat<double, 6, 3> a_p = a.asDiagonal() * p;  // row i: a_i p_iᵀ
+  const Matrix3d dM_dphi =
+      p.transpose() * (u.asDiagonal() * s.transpose()) - m * (a.asDiagonal() * m.transpose()) -
+      p.transpose() * a_p +
+      (a_p.cwiseProduct(p).sum() - (s.transpose().cwiseProduct(p).rowwise().sum()).dot(u)) *
+          Matrix3d::Identity();
+  Vector3d net_moment = r.cross(f) + m * u;  // N, completed below
   const Vector3d h = I_W * w_WP_W;
   net_moment -= w_WP_W.cross(h);
   const Vector3d alpha = I_W_inv * net_moment;

@@ -17,15 +17,6 @@ LegRows CalcLegRows(const PlatformModel& model, const Vector6d& q) {
   return CalcLegRows(model, CalcRotation<double>(q.tail<3>()), q.head<3>());
 }
 
-// B = [s_i; (R p_i) × s_i] column by column (eq 6).
-Matrix6d InputMatrixOf(const LegRows& legs) {
-  const Matrix6x3d s = legs.p_BiPi_W.array().colwise() / legs.length.array();  // row i: s_iᵀ
-  Matrix6d B;
-  B.topRows<3>() = s.transpose();
-  for (int j = 0; j < 3; ++j) B.row(3 + j) = CrossAxis(legs.p_PoPi_W, s, j).transpose();
-  return B;
-}
-
 }  // namespace
 
 LegRows CalcLegRows(const PlatformModel& model, const Matrix3d& R_WP, const Vector3d& t) {
@@ -55,17 +46,25 @@ Vector6d CalcLegWrench(const LegRows& legs, const Vector6d& u) {
   return wrench;
 }
 
+Matrix6d CalcInputMatrix(const LegRows& legs) {
+  const Matrix6x3d s = legs.p_BiPi_W.array().colwise() / legs.length.array();  // row i: s_iᵀ
+  Matrix6d B;
+  B.topRows<3>() = s.transpose();
+  for (int j = 0; j < 3; ++j) B.row(3 + j) = CrossAxis(legs.p_PoPi_W, s, j).transpose();
+  return B;
+}
+
 Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q) {
   return CalcLegRows(model, q).length;
 }
 
 Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q) {
-  return InputMatrixOf(CalcLegRows(model, q));
+  return CalcInputMatrix(CalcLegRows(model, q));
 }
 
 Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q) {
   const AngleCosSin<double> c = CalcAngleCosSin<double>(q.tail<3>());  // R and E share them
-  const Matrix6d Bt = InputMatrixOf(CalcLegRows(model, CalcRotation(c), q.head<3>())).transpose();
+  const Matrix6d Bt = CalcInputMatrix(CalcLegRows(model, CalcRotation(c), q.head<3>())).transpose();
   Matrix6d J = Bt;
   J.rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap(c);
   return J;

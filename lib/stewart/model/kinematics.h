@@ -147,6 +147,9 @@ LegRows CalcLegRows(const PlatformModel& model, const Matrix3d& R_WP, const Vect
 /// alone, without forming B: u_i s_i = (u_i / l_i) S_i.
 Vector6d CalcLegWrench(const LegRows& legs, const Vector6d& u);
 
+/// B = [s_i; (R p_i) × s_i] column by column (eq 6) from the legs.
+Matrix6d CalcInputMatrix(const LegRows& legs);
+
 /// Inverse kinematics: the six leg lengths l(q) (m) at pose q (paper eq 17).
 Vector6d CalcLegLengths(const PlatformModel& model, const Vector6d& q);
 
