@@ -52,6 +52,7 @@ Fields ConfigFields(const ScenarioConfig& c) {
   add_n("platform.inertia", c.platform.inertia.data(), 3);
   add("platform.gravity", c.platform.gravity);
   add("plant.method", static_cast<double>(c.plant.method));
+  add("plant.initial_step", static_cast<double>(c.plant.initial_step));
   add("plant.rtol", c.plant.rtol);
   add("plant.atol", c.plant.atol);
   add("plant.max_steps", c.plant.max_steps);
@@ -196,6 +197,7 @@ TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
   EXPECT_EQ(find("platform.mass").unit, "kg");
   EXPECT_EQ(find("controller.poles").default_value, "[-2.0, -3.0]");
   EXPECT_EQ(find("plant.method").default_value, "adams");
+  EXPECT_EQ(find("plant.initial_step").default_value, "auto");
   EXPECT_EQ(find("force.off").default_value, "4.0");
   EXPECT_EQ(find("estimator.initial_std.point").default_value, "null");
   EXPECT_EQ(find("force.point.radius").default_value, "0.4");
@@ -249,6 +251,8 @@ TEST(SpecKeys, EachKeyOverridesOnlyItsField) {
        [](ScenarioConfig& c, int&) { c.force.point.kind = ForcePointPath::Kind::kCircle; }},
       {"plant:\n  method: adams\n",
        [](ScenarioConfig& c, int&) { c.plant.method = PlantOptions::Method::kAdams; }},
+      {"plant:\n  initial_step: small\n",
+       [](ScenarioConfig& c, int&) { c.plant.initial_step = PlantOptions::InitialStep::kSmall; }},
       {"plant: {rtol: 1e-6, atol: 1.0e-9, max_steps: 5000}\n",
        [](ScenarioConfig& c, int&) {
          c.plant.rtol = 1e-6;

@@ -430,6 +430,86 @@ TEST(PlantCounters, AccumulateAcrossReinits) {
   }
 }
 
+// Each piece costs one χ̇ at its start (CVODE's first derivative) and one per
+// nonlinear iteration (fixed point, or Newton with the exact Jacobian); CVODE's
+// estimate of the first step (cvHin) adds its own evaluations on top.
+long ExtraRhsEvals(const IntegratorCounters& c) {
+  return c.rhs_evals - c.nonlinear_iterations - c.reinits;
+}
+
+PlantOptions WithInitialStep(Method method, PlantOptions::InitialStep initial_step) {
+  PlantOptions options = DefaultOptions(method);
+  options.initial_step = initial_step;
+  return options;
+}
+
+TEST(PlantInitialStep, SmallSkipsCvodesEstimate) {
+  const PlatformModel model;
+  const Vector6d u0 = CalcHoverForces(model, model.home());
+  const ExternalLoad load = MovingLoad();
+  for (Method method : {Method::kBdf, Method::kAdams}) {
+    CvodePlant small(model, WithInitialStep(method, PlantOptions::InitialStep::kSmall),
+                     HomeAtRest(model), 0);
+    CvodePlant estimated(model, WithInitialStep(method, PlantOptions::InitialStep::kAuto),
+                         HomeAtRest(model), 0);
+    for (int k = 1; k <= 20; ++k) {
+      const Vector6d u = PerturbedInput(u0, k * kSample);
+      ASSERT_TRUE(small.Advance(k * kSample, u, load).ok());
+      ASSERT_TRUE(estimated.Advance(k * kSample, u, load).ok());
+    }
+    EXPECT_EQ(ExtraRhsEvals(small.counters()), 0);
+    EXPECT_GE(ExtraRhsEvals(estimated.counters()), 20);  // cvHin: ≥ 1 a piece
+    EXPECT_EQ(small.counters().error_test_fails, 0);
+
+    // A piece too short for a first step of 1e-7 of it (1e-17 s, under 100
+    // ulps of t = 0.02 s) falls back to CVODE's estimate, and still integrates.
+    const IntegratorCounters before = small.counters();
+    const double t = small.time();
+    ASSERT_TRUE(small.Advance(t + 1e-10, u0, load).ok());
+    EXPECT_EQ(small.time(), t + 1e-10);
+    EXPECT_GT(ExtraRhsEvals(small.counters()), ExtraRhsEvals(before));
+  }
+}
+
+// The largest one-sample error of the pose against RK4 (h = 5e-6 s) over 300
+// samples under PerturbedInput and MovingLoad, each sample re-integrated from
+// the plant's own state, at the default tolerances.
+double MaxOneSamplePoseError(const PlantOptions& options) {
+  constexpr int kRk4StepsPerSample = 200;
+  const PlatformModel model;
+  const Vector6d u0 = CalcHoverForces(model, model.home());
+  const ExternalLoad load = MovingLoad();
+  CvodePlant plant(model, options, HomeAtRest(model), 0);
+  double worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double t_a = k * kSample, t_b = (k + 1) * kSample;
+    const Vector6d u = PerturbedInput(u0, t_a);
+    const Vector12d reference = Rk4(model, plant.state(), u, load, t_a, t_b, kRk4StepsPerSample);
+    const Status status = plant.Advance(t_b, u, load);
+    EXPECT_TRUE(status.ok()) << status.message;
+    worst = std::max(worst, (plant.state() - reference).head<6>().cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(PlantInitialStep, SmallIsMoreAccurateThanCvodesEstimate) {
+  // Measured max |Δq|, small against auto: BDF 2.8e-10 against 1.6e-9, Adams
+  // 4.6e-11 against 5.2e-10 (auto's first steps at order 1 are larger). The
+  // bounds are twice small's error, below auto's.
+  struct Case {
+    Method method;
+    double bound;
+  };
+  for (const Case& c : {Case{Method::kBdf, 6e-10}, Case{Method::kAdams, 1e-10}}) {
+    const double small =
+        MaxOneSamplePoseError(WithInitialStep(c.method, PlantOptions::InitialStep::kSmall));
+    const double estimated =
+        MaxOneSamplePoseError(WithInitialStep(c.method, PlantOptions::InitialStep::kAuto));
+    EXPECT_LT(small, c.bound) << static_cast<int>(c.method);
+    EXPECT_GT(estimated, c.bound) << static_cast<int>(c.method);  // the bound discriminates
+  }
+}
+
 TEST(PlantReset, RestartsAndMoves) {
   constexpr double kIdenticalTol = 0;  // the same computation from the same state
   const PlatformModel model;

@@ -66,6 +66,15 @@ void AddPlantKeys(Keys& t) {
       {"bdf", "adams"},  // in the order of PlantOptions::Method
       [](const Resolved& r) { return static_cast<int>(r.config.plant.method); },
       [](Resolved& r, int v) { r.config.plant.method = static_cast<PlantOptions::Method>(v); }));
+  t.push_back(Choice(
+      "plant.initial_step",
+      "first CVODE step of each piece: small (1e-7 of it, grown by CVODE's limits) or auto "
+      "(CVODE's estimate)",
+      {"auto", "small"},  // in the order of PlantOptions::InitialStep
+      [](const Resolved& r) { return static_cast<int>(r.config.plant.initial_step); },
+      [](Resolved& r, int v) {
+        r.config.plant.initial_step = static_cast<PlantOptions::InitialStep>(v);
+      }));
   t.push_back(Real("plant.rtol", "", "CVODE relative tolerance",
                    [](Resolved& r) { return &r.config.plant.rtol; }));
   t.push_back(Real("plant.atol", "state units", "CVODE absolute tolerance",

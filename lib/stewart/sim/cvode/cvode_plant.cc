@@ -54,6 +54,10 @@ constexpr int kRhsUnrecoverable = -1;
 // t ~ 1 s) is taken as one Euler step, whose O(h²) error is far below rounding.
 constexpr double kMinPieceUlps = 64;
 
+// cvHin's lower bound on the first step, 100 ulps of t (CVODE's HLB_FACTOR):
+// a smaller first step would hardly move t.
+constexpr double kMinInitialStepUlps = 100;
+
 void RequireFiniteState(const Vector12d& chi, double t) {
   if (!chi.allFinite()) throw InvalidParameter("plant.chi0", "state must be finite");
   if (!std::isfinite(t)) throw InvalidParameter("plant.t0", "time must be finite");
@@ -209,6 +213,15 @@ struct CvodePlant::Impl {
     return status;
   }
 
+  // The first step of the piece [a, b) for CVodeSetInitStep; 0 asks CVODE to
+  // estimate it (cvHin), as for a piece too short for a small step.
+  double InitialStep(double a, double b) const {
+    if (options.initial_step == PlantOptions::InitialStep::kAuto) return 0;
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    const double h0 = PlantOptions::kInitialStepFraction * (b - a);
+    return h0 >= kMinInitialStepUlps * kEps * std::max(std::abs(a), std::abs(b)) ? h0 : 0;
+  }
+
   // Integrates the piece [a, b) (a == time) under the current u and load.
   Status IntegratePiece(double a, double b) {
     message.clear();
@@ -237,6 +250,8 @@ struct CvodePlant::Impl {
     // The stop time outlives ReInit and there is no way to clear it: set it
     // for every piece so CVODE never steps (or evaluates χ̇) beyond b.
     if (flag >= 0) flag = CVodeSetStopTime(cvode.get(), b);
+    // The initial step outlives ReInit too: set it (or 0, estimate) every piece.
+    if (flag >= 0) flag = CVodeSetInitStep(cvode.get(), InitialStep(a, b));
     sunrealtype t_reached = a;
     if (flag >= 0) flag = CVode(cvode.get(), b, y.get(), &t_reached, CV_NORMAL);
     if (pending_exception) std::rethrow_exception(std::exchange(pending_exception, nullptr));
