@@ -197,7 +197,7 @@ TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
   EXPECT_EQ(find("platform.mass").unit, "kg");
   EXPECT_EQ(find("controller.poles").default_value, "[-2.0, -3.0]");
   EXPECT_EQ(find("plant.method").default_value, "adams");
-  EXPECT_EQ(find("plant.initial_step").default_value, "auto");
+  EXPECT_EQ(find("plant.initial_step").default_value, "small");
   EXPECT_EQ(find("force.off").default_value, "4.0");
   EXPECT_EQ(find("estimator.initial_std.point").default_value, "null");
   EXPECT_EQ(find("force.point.radius").default_value, "0.4");
@@ -251,8 +251,8 @@ TEST(SpecKeys, EachKeyOverridesOnlyItsField) {
        [](ScenarioConfig& c, int&) { c.force.point.kind = ForcePointPath::Kind::kCircle; }},
       {"plant:\n  method: adams\n",
        [](ScenarioConfig& c, int&) { c.plant.method = PlantOptions::Method::kAdams; }},
-      {"plant:\n  initial_step: small\n",
-       [](ScenarioConfig& c, int&) { c.plant.initial_step = PlantOptions::InitialStep::kSmall; }},
+      {"plant:\n  initial_step: auto\n",
+       [](ScenarioConfig& c, int&) { c.plant.initial_step = PlantOptions::InitialStep::kAuto; }},
       {"plant: {rtol: 1e-6, atol: 1.0e-9, max_steps: 5000}\n",
        [](ScenarioConfig& c, int&) {
          c.plant.rtol = 1e-6;

@@ -444,6 +444,7 @@ PlantOptions WithInitialStep(Method method, PlantOptions::InitialStep initial_st
 }
 
 TEST(PlantInitialStep, SmallSkipsCvodesEstimate) {
+  EXPECT_EQ(PlantOptions{}.initial_step, PlantOptions::InitialStep::kSmall);
   const PlatformModel model;
   const Vector6d u0 = CalcHoverForces(model, model.home());
   const ExternalLoad load = MovingLoad();

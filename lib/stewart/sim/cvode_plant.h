@@ -31,22 +31,21 @@ struct PlantOptions {
   enum class Method { kBdf, kAdams };
   Method method = Method::kAdams;
   /// The first step CVODE tries after each re-initialisation (every sample and
-  /// every load discontinuity restarts it at order 1). kAuto (the default):
-  /// CVODE's own estimate (cvHin, two extra χ̇ evaluations a piece). kSmall:
+  /// every load discontinuity restarts it at order 1). kSmall (the default):
   /// kInitialStepFraction of the piece, taken without estimating anything;
   /// CVODE's step-growth limits (×10⁴ after the first step, ×10 after the
-  /// next ones) then carry the step up to what its error test allows (after
-  /// cvHin's estimate the second step jumps ~10³× at order 1 in the quiet
-  /// phases of the step, and under the force the first order-2 step fails
-  /// the error test). Over the paper's scenarios kSmall is both cheaper
-  /// and more accurate (bench/plant_accuracy.cc; doc/model.md "Sampling,
-  /// plant and noise"): Adams on the step with feedforward takes 6.8 χ̇
-  /// evaluations a sample instead of 11.2 and no error-test failures instead
-  /// of 0.72, its one-sample max |Δq| against RK4 drops from 1.1e-9 to
-  /// 2.7e-11. It is not the default yet because it moves the paper's
-  /// reference metrics (results/reference/) by up to 1.4e-4 (mean NEES).
+  /// next ones) then carry the step up to what its error test allows. kAuto:
+  /// CVODE's own estimate (cvHin, two extra χ̇ evaluations a piece; the
+  /// default until issue 16), after which the second step jumps ~10³× at
+  /// order 1 in the quiet phases of the step, and under the force the first
+  /// order-2 step fails the error test. Over the paper's scenarios kSmall is
+  /// both cheaper and more accurate (bench/plant_accuracy.cc; doc/model.md
+  /// "Sampling, plant and noise"): Adams on the step with feedforward takes
+  /// 6.8 χ̇ evaluations a sample instead of 11.2 and no error-test failures
+  /// instead of 0.72, its one-sample max |Δq| against RK4 drops from 1.1e-9
+  /// to 2.7e-11. plant.initial_step: auto restores the old runs bit for bit.
   enum class InitialStep { kAuto, kSmall };
-  InitialStep initial_step = InitialStep::kAuto;
+  InitialStep initial_step = InitialStep::kSmall;
   /// kSmall's first step, a fraction of the piece (1e-10 s on a 1 ms sample).
   /// Measured on the step with feedforward (Adams, χ̇ evaluations a sample):
   /// 1e-8 → 7.5, 1e-7 → 6.8, 1e-6 → 6.9 with 0.08 error-test failures (the
