@@ -26,8 +26,9 @@ struct PlantOptions {
   /// poles: against a fixed-step RK4 reference (Δt/1000) over the paper's
   /// scenarios Adams is 3–4× more accurate than BDF at the same tolerances
   /// (one-sample max |Δq| 6.5e-9 against 1.9e-8 on the step without
-  /// feedforward) at half the plant's cost (bench/plant_accuracy.cc,
-  /// doc/model.md "Integration"). BDF stays one key away: plant.method: bdf.
+  /// feedforward; with InitialStep::kAuto) at half the plant's cost
+  /// (bench/plant_accuracy.cc, doc/model.md "Sampling, plant and noise").
+  /// BDF stays one key away: plant.method: bdf.
   enum class Method { kBdf, kAdams };
   Method method = Method::kAdams;
   /// The first step CVODE tries after each re-initialisation (every sample and
@@ -43,7 +44,7 @@ struct PlantOptions {
   /// "Sampling, plant and noise"): Adams on the step with feedforward takes
   /// 6.8 χ̇ evaluations a sample instead of 11.2 and no error-test failures
   /// instead of 0.72, its one-sample max |Δq| against RK4 drops from 1.1e-9
-  /// to 2.7e-11. plant.initial_step: auto restores the old runs bit for bit.
+  /// to 2.7e-11. plant.initial_step: auto restores the old solution.
   enum class InitialStep { kAuto, kSmall };
   InitialStep initial_step = InitialStep::kSmall;
   /// kSmall's first step, a fraction of the piece (1e-10 s on a 1 ms sample).
