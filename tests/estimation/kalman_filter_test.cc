@@ -238,8 +238,17 @@ TEST(KalmanFilterConstruction, RejectsInvalidCovariances) {
   Vector4 bad_x = p.x0;
   bad_x(2) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(LinearEkf(p.model, bad_x, p.P0, p.Q, p.R), std::invalid_argument);
-  // Zero Q (a perfect model) is positive semi-definite and allowed.
+  // Zero Q (a perfect model) is positive semi-definite and allowed, as is a
+  // singular one that is not zero (the Cholesky rejects both; the pivoting
+  // LDLT then decides); an indefinite one is not, nor a singular R.
   EXPECT_NO_THROW(LinearEkf(p.model, p.x0, p.P0, Matrix4::Zero(), p.R));
+  const Vector4 singular(1e-6, 0, 1e-6, 1e-6);
+  EXPECT_NO_THROW(LinearEkf(p.model, p.x0, p.P0, Matrix4(singular.asDiagonal()), p.R));
+  const Vector4 indefinite(1e-6, -1e-12, 1e-6, 1e-6);
+  EXPECT_THROW(LinearEkf(p.model, p.x0, p.P0, Matrix4(indefinite.asDiagonal()), p.R),
+               std::invalid_argument);
+  EXPECT_THROW(LinearEkf(p.model, p.x0, p.P0, p.Q, Matrix2(Eigen::Vector2d(1, 0).asDiagonal())),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -405,11 +405,16 @@ class ExtendedKalmanFilter {
     }
     Matrix S = M;
     Symmetrise(&S);
-    if (definite) {
-      if (Eigen::LLT<Matrix>(S).info() != Eigen::Success) {
-        throw std::invalid_argument(name + " is not positive definite");
-      }
-    } else if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) {
+    // The loop Cholesky (model/small_cholesky.h; Eigen::LLT's verdict)
+    // decides definiteness, and its success also proves semi-definiteness;
+    // only a matrix it rejects goes to the pivoting LDLT, which admits
+    // singular ones. Issue #16: mh-ekf resets its hypotheses with mixed
+    // moments every sample, and the LDLT of those checks was 17.6 k of its
+    // 247 k instructions a sample.
+    Matrix L = S;
+    if (FactorCholeskyInPlace(&L)) return S;
+    if (definite) throw std::invalid_argument(name + " is not positive definite");
+    if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) {
       throw std::invalid_argument(name + " is not positive semi-definite");
     }
     return S;
