@@ -31,13 +31,14 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
                                                  Eigen::Matrix<double, kMotion, 3>* rate = nullptr) {
   const Matrix12x18d J_chidot_x = CalcClosedFormJ_chidot_x(model, chi, u, Vector3d::Zero(), r);
   const Matrix12d A = J_chidot_x.leftCols<kMotion>();
-  const auto J_chidot_f = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f, a view
-  const Matrix12d integral =
-      tau * Matrix12d::Identity() + A * (tau * tau / 2) + A * A * (tau * tau * tau / 6);
-  if (rate != nullptr) {
-    *rate = (Matrix12d::Identity() + A * tau + A * A * (tau * tau / 2)) * J_chidot_f;
-  }
-  return integral * J_chidot_f;
+  using Motion3 = Eigen::Matrix<double, kMotion, 3>;
+  // The series applied to the three columns of ∂χ̇/∂f, A (A J) rather than
+  // (A A) J (issue #16: 16.1 k → 4.6 k instructions a sample of mh-ekf).
+  const Motion3 J = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f
+  const Motion3 AJ = A * J;
+  const Motion3 AAJ = A * AJ;
+  if (rate != nullptr) *rate = J + AJ * tau + AAJ * (tau * tau / 2);
+  return J * tau + AJ * (tau * tau / 2) + AAJ * (tau * tau * tau / 6);
 }
 
 // H0: no force. Carries the motion states only.
