@@ -291,7 +291,10 @@ TEST(ChunkCompressor, StreamInflatesToTheChunk) {
           trace_like(999 * 7), noise(0), trace_like(1), noise(70001), trace_like(1024 * 18)}) {
       compressor.Compress(values.data(), values.size(), &out);
       const std::vector<double> back = Inflated(out, values.size(), settings.shuffle);
-      ASSERT_EQ(std::memcmp(back.data(), values.data(), values.size() * sizeof(double)), 0)
+      // Bit for bit (memcmp, not ==: no NaN here, but -0.0 == 0.0); memcmp
+      // is not given the null data() of an empty vector.
+      ASSERT_TRUE(values.empty() ||
+                  std::memcmp(back.data(), values.data(), values.size() * sizeof(double)) == 0)
           << values.size() << " values, shuffle " << settings.shuffle;
       ASSERT_GE(out.size(), 6u);
       EXPECT_EQ(out[0], 0x68);  // deflate, a 16 KiB window
