@@ -409,8 +409,8 @@ class ExtendedKalmanFilter {
     // decides definiteness, and its success also proves semi-definiteness;
     // only a matrix it rejects goes to the pivoting LDLT, which admits
     // singular ones. Issue #16: mh-ekf resets its hypotheses with mixed
-    // moments every sample, and the LDLT of those checks was 17.6 k of its
-    // 247 k instructions a sample.
+    // moments every sample, and these checks (then LLT or LDLT) were 17.6 k
+    // of its 247 k instructions a sample; 11.3 k now.
     Matrix L = S;
     if (FactorCholeskyInPlace(&L)) return S;
     if (definite) throw std::invalid_argument(name + " is not positive definite");

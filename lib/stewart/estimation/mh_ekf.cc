@@ -33,7 +33,7 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   const Matrix12d A = J_chidot_x.leftCols<kMotion>();
   using Motion3 = Eigen::Matrix<double, kMotion, 3>;
   // The series applied to the three columns of ∂χ̇/∂f, A (A J) rather than
-  // (A A) J (issue #16: 16.1 k → 4.6 k instructions a sample of mh-ekf).
+  // (A A) J (issue #16: LagSensitivity 16.1 k → 9.5 k instructions a sample of mh-ekf).
   const Motion3 J = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f
   const Motion3 AJ = A * J;
   const Motion3 AAJ = A * AJ;

@@ -2,7 +2,6 @@
 
 #include <map>
 
-
 namespace stewart::io_detail {
 namespace {
 

@@ -4,9 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
-
-
 namespace stewart {
 
 std::vector<std::pair<std::string, double>> Metrics::Named() const {
@@ -58,9 +55,8 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   }
   if (!force_seen_) {
     // NEES of the 12 motion states, before the first onset (doc/model.md).
-    const double nees = s.nees;
-    if (!std::isnan(nees)) {
-      sum_nees_ += nees;
+    if (!std::isnan(s.nees)) {
+      sum_nees_ += s.nees;
       ++n_nees_;
     }
   }
