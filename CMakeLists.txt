@@ -49,7 +49,7 @@ if(STEWART_BUILD_FUZZER AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
+include(cmake/sundials_from_source.cmake)  # find_package(SUNDIALS): CVODE at -O2
 include(cmake/third_party.cmake)  # stewart::cvode, ::hdf5, ::zlib, ::yaml_cpp
 
 add_subdirectory(lib)

@@ -11,6 +11,8 @@ add_executable(stewart-run stewart_run.cc)
 add_dependencies(stewart-run stewart_version)
 target_include_directories(stewart-run PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(stewart-run PRIVATE stewart_experiment CLI11::CLI11)
+# Which CVODE is linked (cmake/sundials_from_source.cmake), for --version.
+target_compile_definitions(stewart-run PRIVATE "STEWART_CVODE_BUILD=\"${STEWART_CVODE_BUILD}\"")
 install(TARGETS stewart-run RUNTIME DESTINATION bin)
 
 # The C++ runtime linked into the executable too (issue 16), when the

@@ -216,7 +216,8 @@ namespace {
 // Parses the command line; returns the exit code when parsing ends the
 // program (--help, --version: 0 on stdout; a bad command line: 2).
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
-  app.set_version_flag("--version", VersionLine());
+  // The second line names the CVODE linked in (cmake/sundials_from_source.cmake).
+  app.set_version_flag("--version", VersionLine() + "\nCVODE: " + STEWART_CVODE_BUILD);
   app.get_formatter()->column_width(34);
   app.allow_extras();  // reported below in command-line order (CLI11 lists them reversed)
   try {

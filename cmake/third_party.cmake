@@ -14,7 +14,8 @@
 # Linked statically, only the HDF5 objects stewart uses are pulled in, none
 # of them needs curl or crypto, and --as-needed drops those two from the
 # link. The archives come with the same Debian -dev packages as the shared
-# libraries (libsundials-dev, libhdf5-dev, libyaml-cpp-dev, zlib1g-dev).
+# libraries (libhdf5-dev, libyaml-cpp-dev, zlib1g-dev; SUNDIALS's with
+# libsundials-dev, or from cmake/sundials_from_source.cmake's build at -O2).
 #
 # Executables are linked as -no-pie when static: Debian's libhdf5_cpp.a makes
 # a PIE link warn about relocations in .text.
