@@ -29,7 +29,6 @@ option(STEWART_CVODE_FROM_SOURCE
 set(STEWART_SUNDIALS_TARBALL "" CACHE FILEPATH
     "A local sundials_6.4.1+dfsg1.orig.tar.xz for STEWART_CVODE_FROM_SOURCE (else downloaded)")
 
-# Which CVODE the build uses (stewart-run --version prints it): set below.
 
 function(stewart_build_sundials_from_source prefix_out)
   set(version 6.4.1+dfsg1)
@@ -113,13 +112,15 @@ function(stewart_build_sundials_from_source prefix_out)
   set(${prefix_out} ${prefix} PARENT_SCOPE)
 endfunction()
 
+# SUNDIALS_DIR is a cache variable that find_package prefers to any PATHS:
+# point it at the copy to use, so that switching the option (or a fallback)
+# in an existing build directory takes effect.
+set(stewart_sundials_own_dir ${CMAKE_BINARY_DIR}/_deps/sundials/install/lib/cmake/sundials)
 if(STEWART_CVODE_FROM_SOURCE)
   stewart_build_sundials_from_source(stewart_sundials_prefix)
   if(stewart_sundials_prefix)
-    find_package(SUNDIALS 6.4.1 EXACT REQUIRED COMPONENTS cvode CONFIG
-                 PATHS ${stewart_sundials_prefix} NO_DEFAULT_PATH)
-    set(STEWART_CVODE_BUILD "SUNDIALS 6.4.1 built at -O2 from Debian's source package")
-    message(STATUS "stewart: CVODE installed in ${stewart_sundials_prefix}")
+    set(SUNDIALS_DIR ${stewart_sundials_own_dir} CACHE PATH "SUNDIALS' CMake package" FORCE)
+    find_package(SUNDIALS 6.4.1 EXACT REQUIRED COMPONENTS cvode CONFIG)
   else()
     message(WARNING "stewart: falling back to Debian's libsundials-dev, compiled without "
                     "optimisation: the same results, a slower plant (-DSTEWART_CVODE_FROM_SOURCE=OFF "
@@ -127,7 +128,15 @@ if(STEWART_CVODE_FROM_SOURCE)
   endif()
 endif()
 if(NOT SUNDIALS_FOUND)
+  if(SUNDIALS_DIR STREQUAL stewart_sundials_own_dir)
+    unset(SUNDIALS_DIR CACHE)
+  endif()
   find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
-  set(STEWART_CVODE_BUILD "SUNDIALS ${SUNDIALS_VERSION} from Debian's libsundials-dev (unoptimised)")
 endif()
-message(STATUS "stewart: CVODE from ${STEWART_CVODE_BUILD}")
+# Which CVODE the build uses (stewart-run --version prints it).
+if(SUNDIALS_DIR STREQUAL stewart_sundials_own_dir)
+  set(STEWART_CVODE_BUILD "SUNDIALS ${SUNDIALS_VERSION} built at -O2 from Debian's source package")
+else()
+  set(STEWART_CVODE_BUILD "SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR} (Debian's is unoptimised)")
+endif()
+message(STATUS "stewart: CVODE: ${STEWART_CVODE_BUILD}")
