@@ -139,9 +139,9 @@ class ExtendedKalmanFilter {
 
   /// Time update over dt with the input u held over the step:
   ///   x⁻ = model.Predict(x⁺, u, dt, &Φ),   P⁻ = Φ P⁺ Φᵀ + Q,
-  /// then P⁻ is symmetrised (rounding in the products breaks symmetry at the
-  /// ulp level and would otherwise accumulate; the reduced product of
-  /// kConstantStates is symmetric by construction, and so is Q). Returns
+  /// P⁻ exactly symmetric (both the reduced product of kConstantStates and
+  /// the dense one form a lower triangle and mirror it, and Q is symmetric:
+  /// rounding cannot break the symmetry and accumulate). Returns
   /// false, leaving the state and covariance unchanged, when x⁻, Φ or P⁻ is
   /// non-finite (e.g. a diverged estimate). The model may throw for an
   /// invalid dt.
@@ -150,8 +150,7 @@ class ExtendedKalmanFilter {
     const StateVector x_pred = model_.Predict(x_, u, dt, &Phi);
     if (!x_pred.allFinite() || !Phi.allFinite()) return false;
     const bool reduced = HasConstantStateRows(Phi);
-    StateMatrix P_pred = PropagateCovariance(Phi, reduced) + Q_;
-    if (!reduced) Symmetrise(&P_pred);
+    const StateMatrix P_pred = PropagateCovariance(Phi, reduced) + Q_;
     if (!P_pred.allFinite()) return false;
     x_ = x_pred;
     P_ = P_pred;
@@ -290,7 +289,14 @@ class ExtendedKalmanFilter {
         return result;
       }
     }
-    return Phi * P_ * Phi.transpose();
+    // Dense: (ΦP)Φᵀ by columns and its lower triangle mirrored, exactly
+    // symmetric (small_products.h; Eigen's Φ * P * Φᵀ takes its blocked GEMM
+    // from 12×12 on, ~2.4× the instructions of the 12-state motion filter's).
+    const StateMatrix PhiP = internal::ProductByColumns(Phi, P_);
+    StateMatrix result = StateMatrix::Zero();
+    internal::AddLowerProduct(PhiP, Phi, &result);
+    internal::MirrorLower(&result);
+    return result;
   }
 
   // K = P⁻HᵀS⁻¹ from the lower Cholesky factor L of S = LLᵀ (its lower

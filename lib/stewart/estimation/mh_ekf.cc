@@ -1,5 +1,7 @@
 #include "stewart/estimation/mh_ekf.h"
 
+#include "stewart/estimation/small_products.h"
+
 #include <cmath>
 #include <string>
 #include <utility>
@@ -35,8 +37,10 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   // The series applied to the three columns of ∂χ̇/∂f, A (A J) rather than
   // (A A) J (issue #16: LagSensitivity 16.1 k → 9.5 k instructions a sample of mh-ekf).
   const Motion3 J = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f
-  const Motion3 AJ = A * J;
-  const Motion3 AAJ = A * AJ;
+  // Column by column (small_products.h): A * J at 12×12×3 is past Eigen's
+  // coefficient-based threshold and went through its blocked GEMM.
+  const Motion3 AJ = internal::ProductByColumns(A, J);
+  const Motion3 AAJ = internal::ProductByColumns(A, AJ);
   if (rate != nullptr) *rate = J + AJ * tau + AAJ * (tau * tau / 2);
   return J * tau + AJ * (tau * tau / 2) + AAJ * (tau * tau * tau / 6);
 }
@@ -86,7 +90,9 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
       const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
       m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
       Matrix12d P = source.P.topLeftCorner<kMotion, kMotion>();
-      P += -G * P_xf.transpose() - P_xf * G.transpose() + G * P_ff * G.transpose();
+      const Matrix12d G_Pxf = internal::ProductByColumns(G, P_xf.transpose());  // G P_fx
+      const Eigen::Matrix<double, kMotion, 3> G_Pff = internal::ProductByColumns(G, P_ff);
+      P += -G_Pxf - G_Pxf.transpose() + internal::ProductByColumns(G_Pff, G.transpose());
       // The release time is known to about τ: χ' varies by dG/dτ f δτ.
       const Vector12d spread = dG * source.x.segment<3>(state::kForce) * lag_;
       P += spread * spread.transpose();
@@ -184,7 +190,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
           LagSensitivity(ekf_.model().platform(), m.x.head<kMotion>(), last_u_,
                          m.x.segment<3>(state::kPoint), onset_lag_);
       const double var = onset_std_ * onset_std_;
-      m.P.topLeftCorner<kMotion, kMotion>() += var * G * G.transpose();
+      m.P.topLeftCorner<kMotion, kMotion>() += var * internal::ProductByColumns(G, G.transpose());
       m.P.block<kMotion, 3>(0, state::kForce) = var * G;
       m.P.block<3, kMotion>(state::kForce, 0) = var * G.transpose();
     }
