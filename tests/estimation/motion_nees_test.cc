@@ -49,7 +49,8 @@ TEST(MotionNees, FromTheWholeFactorEqualsTheMotionBlocksBitForBit) {
     Matrix18d L = P;
     ASSERT_TRUE(FactorCholeskyInPlace(&L)) << trial;
     const double nees = MotionNees(x_hat, chi, P);
-    EXPECT_EQ(MotionNeesFromFactor(x_hat, chi, L), nees) << trial;  // bit for bit
+    const Matrix12d L_chi = L.topLeftCorner<12, 12>();
+    EXPECT_EQ(MotionNeesFromFactor(x_hat, chi, L_chi), nees) << trial;  // bit for bit
 
     const Matrix12d P_chi = P.topLeftCorner<12, 12>();
     const Vector12d e = x_hat.head<12>() - chi;

@@ -82,7 +82,7 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
   if (!FactorCholeskyInPlace(&L)) {  // model/small_cholesky.h
     out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
   } else {
-    out.covariance_factor = L;
+    out.motion_factor = L.topLeftCorner<state::kPlantSize, state::kPlantSize>();
   }
   return out;
 }

@@ -23,11 +23,14 @@ struct EstimatorUpdate {
   /// Normalised innovation squared of the update (of the most probable
   /// hypothesis for mh-ekf), over the measured rows. NaN when it failed.
   double nis = std::numeric_limits<double>::quiet_NaN();
-  /// The lower Cholesky factor L of covariance() after this update (LLᵀ =
-  /// P; model/small_cholesky.h), from the positive-definiteness check: the
-  /// closed loop's NEES reuses its leading 12×12 block (motion_nees.h).
-  /// The ekf's; none from mh-ekf, nor when the update failed.
-  std::optional<Matrix18d> covariance_factor;
+  /// The lower Cholesky factor L of the motion block of covariance() after
+  /// this update (its leading 12×12, LLᵀ = P_χχ; model/small_cholesky.h),
+  /// from the positive-definiteness check, for the closed loop's NEES
+  /// (motion_nees.h): the ekf's is the leading block of its whole P's factor,
+  /// mh-ekf's that of the most probable hypothesis (the force's whole P, or
+  /// the no-force filter's P, which are the composed covariance's motion
+  /// block). None when the update failed.
+  std::optional<Matrix12d> motion_factor;
 };
 
 /// What an estimator tells besides its estimate.

@@ -23,6 +23,7 @@
 // (skipped at k = 0), then Update(y_k).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -403,14 +404,28 @@ class ExtendedKalmanFilter {
   template <class Matrix>
   static Matrix CheckedCovariance(const Matrix& M, const char* what, bool definite) {
     constexpr double kSymmetryTol = 1e-9;
-    const std::string name = std::string("ExtendedKalmanFilter: ") + what;
-    if (!M.allFinite()) throw std::invalid_argument(name + " is not finite");
-    const double scale = M.cwiseAbs().maxCoeff();
-    if ((M - M.transpose()).cwiseAbs().maxCoeff() > kSymmetryTol * scale) {
-      throw std::invalid_argument(name + " is not symmetric");
+    // The message is built on failure only (mh-ekf resets a covariance every sample).
+    const auto invalid = [what](const char* why) {
+      return std::invalid_argument(std::string("ExtendedKalmanFilter: ") + what + why);
+    };
+    if (!M.allFinite()) throw invalid(" is not finite");
+    // One pass over the pairs (i ≥ j) for the largest entry, the largest
+    // asymmetry and S = (M + Mᵀ)/2, the same values as the three whole-matrix
+    // expressions (max |M|, max |M − Mᵀ|, Symmetrise) in a third of the
+    // instructions: mh-ekf resets a covariance every sample (issue #16).
+    Matrix S;
+    double scale = 0.0;
+    double asymmetry = 0.0;
+    for (Eigen::Index j = 0; j < M.cols(); ++j) {
+      for (Eigen::Index i = j; i < M.rows(); ++i) {
+        const double a = M(i, j);
+        const double b = M(j, i);
+        scale = std::max({scale, std::abs(a), std::abs(b)});
+        asymmetry = std::max(asymmetry, std::abs(a - b));
+        S(i, j) = S(j, i) = 0.5 * (a + b);
+      }
     }
-    Matrix S = M;
-    Symmetrise(&S);
+    if (asymmetry > kSymmetryTol * scale) throw invalid(" is not symmetric");
     // The loop Cholesky (model/small_cholesky.h; Eigen::LLT's verdict)
     // decides definiteness, and its success also proves semi-definiteness;
     // only a matrix it rejects goes to the pivoting LDLT, which admits
@@ -419,10 +434,8 @@ class ExtendedKalmanFilter {
     // of its 247 k instructions a sample; 11.3 k now.
     Matrix L = S;
     if (FactorCholeskyInPlace(&L)) return S;
-    if (definite) throw std::invalid_argument(name + " is not positive definite");
-    if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) {
-      throw std::invalid_argument(name + " is not positive semi-definite");
-    }
+    if (definite) throw invalid(" is not positive definite");
+    if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) throw invalid(" is not positive semi-definite");
     return S;
   }
 

@@ -1,14 +1,14 @@
 #include "stewart/estimation/mh_ekf.h"
 
-#include "stewart/estimation/small_products.h"
-
 #include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "stewart/estimation/small_products.h"
 #include "stewart/model/linearization.h"
 #include "stewart/model/augmented_model.h"
+#include "stewart/model/dynamics.h"
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
@@ -16,12 +16,13 @@ namespace {
 
 constexpr int kMotion = state::kPlantSize;  // 12
 constexpr int kFull = state::kFilterSize;   // 18
+static_assert(kFull <= kMaxHypothesisStates, "the moments hold the 18 states");
 
 HypothesisMoments EmptyMoments() {
   HypothesisMoments m;
-  m.x = Eigen::VectorXd::Zero(kFull);
-  m.P = Eigen::MatrixXd::Zero(kFull, kFull);
-  m.carried = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(kFull, false);
+  m.x = HypothesisMoments::Vector::Zero(kFull);
+  m.P = HypothesisMoments::Matrix::Zero(kFull, kFull);
+  m.carried = HypothesisMoments::Flags::Constant(kFull, false);
   return m;
 }
 
@@ -161,7 +162,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     HypothesisMoments m;
     m.x = ekf_.state();
     m.P = ekf_.covariance();
-    m.carried = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(kFull, true);
+    m.carried = HypothesisMoments::Flags::Constant(kFull, true);
     return m;
   }
 
@@ -259,11 +260,10 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
   if (!std::isfinite(dt) || !(dt > 0)) {
     throw std::invalid_argument("MotionFilterModel::Predict: dt must be finite and > 0");
   }
-  // The 18-state derivative with f = r = 0: the same evaluation as the EKF's.
+  // χ̇ with f = r = 0: the evaluation the EKF's CalcAugmentedStateDerivative
+  // makes of its motion block, without the 18-state vectors around it.
   auto derivative = [&](const Vector12d& chi) {
-    Vector18d x18 = Vector18d::Zero();
-    x18.head<kMotion>() = chi;
-    return Vector12d(CalcAugmentedStateDerivative(model_, x18, u).head<kMotion>());
+    return CalcStateDerivative(model_, chi, u, Vector3d::Zero(), Vector3d::Zero());
   };
   if (Phi != nullptr) {
     const Matrix12d M11 =
@@ -271,9 +271,10 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
             .leftCols<kMotion>() *
         dt;
     const Matrix12d I = Matrix12d::Identity();
-    const Matrix12d series = I + M11.lazyProduct(0.5 * I + M11 / 6.0);
+    // Column by column, as PlatformFilterModel::Predict (small_products.h).
+    const Matrix12d series = I + internal::ProductByColumns(M11, Matrix12d(0.5 * I + M11 / 6.0));
     Phi->setIdentity();
-    Phi->noalias() += series.lazyProduct(M11);
+    *Phi += internal::ProductByColumns(series, M11);
   }
   const double h = dt / substeps_;
   Vector12d x_end = x;
@@ -330,12 +331,17 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
   }
   const int best = bank_.most_probable();
   if (best == kForce) {
+    // Its motion factor is the composed covariance's (Compose: P = H1's).
     out = static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).last_update();
-    out.covariance_factor.reset();  // the NEES factors the composed covariance itself
   } else {
     const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
     out.nis = h0.nis();
-    if (Eigen::LLT<Matrix12d>(h0.filter().covariance()).info() != Eigen::Success) {
+    // The check's factor is the composed covariance's motion block's
+    // (Compose: H0's P), for the NEES (issue #16: no second factorisation).
+    Matrix12d L = h0.filter().covariance();
+    if (FactorCholeskyInPlace(&L)) {
+      out.motion_factor = L;
+    } else {
       out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
     }
   }

@@ -10,10 +10,9 @@
 #include <limits>
 #include <memory>
 
-#include <Eigen/Cholesky>
-
 #include "stewart/estimation/estimator.h"
 #include "stewart/estimation/multiple_model.h"
+#include "stewart/model/small_cholesky.h"
 
 namespace stewart {
 
@@ -52,14 +51,15 @@ MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& esti
 /// factor; −∞ when S is not positive definite or anything is non-finite.
 template <int m>
 double LogGaussian(const Eigen::Matrix<double, m, 1>& nu, const Eigen::Matrix<double, m, m>& S) {
-  const Eigen::LLT<Eigen::Matrix<double, m, m>> llt(S);
-  if (llt.info() != Eigen::Success || !nu.allFinite()) {
+  // The loop Cholesky of model/small_cholesky.h (Eigen::LLT's verdict, half
+  // its instructions at m = 6; issue #16).
+  Eigen::Matrix<double, m, m> L = S;
+  if (!FactorCholeskyInPlace(&L) || !nu.allFinite()) {
     return -std::numeric_limits<double>::infinity();
   }
-  const Eigen::Matrix<double, m, 1> z = llt.matrixL().solve(nu);
-  const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+  const double log_det = 2.0 * L.diagonal().array().log().sum();
   constexpr double kLog2Pi = 1.8378770664093454836;
-  const double value = -0.5 * (z.squaredNorm() + log_det + m * kLog2Pi);
+  const double value = -0.5 * (InverseQuadraticForm(L, nu) + log_det + m * kLog2Pi);
   return std::isfinite(value) ? value : -std::numeric_limits<double>::infinity();
 }
 

@@ -18,13 +18,13 @@ inline double MotionNees(const Vector18d& x_hat, const Vector12d& chi, const Mat
   return InverseQuadraticForm(L, e);
 }
 
-/// The same NEES from the lower Cholesky factor L of the whole P
-/// (EstimatorUpdate::covariance_factor): its leading 12×12 block is the
-/// factor of the motion block, so that the value is MotionNees's bit for
-/// bit, without a second factorisation (issue #16: 2.6 k instructions a
-/// sample).
+/// The same NEES from the lower Cholesky factor L of the motion block
+/// (EstimatorUpdate::motion_factor; the leading 12×12 block of the whole
+/// P's factor is, bit for bit, the motion block's), so that the value is
+/// MotionNees's bit for bit, without a second factorisation (issue #16:
+/// 2.6 k instructions a sample).
 inline double MotionNeesFromFactor(const Vector18d& x_hat, const Vector12d& chi,
-                                   const Matrix18d& L) {
+                                   const Matrix12d& L) {
   const Vector12d e = x_hat.head<12>() - chi;
   return InverseQuadraticForm(L, e);
 }

@@ -36,12 +36,24 @@
 
 namespace stewart {
 
-/// Gaussian moments in the common state space of a bank of hypotheses.
+/// The largest common state space of a bank (the platform's 18 states).
+/// Moments are sized at run time up to it, in storage of that fixed size:
+/// the bank passes several of them by value every sample, and heap-allocated
+/// 18×18 matrices cost mh-ekf ~4 k instructions a sample in calloc, copies
+/// and frees (issue #16).
+inline constexpr int kMaxHypothesisStates = 18;
+
+/// Gaussian moments in the common state space of a bank of hypotheses (n ≤
+/// kMaxHypothesisStates states).
 struct HypothesisMoments {
-  Eigen::VectorXd x;
-  Eigen::MatrixXd P;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxHypothesisStates, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxHypothesisStates,
+                               kMaxHypothesisStates>;
+  using Flags = Eigen::Array<bool, Eigen::Dynamic, 1, 0, kMaxHypothesisStates, 1>;
+  Vector x;
+  Matrix P;
   /// carried(i): the hypothesis has state i; elsewhere x and P are 0.
-  Eigen::Array<bool, Eigen::Dynamic, 1> carried;
+  Flags carried;
 };
 
 /// What one hypothesis's update tells the bank.
@@ -152,7 +164,7 @@ inline HypothesisMoments MatchMoments(const std::vector<HypothesisMoments>& comp
   for (std::size_t i = 0; i < components.size(); ++i) {
     const double wi = w(static_cast<Eigen::Index>(i));
     if (!(wi > 0)) continue;
-    const Eigen::VectorXd d = components[i].x - out.x;
+    const HypothesisMoments::Vector d = components[i].x - out.x;
     out.P += wi * (components[i].P + d * d.transpose());
   }
   return out;

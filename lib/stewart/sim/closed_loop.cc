@@ -113,8 +113,8 @@ const Status& ClosedLoop::Estimate() {
   s_.x_hat = estimator_->estimate();
   s_.P = estimator_->covariance();
   s_.nis = update.nis;
-  s_.nees = update.covariance_factor
-                ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.covariance_factor)
+  s_.nees = update.motion_factor
+                ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
                 : MotionNees(s_.x_hat, s_.chi, s_.P);
   s_.mode_probability = estimator_->diagnostics().mode_probability;
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
