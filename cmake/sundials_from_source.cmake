@@ -9,7 +9,8 @@
 # "Benchmarks").
 #
 # With STEWART_CVODE_FROM_SOURCE (the default), configuring stewart builds
-# CVODE and SUNDIALS' vector, matrix and solver modules as static libraries from the same version's source,
+# CVODE and SUNDIALS' vector, matrix and solver modules as static libraries
+# from the same version's source,
 # sundials_6.4.1+dfsg1.orig.tar.xz from Debian's archive, checked against its
 # SHA-256 (that of the package's .dsc), and installs them in the build tree
 # (_deps/sundials/install); find_package(SUNDIALS) then finds that copy. The
@@ -123,8 +124,8 @@ if(STEWART_CVODE_FROM_SOURCE)
     find_package(SUNDIALS 6.4.1 EXACT REQUIRED COMPONENTS cvode CONFIG)
   else()
     message(WARNING "stewart: falling back to Debian's libsundials-dev, compiled without "
-                    "optimisation: the same results, a slower plant (-DSTEWART_CVODE_FROM_SOURCE=OFF "
-                    "silences this)")
+                    "optimisation: the same results, a slower plant "
+                    "(-DSTEWART_CVODE_FROM_SOURCE=OFF silences this)")
   endif()
 endif()
 if(NOT SUNDIALS_FOUND)
@@ -137,6 +138,7 @@ endif()
 if(SUNDIALS_DIR STREQUAL stewart_sundials_own_dir)
   set(STEWART_CVODE_BUILD "SUNDIALS ${SUNDIALS_VERSION} built at -O2 from Debian's source package")
 else()
-  set(STEWART_CVODE_BUILD "SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR} (Debian's is unoptimised)")
+  set(STEWART_CVODE_BUILD
+      "SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR} (Debian's is unoptimised)")
 endif()
 message(STATUS "stewart: CVODE: ${STEWART_CVODE_BUILD}")

@@ -21,7 +21,7 @@ Then the ratios against their targets: whole / floor ≤ 1.5, trace ≤ 15 % of
 a traced run, mh-ekf ≤ 1.6× ekf, --jobs 2 ≥ 1.8× --jobs 1 (bit-identical).
 Ratios are medians of per-repetition ratios (each pair measured back to back,
 so that a load that drifts over the run cancels; whole / floor takes the
-floor re-measured just before each repetition's runs). A benchmark, not a test:
+mean of the floor measured just before and just after each traced run). A benchmark, not a test:
 take the numbers on an idle machine (the load average is printed).
 
 With --callgrind: instead of timings, the instruction counts (valgrind
@@ -122,8 +122,8 @@ def floor(a, table):
 
 def floor_sample_us(a):
     """One short measurement of the floor sample (µs, CPU): the median of three
-    0.1 s repetitions, for the ratio of the whole-process run that follows it
-    (a host whose speed drifts over the minutes of the script then moves both)."""
+    0.1 s repetitions, for the ratio of the whole-process run beside it (a host
+    whose speed drifts over the minutes of the script then moves both)."""
     results = run_benchmark(os.path.join(a.build, "bench", "floor_bench"), 3,
                             ["--benchmark_filter=^BM_FloorSample$", "--benchmark_min_time=0.1"])
     return statistics.median(r["cpu_time"] for r in results["BM_FloorSample"])
@@ -164,15 +164,18 @@ def whole_process(a, out_dir, table, floor_us):
                 "start": ["--set", "duration=0.001"]}  # start-up: samples t_0 and t_1 only
     cpu = {v: [] for v in variants}
     wall = {v: [] for v in variants}
-    floor_paired = []  # µs, measured just before each repetition's runs
+    floor_paired = []  # µs: the mean of the floors measured around each traced run
     for i in range(a.repeat):
-        floor_paired.append(floor_sample_us(a))
         for v, extra in variants.items():
+            if v == "traced":
+                before = floor_sample_us(a)
             out = os.path.join(out_dir, "one-step-%s.h5" % v)
             w, c, _ = timed_run(binary, [spec, "-o", out, "--force", "--quiet"] + extra +
                                 sets(a))
             wall[v].append(w)
             cpu[v].append(c)
+            if v == "traced":
+                floor_paired.append(0.5 * (before + floor_sample_us(a)))
     per_sample = lambda v: [1e6 * c / STEP_SAMPLES for c in cpu[v]]  # noqa: E731
     table.add("whole process, 8 s step FF, output.every 1: CPU", cpu["traced"], "s")
     table.add("whole process, the same: wall", wall["traced"], "s")
@@ -185,11 +188,11 @@ def whole_process(a, out_dir, table, floor_us):
     loop = [1e6 * (t - s0) / (STEP_SAMPLES - 2) for t, s0 in zip(cpu["traced"], cpu["start"])]
     table.add("loop per sample (traced − start-up)", loop, "µs/sample")
     table.add("loop / floor (start-up left out; no target)", [v / floor_us for v in loop], "×")
-    table.add("floor: one sample, re-measured before each repetition", floor_paired, "µs/sample")
+    table.add("floor: one sample, re-measured around each traced run", floor_paired, "µs/sample")
     ratio = [c / STEP_SAMPLES * 1e6 / f for c, f in zip(cpu["traced"], floor_paired)]
     med = statistics.median(ratio)
-    table.add("**whole / floor** (each run against the floor measured just before it)", ratio, "×",
-              "≤ 1.5", med <= 1.5)
+    table.add("**whole / floor** (each traced run against the floor measured just before and "
+              "after it)", ratio, "×", "≤ 1.5", med <= 1.5)
     table.add("whole / floor, against the first floor measurement (no target)",
               [c / STEP_SAMPLES * 1e6 / floor_us for c in cpu["traced"]], "×")
     share = [(t - u) / t for t, u in zip(cpu["traced"], cpu["untraced"])]

@@ -435,7 +435,9 @@ class ExtendedKalmanFilter {
     Matrix L = S;
     if (FactorCholeskyInPlace(&L)) return S;
     if (definite) throw invalid(" is not positive definite");
-    if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) throw invalid(" is not positive semi-definite");
+    if (scale > 0 && !Eigen::LDLT<Matrix>(S).isPositive()) {
+      throw invalid(" is not positive semi-definite");
+    }
     return S;
   }
 
