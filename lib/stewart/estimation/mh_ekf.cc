@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "stewart/estimation/jacobian_products.h"
 #include "stewart/estimation/small_products.h"
 #include "stewart/model/linearization.h"
 #include "stewart/model/augmented_model.h"
@@ -271,10 +272,11 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
             .leftCols<kMotion>() *
         dt;
     const Matrix12d I = Matrix12d::Identity();
-    // Column by column, as PlatformFilterModel::Predict (small_products.h).
-    const Matrix12d series = I + internal::ProductByColumns(M11, Matrix12d(0.5 * I + M11 / 6.0));
+    // Without M's structural zeros, as PlatformFilterModel::Predict
+    // (jacobian_products.h).
+    const Matrix12d series = I + internal::MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
     Phi->setIdentity();
-    *Phi += internal::ProductByColumns(series, M11);
+    *Phi += internal::TimesMotionJacobian(series, M11);
   }
   const double h = dt / substeps_;
   Vector12d x_end = x;

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "stewart/estimation/small_products.h"
+#include "stewart/estimation/jacobian_products.h"
 
 namespace stewart {
 namespace {
@@ -120,11 +120,12 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
         dt;
     const Matrix12d M11 = M1.leftCols<state::kPlantSize>();
     const Matrix12d I = Matrix12d::Identity();
-    // Column-by-column products (small_products.h): fewer instructions than
-    // Eigen's lazyProduct or blocked kernel at these sizes (callgrind).
-    const Matrix12d series = I + internal::ProductByColumns(M11, Matrix12d(0.5 * I + M11 / 6.0));
+    // Column-by-column products without M's structural zeros
+    // (jacobian_products.h): the sums of small_products.h's dense ones, in
+    // about half the multiply-adds (issue #16).
+    const Matrix12d series = I + internal::MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
     Phi->setIdentity();
-    Phi->topRows<state::kPlantSize>() += internal::ProductByColumns(series, M1);
+    Phi->topRows<state::kPlantSize>() += internal::TimesMotionJacobian(series, M1);
   }
   for (int n = 0; n < substeps_; ++n) {
     if (n > 0) k1 = CalcAugmentedStateDerivative(model_, x_end, u);
