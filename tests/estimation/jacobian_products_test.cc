@@ -82,6 +82,12 @@ TEST(JacobianProducts, TheSkippedEntriesAreZeroAtAnyStateAndTheOthersAreNot) {
   }
 }
 
+// Equal entry by entry (+0 == −0).
+template <int n>
+bool Same(const Eigen::Matrix<double, 12, n>& a, const Eigen::Matrix<double, 12, n>& b) {
+  return (a.array() == b.array()).all();
+}
+
 TEST(JacobianProducts, EqualTheDenseProductsExactly) {
   const PlatformModel model{PlatformParameters{}};
   std::mt19937 gen(61);
@@ -98,21 +104,13 @@ TEST(JacobianProducts, EqualTheDenseProductsExactly) {
       for (int j = 0; j < 18; ++j) B(i, j) = z(gen);
     }
     const Matrix12d series_arg = 0.5 * Matrix12d::Identity() + M11 / 6.0;
-    EXPECT_TRUE((internal::MotionJacobianTimes(M11, series_arg).array() ==
-                 internal::ProductByColumns(M11, series_arg).array())
-                    .all())
+    EXPECT_TRUE(Same(internal::MotionJacobianTimes(M11, series_arg),
+                     internal::ProductByColumns(M11, series_arg))) << trial;
+    EXPECT_TRUE(Same(internal::MotionJacobianTimes(M11, B), internal::ProductByColumns(M11, B)))
         << trial;
-    EXPECT_TRUE((internal::MotionJacobianTimes(M11, B).array() ==
-                 internal::ProductByColumns(M11, B).array())
-                    .all())
+    EXPECT_TRUE(Same(internal::TimesMotionJacobian(A, M1), internal::ProductByColumns(A, M1)))
         << trial;
-    EXPECT_TRUE((internal::TimesMotionJacobian(A, M1).array() ==
-                 internal::ProductByColumns(A, M1).array())
-                    .all())
-        << trial;
-    EXPECT_TRUE((internal::TimesMotionJacobian(A, M11).array() ==
-                 internal::ProductByColumns(A, M11).array())
-                    .all())
+    EXPECT_TRUE(Same(internal::TimesMotionJacobian(A, M11), internal::ProductByColumns(A, M11)))
         << trial;
   }
 }
