@@ -61,8 +61,10 @@ function(stewart_build_sundials_from_source prefix_out)
     set(tarball ${deps}/sundials_${version}.orig.tar.xz)
     if(NOT EXISTS ${tarball})
       message(STATUS "stewart: downloading ${url}")
+      # A host that cannot reach the archive gives up after 30 s of silence
+      # (and falls back), rather than holding the configure for minutes.
       file(DOWNLOAD ${url} ${tarball}.part EXPECTED_HASH SHA256=${sha256} TIMEOUT 300
-           STATUS status)
+           INACTIVITY_TIMEOUT 30 STATUS status)
       list(GET status 0 code)
       if(NOT code EQUAL 0)
         list(GET status 1 why)
