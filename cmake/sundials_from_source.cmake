@@ -62,10 +62,18 @@ function(stewart_build_sundials_from_source prefix_out)
     if(NOT EXISTS ${tarball})
       message(STATUS "stewart: downloading ${url}")
       # A host that cannot reach the archive gives up after 30 s of silence
-      # (and falls back), rather than holding the configure for minutes.
-      file(DOWNLOAD ${url} ${tarball}.part EXPECTED_HASH SHA256=${sha256} TIMEOUT 300
-           INACTIVITY_TIMEOUT 30 STATUS status)
+      # (and falls back), rather than holding the configure for minutes. The
+      # hash is checked here, not by EXPECTED_HASH, whose mismatch (an error
+      # page, say) is a configure error instead of a fallback.
+      file(DOWNLOAD ${url} ${tarball}.part TIMEOUT 300 INACTIVITY_TIMEOUT 30 STATUS status)
       list(GET status 0 code)
+      if(code EQUAL 0)
+        file(SHA256 ${tarball}.part actual)
+        if(NOT actual STREQUAL sha256)
+          set(code 1)
+          set(status "1;SHA-256 ${actual}, expected ${sha256}")
+        endif()
+      endif()
       if(NOT code EQUAL 0)
         list(GET status 1 why)
         file(REMOVE ${tarball}.part)
