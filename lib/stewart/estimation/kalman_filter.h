@@ -292,7 +292,7 @@ class ExtendedKalmanFilter {
     }
     // Dense: (ΦP)Φᵀ by columns and its lower triangle mirrored, exactly
     // symmetric (small_products.h; Eigen's Φ * P * Φᵀ takes its blocked GEMM
-    // from 12×12 on, ~2.4× the instructions of the 12-state motion filter's).
+    // from 12×12 on: ~1.6× the instructions for the 12-state motion filter).
     const StateMatrix PhiP = internal::ProductByColumns(Phi, P_);
     StateMatrix result = StateMatrix::Zero();
     internal::AddLowerProduct(PhiP, Phi, &result);
@@ -431,7 +431,8 @@ class ExtendedKalmanFilter {
     // only a matrix it rejects goes to the pivoting LDLT, which admits
     // singular ones. Issue #16: mh-ekf resets its hypotheses with mixed
     // moments every sample, and these checks (then LLT or LDLT) were 17.6 k
-    // of its 247 k instructions a sample; 11.3 k now.
+    // of its 247 k instructions a sample; 11.3 k, then 9.6 k with the
+    // one-pass check above.
     Matrix L = S;
     if (FactorCholeskyInPlace(&L)) return S;
     if (definite) throw invalid(" is not positive definite");

@@ -39,7 +39,7 @@ namespace stewart {
 /// The largest common state space of a bank (the platform's 18 states).
 /// Moments are sized at run time up to it, in storage of that fixed size:
 /// the bank passes several of them by value every sample, and heap-allocated
-/// 18×18 matrices cost mh-ekf ~4 k instructions a sample in calloc, copies
+/// 18×18 matrices cost mh-ekf ~3 k instructions a sample in calloc, copies
 /// and frees (issue #16).
 inline constexpr int kMaxHypothesisStates = 18;
 
