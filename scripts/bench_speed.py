@@ -21,8 +21,9 @@ Then the ratios against their targets: whole / floor ≤ 1.5, trace ≤ 15 % of
 a traced run, mh-ekf ≤ 1.6× ekf, --jobs 2 ≥ 1.8× --jobs 1 (bit-identical).
 Ratios are medians of per-repetition ratios (each pair measured back to back,
 so that a load that drifts over the run cancels; whole / floor takes the
-mean of the floor measured just before and just after each traced run). A benchmark, not a test:
-take the numbers on an idle machine (the load average is printed).
+mean of the floor measured just before and just after each traced run). A
+benchmark, not a test: take the numbers on an idle machine (the load average
+is printed).
 
 With --callgrind: instead of timings, the instruction counts (valgrind
 --tool=callgrind, deterministic) of one traced 8 s step run, per sample: the

@@ -89,5 +89,16 @@ Eigen::Matrix<double, 12, n> TimesMotionJacobian(const Matrix12d& A,
   return out;
 }
 
+/// (I + M₁₁/2 + M₁₁²/6) M (12 × n), M₁₁ = M's left 12 columns: the series
+/// term of Φ = I + [(I + M₁₁/2 + M₁₁²/6) M; 0] in both filters' predictions
+/// (M = M₁ of the 18-state filter, or M₁₁ itself for the 12-state one).
+template <int n>
+Eigen::Matrix<double, 12, n> SeriesTimesMotionJacobian(const Eigen::Matrix<double, 12, n>& M) {
+  const Matrix12d M11 = M.template leftCols<12>();
+  const Matrix12d I = Matrix12d::Identity();
+  const Matrix12d series = I + MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
+  return TimesMotionJacobian(series, M);
+}
+
 }  // namespace internal
 }  // namespace stewart

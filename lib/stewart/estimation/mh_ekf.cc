@@ -271,12 +271,9 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
         CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), Vector3d::Zero())
             .leftCols<kMotion>() *
         dt;
-    const Matrix12d I = Matrix12d::Identity();
-    // Without M's structural zeros, as PlatformFilterModel::Predict
-    // (jacobian_products.h).
-    const Matrix12d series = I + internal::MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
+    // The series of PlatformFilterModel::Predict with M = M₁₁ (jacobian_products.h).
     Phi->setIdentity();
-    *Phi += internal::TimesMotionJacobian(series, M11);
+    *Phi += internal::SeriesTimesMotionJacobian(M11);
   }
   const double h = dt / substeps_;
   Vector12d x_end = x;

@@ -118,14 +118,9 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
         CalcClosedFormJ_chidot_x(model_, x.head<state::kPlantSize>(), u,
                                  x.segment<3>(state::kForce), x.segment<3>(state::kPoint)) *
         dt;
-    const Matrix12d M11 = M1.leftCols<state::kPlantSize>();
-    const Matrix12d I = Matrix12d::Identity();
-    // Column-by-column products without M's structural zeros
-    // (jacobian_products.h): the sums of small_products.h's dense ones, in
-    // about half the multiply-adds (issue #16).
-    const Matrix12d series = I + internal::MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
+    // Without M's structural zeros (jacobian_products.h, issue #16).
     Phi->setIdentity();
-    Phi->topRows<state::kPlantSize>() += internal::TimesMotionJacobian(series, M1);
+    Phi->topRows<state::kPlantSize>() += internal::SeriesTimesMotionJacobian(M1);
   }
   for (int n = 0; n < substeps_; ++n) {
     if (n > 0) k1 = CalcAugmentedStateDerivative(model_, x_end, u);
