@@ -251,5 +251,31 @@ TEST(KalmanFilterConstruction, RejectsInvalidCovariances) {
                std::invalid_argument);
 }
 
+TEST(KalmanFilterRestart, SymmetrisesWithoutTheDefinitenessCheck) {
+  // Restart (mh-ekf's re-seeding, whose moments are positive semi-definite
+  // by construction) takes x and (P + Pᵀ)/2 as they are: an exactly
+  // symmetric P bit for bit, an asymmetric one averaged; it rejects
+  // non-finite values, and leaves definiteness to the checks after each
+  // update.
+  const Problem p = MakeProblem(11);
+  LinearEkf ekf(p.model, p.x0, p.P0, p.Q, p.R);
+  const Vector4 x(0.1, -0.2, 0.3, 0.4);
+  Matrix4 P = 2.0 * p.P0;
+  ekf.Restart(x, P);
+  EXPECT_EQ(ekf.state(), x);
+  EXPECT_EQ(ekf.covariance(), P);
+  P(0, 1) += 0.25;
+  ekf.Restart(x, P);
+  EXPECT_EQ(ekf.covariance()(0, 1), ekf.covariance()(1, 0));
+  EXPECT_EQ(ekf.covariance()(0, 1), 0.5 * (P(0, 1) + P(1, 0)));
+  EXPECT_NO_THROW(ekf.Restart(x, -p.P0));  // not factorised
+  Matrix4 nan = p.P0;
+  nan(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ekf.Restart(x, nan), std::invalid_argument);
+  Vector4 bad_x = x;
+  bad_x(1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ekf.Restart(bad_x, p.P0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace stewart

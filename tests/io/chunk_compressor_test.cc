@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -313,6 +314,81 @@ TEST(ChunkCompressor, StreamInflatesToTheChunk) {
   }
   EXPECT_GT(last_plane_stored, 0);
   EXPECT_GT(last_plane_deflated, 0);
+}
+
+}  // namespace
+}  // namespace stewart::io_detail
+
+namespace stewart::io_detail {
+namespace {
+
+// Bit for bit (random bit patterns include NaNs, which == would reject).
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(ChunkCompressor, PaddingIsJudgedApartAndInflatesBack) {
+  // A run's last chunk: `filled` values of data, zeros to the chunk's rows.
+  // Each plane is stored or deflated by its data alone; a stored plane's
+  // padding is deflated after it. Noise padded with a fifth of zeros: its
+  // planes' entropy over the whole chunk falls under the threshold (about
+  // 6.3 of 8 bits with 18 columns of which 3 are zero, as mh-ekf's x̂ under
+  // H0's f̂ = 0), over the data alone it does not. The stream inflates to the chunk
+  // bit for bit, for every split (none padded, all padded, one row), with
+  // the shuffle and without.
+  std::mt19937_64 rng(23);
+  constexpr std::size_t kWidth = 18;
+  constexpr std::size_t kRows = 1024;
+  constexpr std::size_t kCount = kRows * kWidth;
+  std::vector<double> chunk(kCount, 0.0);
+  const std::size_t filled_rows = 833;  // the 8 s step: 8001 rows = 7 × 1024 + 833
+  for (std::size_t r = 0; r < filled_rows; ++r) {
+    for (std::size_t c = 0; c < kWidth; ++c) {  // 15 noisy columns; f̂'s 12 … 14 zero
+      if (c >= 12 && c < 15) continue;
+      const std::uint64_t bits = rng();
+      std::memcpy(&chunk[r * kWidth + c], &bits, sizeof(double));
+    }
+  }
+  const std::size_t filled = filled_rows * kWidth;
+  std::vector<unsigned char> shuffled(kCount * sizeof(double));
+  ShuffleBytes(chunk.data(), kCount, shuffled.data());
+  const double fraction = kTraceChunks.stored_entropy_fraction;
+  // Byte plane 0 (the lowest mantissa byte): judged over the whole chunk it
+  // would be deflated, over its data it is stored.
+  ASSERT_TRUE(PlaneWorthDeflating(shuffled.data(), kCount, fraction));
+  ASSERT_FALSE(PlaneWorthDeflating(shuffled.data(), filled, fraction));
+
+  ChunkCompressor compressor(kTraceChunks);
+  std::vector<unsigned char> out;
+  compressor.Compress(chunk.data(), kCount, filled, &out);
+  EXPECT_TRUE(SameBits(Inflated(out, kCount, true), chunk));
+  // Stored: the planes' data in full (the noise does not compress), and
+  // the padding in a few bytes a plane, not its 191 × 18 raw bytes.
+  std::size_t stored_planes = 0;
+  for (std::size_t j = 0; j < 8; ++j) {
+    stored_planes += PlaneWorthDeflating(shuffled.data() + j * kCount, filled, fraction) ? 0 : 1;
+  }
+  EXPECT_GE(stored_planes, 6u);
+  EXPECT_GT(out.size(), stored_planes * filled);
+  EXPECT_LT(out.size(), stored_planes * (filled + 100) + (8 - stored_planes) * kCount);
+
+  for (const std::size_t split : {kCount, std::size_t{0}, kWidth, filled}) {
+    for (const bool shuffle : {true, false}) {
+      ChunkSettings settings = kTraceChunks;
+      settings.shuffle = shuffle;
+      ChunkCompressor c(settings);
+      c.Compress(chunk.data(), kCount, split, &out);
+      EXPECT_TRUE(SameBits(Inflated(out, kCount, shuffle), chunk))
+          << "filled " << split << ", shuffle " << shuffle;
+    }
+  }
+  // All data: the same bytes as the three-argument Compress.
+  std::vector<unsigned char> whole;
+  compressor.Compress(chunk.data(), kCount, &whole);
+  compressor.Compress(chunk.data(), kCount, kCount, &out);
+  EXPECT_EQ(out, whole);
+  EXPECT_THROW(compressor.Compress(chunk.data(), kCount, kCount + 1, &out),
+               std::invalid_argument);
 }
 
 }  // namespace

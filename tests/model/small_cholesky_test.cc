@@ -2,6 +2,7 @@
 // factor) and against matrices of known eigenvalues (its decision).
 #include "stewart/model/small_cholesky.h"
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -39,6 +40,61 @@ TEST(SmallCholesky, FactorIsEigensOnRandomPositiveDefiniteMatrices) {
     // factors equal to ~1e-12 relative.
     EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm()) << k;
   }
+}
+
+// The factor by its definition, element by element in plain loops:
+// L(i, k) = (A(i, k) − Σ_{j<k} L(i, j) L(k, j)) / L(k, k) for i > k, j
+// ascending, L(k, k) = √(A(k, k) − Σ_{j<k} L(k, j)²).
+template <int N>
+Eigen::Matrix<double, N, N> ReferenceFactor(const Eigen::Matrix<double, N, N>& a) {
+  Eigen::Matrix<double, N, N> l = Eigen::Matrix<double, N, N>::Zero();
+  for (int k = 0; k < N; ++k) {
+    for (int i = k; i < N; ++i) {
+      double c = a(i, k);
+      for (int j = 0; j < k; ++j) c -= l(i, j) * l(k, j);
+      l(i, k) = c;
+    }
+    const double l_kk = std::sqrt(l(k, k));
+    for (int i = k + 1; i < N; ++i) l(i, k) /= l_kk;
+    l(k, k) = l_kk;
+  }
+  return l;
+}
+
+template <int N>
+void ExpectFactorIsTheDefinitionsBitForBit(std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.01, 10);
+  for (int k = 0; k < 50; ++k) {
+    Eigen::Matrix<double, N, 1> lambda;
+    for (int i = 0; i < N; ++i) lambda(i) = u(*rng);
+    Eigen::Matrix<double, N, N> a = WithEigenvalues<N>(lambda, rng);
+    a = (0.5 * (a + a.transpose())).eval();
+    Eigen::Matrix<double, N, N> l = a;
+    ASSERT_TRUE(FactorCholeskyInPlace(&l));
+    const Eigen::Matrix<double, N, N> expected = ReferenceFactor<N>(a);
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < N; ++i) {
+        if (i >= j) {
+          ASSERT_EQ(l(i, j), expected(i, j)) << "n " << N << ", matrix " << k << ", (" << i
+                                             << ", " << j << ")";
+        } else {
+          ASSERT_EQ(l(i, j), a(i, j)) << "the strict upper triangle is left as it was";
+        }
+      }
+    }
+  }
+}
+
+TEST(SmallCholesky, FactorIsItsDefinitionBitForBit) {
+  // Issue #16 rewrote the loops (whole columns, then compile-time tails):
+  // the same operations on every element of L in the same order, so the
+  // same bits, at every size the product factors.
+  std::mt19937_64 rng(5);
+  ExpectFactorIsTheDefinitionsBitForBit<1>(&rng);
+  ExpectFactorIsTheDefinitionsBitForBit<6>(&rng);
+  ExpectFactorIsTheDefinitionsBitForBit<9>(&rng);
+  ExpectFactorIsTheDefinitionsBitForBit<12>(&rng);
+  ExpectFactorIsTheDefinitionsBitForBit<18>(&rng);
 }
 
 TEST(SmallCholesky, DecidesPositiveDefinitenessByTheSmallestEigenvalue) {

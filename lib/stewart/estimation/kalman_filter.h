@@ -250,6 +250,18 @@ class ExtendedKalmanFilter {
   /// Replaces P. Throws std::invalid_argument unless finite, symmetric and
   /// positive semi-definite.
   void set_covariance(const StateMatrix& P) { P_ = CheckedCovariance(P, "covariance", false); }
+  /// Replaces x and P, P symmetrised ((P + Pᵀ)/2, P itself when exactly
+  /// symmetric) but neither tested for symmetry nor factorised: for a caller
+  /// whose P is positive semi-definite by construction and which checks the
+  /// definiteness of the covariance after every update. mh-ekf re-seeds its
+  /// force hypothesis this way every sample without a force (issue #16:
+  /// set_covariance's check was 12.8 k instructions a reset, 9.6 k a
+  /// sample). Throws std::invalid_argument if x or P is not finite.
+  void Restart(const StateVector& x, const StateMatrix& P) {
+    if (!P.allFinite()) throw std::invalid_argument("ExtendedKalmanFilter: covariance is not finite");
+    set_state(x);
+    P_ = 0.5 * (P + P.transpose());
+  }
   /// Replaces Q. Throws std::invalid_argument unless finite, symmetric and
   /// positive semi-definite (zero is allowed: a perfectly known model).
   void set_process_noise(const StateMatrix& Q) { Q_ = CheckedCovariance(Q, "process noise", false); }

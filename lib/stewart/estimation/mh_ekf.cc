@@ -199,10 +199,13 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     return m;
   }
 
-  void Reset(const HypothesisMoments& m) override {
-    ekf_.set_state(m.x);
-    ekf_.set_covariance(m.P);
-  }
+  // The seeds are positive semi-definite by construction: Augment's are
+  // T diag(P_χχ, σ_on² I, the point's variances) Tᵀ with T = [I G; 0 I]
+  // (or a copy of a filter's covariance), kImm's mixtures are sums of such
+  // with weights ≥ 0 and outer products; and UpdateFilter factors P⁺ after
+  // every update, stopping the run if it is not positive definite. So the
+  // reset does not factorise P again (ExtendedKalmanFilter::Restart).
+  void Reset(const HypothesisMoments& m) override { ekf_.Restart(m.x, m.P); }
 
   const PlatformEkf& filter() const { return ekf_; }
   const EstimatorUpdate& last_update() const { return last_update_; }

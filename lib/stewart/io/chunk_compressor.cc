@@ -258,11 +258,21 @@ std::size_t StoredSize(std::size_t size) { return size + 5 * (size / 65535 + 1);
 
 void ChunkCompressor::Compress(const double* values, std::size_t count,
                                std::vector<unsigned char>* out) {
+  Compress(values, count, count, out);
+}
+
+void ChunkCompressor::Compress(const double* values, std::size_t count, std::size_t filled,
+                               std::vector<unsigned char>* out) {
   constexpr std::size_t kSize = sizeof(double);
+  if (filled > count) throw std::invalid_argument("ChunkCompressor: filled > count");
   const std::size_t bytes = count * kSize;
   // Shuffled: eight byte planes of `count` bytes; otherwise one plane.
   const std::size_t planes = settings_.shuffle ? kSize : 1;
   const std::size_t plane_size = bytes / planes;
+  // The part of each plane its decision is taken on: the first `filled`
+  // elements' bytes (shuffled: the first `filled` bytes of each plane, the
+  // elements being in order; unshuffled: the first filled·8 bytes).
+  const std::size_t judged = settings_.shuffle ? filled : filled * kSize;
   const unsigned char* data = reinterpret_cast<const unsigned char*>(values);
   if (settings_.shuffle) {
     if (shuffled_.size() < bytes) shuffled_.resize(bytes);  // grows once
@@ -272,34 +282,46 @@ void ChunkCompressor::Compress(const double* values, std::size_t count,
   z_stream& z = stream_->z;
   // Room for every plane the larger of its two forms: zlib's bound for the
   // stream's settings plus a sync flush's empty stored block (5 bytes) and
-  // a margin, or stored blocks.
+  // a margin, or stored blocks followed by the deflated rest of the plane.
   constexpr std::size_t kHeader = 2;
   constexpr std::size_t kFinalBlock = 2;
   constexpr std::size_t kTrailer = 4;
-  const std::size_t deflated_room = deflateBound(&z, static_cast<uLong>(plane_size)) + 16;
-  out->resize(kHeader + planes * std::max(deflated_room, StoredSize(plane_size)) + kFinalBlock +
+  const auto deflated_room = [&z](std::size_t size) {
+    return deflateBound(&z, static_cast<uLong>(size)) + 16;
+  };
+  const std::size_t tail = plane_size - judged;
+  const std::size_t stored_room = StoredSize(judged) + (tail > 0 ? deflated_room(tail) : 0);
+  out->resize(kHeader + planes * std::max(deflated_room(plane_size), stored_room) + kFinalBlock +
               kTrailer);
   PutZlibHeader(settings_.window_bits, settings_.deflate_level, out->data());
   unsigned char* next = out->data() + kHeader;
-  for (std::size_t j = 0; j < planes && plane_size > 0; ++j) {
-    const unsigned char* plane = data + j * plane_size;
-    const bool last = j + 1 == planes;
-    if (!PlaneWorthDeflating(plane, plane_size, settings_.stored_entropy_fraction)) {
-      next = PutStoredBlocks(plane, plane_size, last, next);
-      continue;
-    }
-    // A fresh raw deflate stream for each deflated plane, ended on a byte
-    // boundary (a sync flush) or, for the last plane, as the final block.
+  unsigned char* const end = out->data() + out->size() - kTrailer;
+  // Deflates `size` bytes from `in` from a fresh raw deflate stream, ended on
+  // a byte boundary (a sync flush) or, when `last`, as the final block.
+  const auto deflate_piece = [&](const unsigned char* in, std::size_t size, bool last) {
     Check(deflateReset(&z), "deflateReset");
-    z.next_in = const_cast<unsigned char*>(plane);  // zlib does not write its input
-    z.avail_in = static_cast<uInt>(plane_size);
+    z.next_in = const_cast<unsigned char*>(in);  // zlib does not write its input
+    z.avail_in = static_cast<uInt>(size);
     z.next_out = next;
-    z.avail_out = static_cast<uInt>(deflated_room);
+    z.avail_out = static_cast<uInt>(end - next);
     const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
     if (z.avail_in != 0 || z.avail_out == 0 || rc != (last ? Z_STREAM_END : Z_OK)) {
       throw std::logic_error("deflate: output bound too small");
     }
     next = z.next_out;
+  };
+  for (std::size_t j = 0; j < planes && plane_size > 0; ++j) {
+    const unsigned char* plane = data + j * plane_size;
+    const bool last = j + 1 == planes;
+    if (PlaneWorthDeflating(plane, judged, settings_.stored_entropy_fraction)) {
+      deflate_piece(plane, plane_size, last);
+      continue;
+    }
+    // Stored, and the rest past the judged part (the padding of a run's
+    // last chunk: zeros, which deflate in a few instructions a match)
+    // deflated apart.
+    next = PutStoredBlocks(plane, judged, last && judged == plane_size, next);
+    if (tail > 0) deflate_piece(plane + judged, tail, last);
   }
   if (plane_size == 0) {  // no bytes: one empty final block (fixed codes, end of block)
     *next++ = 0x03;

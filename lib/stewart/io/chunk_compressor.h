@@ -85,6 +85,18 @@
 // same as 14, 15/4 11.6 k. The file is 0.01 % larger than before (the
 // seven experiments within ±0.15 %); the datasets are the same values.
 // The stream is no longer zlib's own byte for byte: a test inflates it.
+//
+// A run's last chunk, judged by its data (issue #16; the 8 s step, 8001
+// rows: 7 chunks and 833 rows padded with 191 rows of zeros). The padding
+// pulled the entropy of noisy planes under the threshold: mh-ekf's x̂ and
+// P_diag under H0 (f̂ = 0, its variance 0) went from about 6.6 to 6.3 bits
+// a byte, and were deflated at ~100 instructions a byte to 75 % of their
+// size. Now each plane is judged on its data alone, and a stored plane's
+// padding is deflated after it (zeros: a few bytes). mh-ekf: the trace's
+// compression 143.5 M → 120.5 M instructions a run (17.9 k → 15.1 k a
+// sample), the file 3.396 → 3.395 MB; ekf: 81.6 M → 81.2 M, the file 3.794
+// → 3.726 MB (the stored planes' padding no longer stored). The values are
+// the same.
 #pragma once
 
 #include <cstddef>
@@ -160,6 +172,14 @@ class ChunkCompressor {
   /// to the compressed size). Throws std::bad_alloc when zlib runs out of
   /// memory.
   void Compress(const double* values, std::size_t count, std::vector<unsigned char>* out);
+  /// The same, for a chunk whose first `filled` values (≤ count) are data
+  /// and the rest padding (a run's last chunk, zero-filled to the chunk's
+  /// rows): each plane is stored or deflated by the entropy of its data
+  /// alone, and the padding of a stored plane is deflated after it. Any
+  /// values decode the same; zeros past `filled` take a few bytes. Throws
+  /// std::invalid_argument if filled > count.
+  void Compress(const double* values, std::size_t count, std::size_t filled,
+                std::vector<unsigned char>* out);
 
  private:
   struct Stream;  // the zlib stream (zlib.h stays in the .cc)

@@ -95,7 +95,7 @@ void RunWriter::State::Compress() {
     const std::size_t filled = static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
     std::fill(c.buffer.begin() + static_cast<std::ptrdiff_t>(filled),
               c.buffer.begin() + static_cast<std::ptrdiff_t>(values), 0.0);
-    compressor->Compress(c.buffer.data(), values, &c.compressed);
+    compressor->Compress(c.buffer.data(), values, filled, &c.compressed);
   }
   compressed = true;
 }

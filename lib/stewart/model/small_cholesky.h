@@ -15,31 +15,48 @@
 
 namespace stewart {
 
+namespace internal {
+
+// Column k of L and the columns after it, each over its rows k … n − 1
+// only, a fixed-size tail of m = n − k rows (FactorCholeskyInPlace).
+template <int n, int k>
+bool FactorCholeskyColumns(Eigen::Matrix<double, n, n>& L) {
+  if constexpr (k == n) {
+    return true;
+  } else {
+    constexpr int m = n - k;
+    Eigen::Matrix<double, m, 1> column = L.col(k).template tail<m>();
+    for (int j = 0; j < k; ++j) column -= L.col(j).template tail<m>() * L(k, j);
+    const double pivot = column(0);
+    if (!(pivot > 0.0)) return false;
+    const double l_kk = std::sqrt(pivot);
+    column /= l_kk;
+    column(0) = l_kk;
+    L.col(k).template tail<m>() = column;
+    return FactorCholeskyColumns<n, k + 1>(L);
+  }
+}
+
+}  // namespace internal
+
 /// Replaces the lower triangle of *A (n × n, symmetric; only its lower
 /// triangle is read) by the factor L of A = LLᵀ; the strict upper triangle
-/// is overwritten by intermediate values (read the result as the
-/// lower-triangular L). Left-looking, column by column: column k of L is
+/// is left as it was (read the result as the lower-triangular L).
+/// Left-looking, column by column: column k of L is
 /// (A(k:n, k) − Σ_{j<k} L(k:n, j) L(k, j)) / L(k, k), j ascending, each
-/// term an operation on a whole fixed-size column (the rows above k are
-/// computed and discarded: fewer instructions than the variable-length
-/// segments, 6.2 k against 6.9 k at n = 18, 2.1 k against 2.8 k at 12;
-/// Eigen's LLT 9.8 k). Returns false, *A then partially overwritten, when a
+/// term an operation on the column's rows k … n − 1 as a segment whose
+/// length is known at compile time (one instantiation a column). Issue #16
+/// (callgrind, instructions a factorisation): whole fixed-size columns,
+/// rows above k computed and discarded, 6.2 k at n = 18 and 2.1 k at 12;
+/// run-time-length segments 6.9 k and 2.8 k; Eigen's LLT 9.8 k at 18; these
+/// tails: see the commit that introduced them. Each element of L takes the
+/// same operations in the same order in all three, so the factor is the
+/// same bit for bit. Returns false, *A then partially overwritten, when a
 /// pivot is not > 0 (A not positive definite, or NaN): the verdict of
 /// Eigen::LLT's info() for finite A.
 template <int n>
 bool FactorCholeskyInPlace(Eigen::Matrix<double, n, n>* A) {
-  Eigen::Matrix<double, n, n>& L = *A;
-  for (int k = 0; k < n; ++k) {
-    Eigen::Matrix<double, n, 1> column = L.col(k);
-    for (int j = 0; j < k; ++j) column -= L.col(j) * L(k, j);
-    const double pivot = column(k);
-    if (!(pivot > 0.0)) return false;
-    const double l_kk = std::sqrt(pivot);
-    column /= l_kk;
-    column(k) = l_kk;
-    L.col(k) = column;
-  }
-  return true;
+  return internal::FactorCholeskyColumns<n, 0>(*A);
 }
 
 /// eᵀ(LLᵀ)⁻¹e = |z|² with Lz = e (forward substitution only), for the lower
