@@ -34,11 +34,11 @@ bool WorthDeflating(const std::vector<unsigned char>& plane) {
 
 TEST(ChunkCompressor, SettingsAreTodays) {
   // The bytes of every trace depend on these; issue #16 chose them by the
-  // measurements in chunk_compressor.h (the fraction was 0.90).
+  // measurements in chunk_compressor.h (the fraction was 0.90, then 0.80).
   EXPECT_TRUE(kTraceChunks.shuffle);
   EXPECT_EQ(kTraceChunks.deflate_level, 1);
   EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
-  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.80);
+  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.70);
   EXPECT_EQ(kTraceChunks.window_bits, 14);
   EXPECT_EQ(kTraceChunks.mem_level, 6);
   EXPECT_EQ(kTraceChunks.threads, 1);
@@ -46,7 +46,7 @@ TEST(ChunkCompressor, SettingsAreTodays) {
 
 TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
   // k equally frequent values: log2 k bits a byte. The largest k below the
-  // threshold (0.8 · 8 = 6.4 bits: k = 84) is deflated, the next stored.
+  // threshold (0.7 · 8 = 5.6 bits: k = 48) is deflated, the next stored.
   const double threshold_bits = 8 * kTraceChunks.stored_entropy_fraction;
   int below = static_cast<int>(std::floor(std::exp2(threshold_bits)));
   if (std::log2(below) >= threshold_bits) --below;  // an exact power of two
@@ -330,31 +330,27 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 TEST(ChunkCompressor, PaddingIsJudgedApartAndInflatesBack) {
   // A run's last chunk: `filled` values of data, zeros to the chunk's rows.
   // Each plane is stored or deflated by its data alone; a stored plane's
-  // padding is deflated after it. Noise padded with a fifth of zeros: its
-  // planes' entropy over the whole chunk falls under the threshold (about
-  // 6.3 of 8 bits with 18 columns of which 3 are zero, as mh-ekf's x̂ under
-  // H0's f̂ = 0), over the data alone it does not. The stream inflates to the chunk
-  // bit for bit, for every split (none padded, all padded, one row), with
-  // the shuffle and without.
+  // padding is deflated after it. Random bits in half of the rows: judged
+  // over the whole chunk (about 5 bits a byte) a plane would be deflated at
+  // any threshold above 0.63 · 8 bits, over its data (8 bits) it is stored.
+  // The stream inflates to the chunk bit for bit, for every split (none
+  // padded, all padded, one row), with the shuffle and without.
   std::mt19937_64 rng(23);
   constexpr std::size_t kWidth = 18;
   constexpr std::size_t kRows = 1024;
   constexpr std::size_t kCount = kRows * kWidth;
   std::vector<double> chunk(kCount, 0.0);
-  const std::size_t filled_rows = 833;  // the 8 s step: 8001 rows = 7 × 1024 + 833
-  for (std::size_t r = 0; r < filled_rows; ++r) {
-    for (std::size_t c = 0; c < kWidth; ++c) {  // 15 noisy columns; f̂'s 12 … 14 zero
-      if (c >= 12 && c < 15) continue;
-      const std::uint64_t bits = rng();
-      std::memcpy(&chunk[r * kWidth + c], &bits, sizeof(double));
-    }
+  const std::size_t filled_rows = kRows / 2;
+  for (std::size_t i = 0; i < filled_rows * kWidth; ++i) {
+    const std::uint64_t bits = rng();
+    std::memcpy(&chunk[i], &bits, sizeof(double));
   }
   const std::size_t filled = filled_rows * kWidth;
   std::vector<unsigned char> shuffled(kCount * sizeof(double));
   ShuffleBytes(chunk.data(), kCount, shuffled.data());
   const double fraction = kTraceChunks.stored_entropy_fraction;
-  // Byte plane 0 (the lowest mantissa byte): judged over the whole chunk it
-  // would be deflated, over its data it is stored.
+  // Byte plane 0 (the lowest mantissa byte, like the others): judged over
+  // the whole chunk it would be deflated, over its data it is stored.
   ASSERT_TRUE(PlaneWorthDeflating(shuffled.data(), kCount, fraction));
   ASSERT_FALSE(PlaneWorthDeflating(shuffled.data(), filled, fraction));
 
@@ -363,12 +359,12 @@ TEST(ChunkCompressor, PaddingIsJudgedApartAndInflatesBack) {
   compressor.Compress(chunk.data(), kCount, filled, &out);
   EXPECT_TRUE(SameBits(Inflated(out, kCount, true), chunk));
   // Stored: the planes' data in full (the noise does not compress), and
-  // the padding in a few bytes a plane, not its 191 × 18 raw bytes.
+  // the padding in a few bytes a plane, not its 512 × 18 raw bytes.
   std::size_t stored_planes = 0;
   for (std::size_t j = 0; j < 8; ++j) {
     stored_planes += PlaneWorthDeflating(shuffled.data() + j * kCount, filled, fraction) ? 0 : 1;
   }
-  EXPECT_GE(stored_planes, 6u);
+  EXPECT_EQ(stored_planes, 8u);
   EXPECT_GT(out.size(), stored_planes * filled);
   EXPECT_LT(out.size(), stored_planes * (filled + 100) + (8 - stored_planes) * kCount);
 

@@ -21,7 +21,7 @@
 // the fraction 0.90, against HDF5's pipeline: the whole process 2.30 → 1.93
 // G instructions, BDF, for a file 3 % larger than level 4's).
 //
-// That fraction was 0.90 and is 0.80 (issue #16: the trace at most 15 % of
+// That fraction was 0.90, then 0.80 (issue #16: the trace at most 15 % of
 // a traced run). Per sample: the whole process 215.1 k → 206.8 k
 // instructions, the trace (traced − untraced process) 36.6 k → 28.2 k, of
 // which zlib's deflate 23.9 k → 16.7 k; the trace's share of the run 17.0 %
@@ -97,6 +97,19 @@
 // sample), the file 3.396 → 3.395 MB; ekf: 81.6 M → 81.2 M, the file 3.794
 // → 3.726 MB (the stored planes' padding no longer stored). The values are
 // the same.
+//
+// The fraction 0.80 → 0.70 (issue #16; the same run, after the change
+// above; callgrind, instructions a sample): a plane is deflated only when
+// its order-0 entropy promises 30 % (was 20 %); planes of 5.6 to 6.4 bits
+// deflated to ~75 % at the highest cost a byte (few matches, mostly
+// literals), e.g. mh-ekf's x̂ byte plane 6 under H0. ekf: the trace 9.5 k →
+// 8.3 k, the process 121.0 k → 119.5 k; mh-ekf: the trace 14.8 k → 10.8 k,
+// the process 183.4 k → 179.7 k. Files: the 8 s step 3.726 → 3.798 MB
+// (ekf), 3.395 → 3.516 MB (mh-ekf); the eight experiments 74.7 → 77.6 MB
+// (+3.9 %; still 30 % under the raw float64). Time (25 interleaved runs on
+// a noisy host, medians of paired ratios, this and the commit's other
+// changes against the last): trace share 12.1 % → 10.5 %, mh-ekf / ekf
+// 1.62 → 1.44.
 #pragma once
 
 #include <cstddef>
@@ -120,7 +133,7 @@ struct ChunkSettings {
   /// A byte plane (all of a chunk without shuffle) whose order-0 entropy is
   /// at least this fraction of 8 bits a byte is stored (level 0), not
   /// deflated (measurements above).
-  double stored_entropy_fraction = 0.80;
+  double stored_entropy_fraction = 0.70;
   /// zlib's window (2^window_bits bytes, 8 … 15) and hash size (memLevel,
   /// 2^(mem_level + 7) heads): a 16 KiB window, larger than a plane of a
   /// chunk, and 8192 heads, not zlib's 32 KiB and 32768 (measurements
