@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -171,6 +172,70 @@ struct Drive {
     return u;
   }
 };
+
+TEST(MhEkf, SharedNoForcePredictionIsTheFullOneBitForBit) {
+  // H1 takes H0's no-force prediction (ZeroForcePrediction) when its inputs
+  // match: χ⁻ and Φ equal PlatformFilterModel's own (== on every entry:
+  // the same bits, up to the sign of an exact zero), at random states near
+  // home, with 1 and 2 RK4 substeps; any other input (u, Δt, f ≠ 0, the
+  // point) falls back to the full computation. A planted χ⁻ in the store
+  // shows that a match is taken from it.
+  const PlatformModel model{PlatformParameters{}};
+  const Vector6d u0 = CalcOperatingPoint(model).u0;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (const int substeps : {1, 2}) {
+    auto shared = std::make_shared<ZeroForcePrediction>();
+    MotionFilterModel h0(model, substeps);
+    h0.set_shared_prediction(shared);
+    PlatformFilterModel full(model, substeps);
+    PlatformFilterModel h1(model, substeps);
+    h1.set_shared_prediction(shared);
+    for (int k = 0; k < 50; ++k) {
+      Vector18d x = Vector18d::Zero();
+      x.head<6>() = model.home();
+      for (int i = 0; i < 12; ++i) x(i) += 0.02 * d(rng);
+      x.segment<3>(state::kPoint) = Vector3d(0.1 * d(rng), 0.1 * d(rng), 0.02 * d(rng));
+      Vector6d u = u0;
+      for (int i = 0; i < 6; ++i) u(i) += 5 * d(rng);
+      const double dt = 1e-3;
+      shared->next_point = x.segment<3>(state::kPoint);
+      Matrix12d Phi0;
+      const Vector12d chi_end = h0.Predict(x.head<12>(), u, dt, &Phi0);
+      Matrix18d Phi_full, Phi_shared;
+      const Vector18d x_full = full.Predict(x, u, dt, &Phi_full);
+      ASSERT_TRUE(shared->Matches(x, u, dt, substeps));
+      EXPECT_TRUE(h1.Predict(x, u, dt, &Phi_shared) == x_full) << k;
+      EXPECT_TRUE(Phi_shared == Phi_full) << k;
+      EXPECT_TRUE(x_full.head<12>() == chi_end) << k;
+      EXPECT_TRUE((Phi_full.topLeftCorner<12, 12>() == Phi0)) << k;
+      // Other inputs: not a match, the full computation.
+      Vector18d x_f = x;
+      x_f(state::kForce + 1) = 0.5;
+      Vector18d x_r = x;
+      x_r(state::kPoint) += 1e-3;
+      Vector6d u_other = u;
+      u_other(2) += 1e-9;
+      for (const auto& [xi, ui, dti] : {std::tuple(x_f, u, dt), std::tuple(x_r, u, dt),
+                                        std::tuple(x, u_other, dt), std::tuple(x, u, 2 * dt)}) {
+        EXPECT_FALSE(shared->Matches(xi, ui, dti, substeps));
+        Matrix18d Phi_a, Phi_b;
+        EXPECT_TRUE(h1.Predict(xi, ui, dti, &Phi_a) == full.Predict(xi, ui, dti, &Phi_b)) << k;
+        EXPECT_TRUE(Phi_a == Phi_b) << k;
+      }
+    }
+    // A match reads the store: a planted χ⁻ comes out.
+    Vector18d x = Vector18d::Zero();
+    x.head<6>() = model.home();
+    shared->next_point = Vector3d(0.1, 0, 0);
+    x.segment<3>(state::kPoint) = shared->next_point;
+    Matrix12d Phi0;
+    h0.Predict(x.head<12>(), u0, 1e-3, &Phi0);
+    shared->chi_end(0) += 1.0;
+    Matrix18d Phi;
+    EXPECT_EQ(h1.Predict(x, u0, 1e-3, &Phi)(0), shared->chi_end(0));
+  }
+}
 
 TEST(MhEkf, NoForceHypothesisEqualsTheEkfMotionBlockWithZeroForce) {
   const Drive drive;

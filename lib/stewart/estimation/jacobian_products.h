@@ -48,45 +48,56 @@ Eigen::Matrix<double, 12, n> MotionJacobianTimes(const Matrix12d& M,
   return out;
 }
 
-/// A M (12 × n) for any A (12 × 12) and M (12 × n, n = 12 or 18) with the
-/// structure above: column j of the product sums A's columns over the
-/// non-zero rows of M's column j only.
+/// Column j of A M for any A (12 × 12) and M (12 × n, n = 12 or 18) with the
+/// structure above: A's columns summed over the non-zero rows of M's column
+/// j only.
+template <int n>
+Vector12d TimesMotionJacobianColumn(const Matrix12d& A, const Eigen::Matrix<double, 12, n>& M,
+                                    int j) {
+  static_assert(n == 12 || n == 18, "M is ∂χ̇/∂χ Δt (12 columns) or ∂χ̇/∂x Δt (18)");
+  const auto sum_rows = [&](int first, int last, Vector12d* column) {
+    for (int k = first; k < last; ++k) *column += A.col(k) * M(k, j);
+  };
+  Vector12d column;
+  switch (j / 3) {
+    case 0:  // t
+    case 4:  // f: rows ẗ, ω̇
+      column = A.col(6) * M(6, j);
+      sum_rows(7, 12, &column);
+      break;
+    case 1:  // θ: rows θ̇, ẗ, ω̇
+      column = A.col(3) * M(3, j);
+      sum_rows(4, 12, &column);
+      break;
+    case 2:  // ṫ: its row of ṫ
+      column = A.col(j - 6) * M(j - 6, j);
+      break;
+    case 3:  // ω: rows θ̇, ω̇
+      column = A.col(3) * M(3, j);
+      sum_rows(4, 6, &column);
+      sum_rows(9, 12, &column);
+      break;
+    default:  // r: rows ω̇
+      column = A.col(9) * M(9, j);
+      sum_rows(10, 12, &column);
+      break;
+  }
+  return column;
+}
+
+/// A M (12 × n), column by column (TimesMotionJacobianColumn).
 template <int n>
 Eigen::Matrix<double, 12, n> TimesMotionJacobian(const Matrix12d& A,
                                                  const Eigen::Matrix<double, 12, n>& M) {
-  static_assert(n == 12 || n == 18, "M is ∂χ̇/∂χ Δt (12 columns) or ∂χ̇/∂x Δt (18)");
   Eigen::Matrix<double, 12, n> out;
-  const auto sum_rows = [&](int j, int first, int last, Vector12d* column) {
-    for (int k = first; k < last; ++k) *column += A.col(k) * M(k, j);
-  };
-  for (int j = 0; j < n; ++j) {
-    Vector12d column;
-    switch (j / 3) {
-      case 0:  // t
-      case 4:  // f: rows ẗ, ω̇
-        column = A.col(6) * M(6, j);
-        sum_rows(j, 7, 12, &column);
-        break;
-      case 1:  // θ: rows θ̇, ẗ, ω̇
-        column = A.col(3) * M(3, j);
-        sum_rows(j, 4, 12, &column);
-        break;
-      case 2:  // ṫ: its row of ṫ
-        column = A.col(j - 6) * M(j - 6, j);
-        break;
-      case 3:  // ω: rows θ̇, ω̇
-        column = A.col(3) * M(3, j);
-        sum_rows(j, 4, 6, &column);
-        sum_rows(j, 9, 12, &column);
-        break;
-      default:  // r: rows ω̇
-        column = A.col(9) * M(9, j);
-        sum_rows(j, 10, 12, &column);
-        break;
-    }
-    out.col(j) = column;
-  }
+  for (int j = 0; j < n; ++j) out.col(j) = TimesMotionJacobianColumn(A, M, j);
   return out;
+}
+
+/// I + M₁₁/2 + M₁₁²/6, as I + M₁₁ (I/2 + M₁₁/6), for M₁₁ = ∂χ̇/∂χ Δt.
+inline Matrix12d MotionSeries(const Matrix12d& M11) {
+  const Matrix12d I = Matrix12d::Identity();
+  return I + MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
 }
 
 /// (I + M₁₁/2 + M₁₁²/6) M (12 × n), M₁₁ = M's left 12 columns: the series
@@ -94,10 +105,7 @@ Eigen::Matrix<double, 12, n> TimesMotionJacobian(const Matrix12d& A,
 /// (M = M₁ of the 18-state filter, or M₁₁ itself for the 12-state one).
 template <int n>
 Eigen::Matrix<double, 12, n> SeriesTimesMotionJacobian(const Eigen::Matrix<double, 12, n>& M) {
-  const Matrix12d M11 = M.template leftCols<12>();
-  const Matrix12d I = Matrix12d::Identity();
-  const Matrix12d series = I + MotionJacobianTimes(M11, Matrix12d(0.5 * I + M11 / 6.0));
-  return TimesMotionJacobian(series, M);
+  return TimesMotionJacobian(MotionSeries(M.template leftCols<12>()), M);
 }
 
 }  // namespace internal

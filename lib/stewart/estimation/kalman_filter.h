@@ -212,6 +212,9 @@ class ExtendedKalmanFilter {
   /// Measurement-noise covariance R.
   const MeasMatrix& measurement_noise() const { return R_; }
   const Model& model() const { return model_; }
+  /// The model, to configure what does not change its equations (mh-ekf's
+  /// shared predictions).
+  Model& mutable_model() { return model_; }
 
   /// Whether Predict takes the reduced product ΦPΦᵀ for this Φ: the model
   /// declares kConstantStates = c > 0 and Φ's last c rows are exactly [0 I].

@@ -205,7 +205,17 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   // with weights ≥ 0 and outer products; and UpdateFilter factors P⁺ after
   // every update, stopping the run if it is not positive definite. So the
   // reset does not factorise P again (ExtendedKalmanFilter::Restart).
-  void Reset(const HypothesisMoments& m) override { ekf_.Restart(m.x, m.P); }
+  void Reset(const HypothesisMoments& m) override {
+    ekf_.Restart(m.x, m.P);
+    if (shared_ != nullptr) shared_->next_point = m.x.segment<3>(state::kPoint);
+  }
+
+  /// H0's predictions for this hypothesis's, when re-seeded without a
+  /// force (ZeroForcePrediction).
+  void ShareZeroForcePrediction(std::shared_ptr<ZeroForcePrediction> shared) {
+    shared_ = shared;
+    ekf_.mutable_model().set_shared_prediction(std::move(shared));
+  }
 
   const PlatformEkf& filter() const { return ekf_; }
   const EstimatorUpdate& last_update() const { return last_update_; }
@@ -217,6 +227,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   Vector3d last_point_;
   Vector6d last_u_;
   EstimatorUpdate last_update_;
+  std::shared_ptr<ZeroForcePrediction> shared_;
 };
 
 double SwitchProbability(const char* field, double rate, double dt) {
@@ -236,9 +247,12 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
   const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
   auto motion = MakeMotionEkf(model, estimator, sensors);
   if (initial_motion != nullptr) motion.set_state(*initial_motion);
+  auto shared = std::make_shared<ZeroForcePrediction>();
+  motion.mutable_model().set_shared_prediction(shared);
   auto h0 = std::make_unique<NoForceHypothesis>(std::move(motion), model, estimator.mh.onset_lag);
   auto h1 = std::make_unique<ForceHypothesis>(MakePlatformEkf(model, estimator, sensors, y0),
                                               estimator, sensors, y0);
+  h1->ShareZeroForcePrediction(shared);
   h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
   std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
   bank.push_back(std::move(h0));
@@ -269,14 +283,19 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
   auto derivative = [&](const Vector12d& chi) {
     return CalcStateDerivative(model_, chi, u, Vector3d::Zero(), Vector3d::Zero());
   };
+  Matrix12x18d M;
+  Matrix12d series, series_M11;
   if (Phi != nullptr) {
-    const Matrix12d M11 =
-        CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), Vector3d::Zero())
-            .leftCols<kMotion>() *
-        dt;
+    // ∂χ̇/∂x at f = 0 and r = H1's point when shared (its columns of χ do not
+    // depend on r at f = 0: ZeroForcePrediction), else r = 0.
+    const Vector3d r = shared_ != nullptr ? shared_->next_point : Vector3d::Zero();
+    M = CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), r) * dt;
     // The series of PlatformFilterModel::Predict with M = M₁₁ (jacobian_products.h).
+    const Matrix12d M11 = M.leftCols<kMotion>();
+    series = internal::MotionSeries(M11);
+    series_M11 = internal::TimesMotionJacobian(series, M11);
     Phi->setIdentity();
-    *Phi += internal::SeriesTimesMotionJacobian(M11);
+    *Phi += series_M11;
   }
   const double h = dt / substeps_;
   Vector12d x_end = x;
@@ -286,6 +305,19 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
     const Vector12d k3 = derivative(x_end + 0.5 * h * k2);
     const Vector12d k4 = derivative(x_end + h * k3);
     x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  if (Phi != nullptr && shared_ != nullptr) {
+    ZeroForcePrediction& share = *shared_;
+    share.chi = x;
+    share.u = u;
+    share.dt = dt;
+    share.substeps = substeps_;
+    share.point = share.next_point;
+    share.chi_end = x_end;
+    share.M = M;
+    share.series = series;
+    share.series_M11 = series_M11;
+    share.valid = true;
   }
   return x_end;
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "stewart/estimation/estimator.h"
 #include "stewart/estimation/multiple_model.h"
@@ -34,10 +35,16 @@ class MotionFilterModel {
   Vector12d Predict(const Vector12d& x, const Vector6d& u, double dt, Matrix12d* Phi) const;
   /// l(q) (6, m) and H = [∂l/∂q 0].
   Vector6d Measure(const Vector12d& x, Matrix6x12d* H) const;
+  /// Stores each prediction with Φ in `shared` for H1 (ZeroForcePrediction;
+  /// ∂χ̇/∂x then evaluated at its next_point, which leaves ∂χ̇/∂χ as it is).
+  void set_shared_prediction(std::shared_ptr<ZeroForcePrediction> shared) {
+    shared_ = std::move(shared);
+  }
 
  private:
   PlatformModel model_;
   int substeps_;
+  std::shared_ptr<ZeroForcePrediction> shared_;
 };
 
 using MotionEkf = ExtendedKalmanFilter<MotionFilterModel>;
