@@ -64,6 +64,29 @@ TEST(AngularVelocityMap, MatchesFiniteDifferenceOfRotation) {
   }
 }
 
+TEST(LegLengthsAndJacobian, AreTheSeparateFunctionsBitForBit) {
+  // One evaluation of the legs for l(q) and ∂l/∂q (the filters' measurement
+  // model), the same bits as CalcLegLengths and as Bᵀ diag(I, E) from
+  // CalcInputMatrix, at random poses.
+  const PlatformModel model;
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (int k = 0; k < 100; ++k) {
+    Vector6d q = model.home();
+    for (int i = 0; i < 3; ++i) q(i) += 0.1 * d(rng);
+    for (int i = 3; i < 6; ++i) q(i) += 0.3 * d(rng);
+    Matrix6d J;
+    const Vector6d l = CalcLegLengthsAndJacobian(model, q, &J);
+    EXPECT_TRUE(l == CalcLegLengths(model, q)) << k;
+    // ∂l/∂q = Bᵀ diag(I, E(θ)), written out here from B(q) and E(θ).
+    const Matrix6d Bt = CalcInputMatrix(model, q).transpose();
+    Matrix6d expected = Bt;
+    expected.rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap<double>(q.tail<3>());
+    EXPECT_TRUE(J == expected) << k;
+    EXPECT_TRUE(CalcLegLengthJacobian(model, q) == expected) << k;
+  }
+}
+
 TEST(InputMatrix, TransposeMapsTwistToLegLengthRate) {
   const PlatformModel model;
   std::mt19937 gen(3);

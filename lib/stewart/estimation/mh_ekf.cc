@@ -323,11 +323,12 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
 }
 
 Vector6d MotionFilterModel::Measure(const Vector12d& x, Matrix6x12d* H) const {
-  if (H != nullptr) {
-    H->setZero();
-    H->leftCols<6>() = CalcLegLengthJacobian(model_, x.head<6>());
-  }
-  return CalcLegLengths(model_, x.head<6>());
+  if (H == nullptr) return CalcLegLengths(model_, x.head<6>());
+  Matrix6d J_l;
+  const Vector6d l = CalcLegLengthsAndJacobian(model_, x.head<6>(), &J_l);
+  H->setZero();
+  H->leftCols<6>() = J_l;
+  return l;
 }
 
 MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& estimator,

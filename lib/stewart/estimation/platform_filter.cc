@@ -154,8 +154,7 @@ bool ZeroForcePrediction::Matches(const Vector18d& x, const Vector6d& u_in, doub
 }
 
 Vector9d PlatformFilterModel::Measure(const Vector18d& x, Matrix9x18d* H) const {
-  if (H != nullptr) *H = CalcMeasurementJacobian(model_, x);
-  Vector9d y = CalcMeasurement(model_, x);
+  Vector9d y = H != nullptr ? CalcMeasurementAndJacobian(model_, x, H) : CalcMeasurement(model_, x);
   if (!all_axes_) {
     for (int a = 0; a < 3; ++a) {
       if (point_axes_[a]) continue;

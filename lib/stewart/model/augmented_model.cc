@@ -131,10 +131,21 @@ Vector9d CalcMeasurement(const PlatformModel& model, const Vector18d& x) {
 }
 
 Matrix9x18d CalcMeasurementJacobian(const PlatformModel& model, const Vector18d& x) {
-  Matrix9x18d H = Matrix9x18d::Zero();
-  H.block<6, 6>(measurement::kLegLengths, state::kPose) = CalcLegLengthJacobian(model, x.head<6>());
-  H.block<3, 3>(measurement::kPoint, state::kPoint).setIdentity();
+  Matrix9x18d H;
+  CalcMeasurementAndJacobian(model, x, &H);
   return H;
+}
+
+Vector9d CalcMeasurementAndJacobian(const PlatformModel& model, const Vector18d& x,
+                                    Matrix9x18d* H) {
+  Matrix6d J_l;
+  Vector9d y;
+  y.segment<6>(measurement::kLegLengths) = CalcLegLengthsAndJacobian(model, x.head<6>(), &J_l);
+  y.segment<3>(measurement::kPoint) = x.segment<3>(state::kPoint);
+  H->setZero();
+  H->block<6, 6>(measurement::kLegLengths, state::kPose) = J_l;
+  H->block<3, 3>(measurement::kPoint, state::kPoint).setIdentity();
+  return y;
 }
 
 PlantJacobians CalcAutoDiffJ_chidot_chi_u(const PlatformModel& model, const Vector12d& chi,

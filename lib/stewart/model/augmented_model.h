@@ -43,6 +43,11 @@ Vector9d CalcMeasurement(const PlatformModel& model, const Vector18d& x);
 /// H = ∂h/∂x (9×18): [J_l_q 0 0 0; 0 0 0 I₃] (paper eq 37 with erratum 7).
 Matrix9x18d CalcMeasurementJacobian(const PlatformModel& model, const Vector18d& x);
 
+/// CalcMeasurement, and CalcMeasurementJacobian into *H, from one evaluation
+/// of the legs (CalcLegLengthsAndJacobian): the same values, bit for bit.
+Vector9d CalcMeasurementAndJacobian(const PlatformModel& model, const Vector18d& x,
+                                    Matrix9x18d* H);
+
 /// Jacobians of the plant dynamics χ̇ = f(χ, u, f, r) at a point, named A and
 /// D as in the paper's linearisation χ̇ ≈ A δχ + D δu (eq 21).
 struct PlantJacobians {

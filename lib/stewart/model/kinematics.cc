@@ -63,11 +63,18 @@ Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q) {
 }
 
 Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q) {
-  const AngleCosSin<double> c = CalcAngleCosSin<double>(q.tail<3>());  // R and E share them
-  const Matrix6d Bt = CalcInputMatrix(CalcLegRows(model, CalcRotation(c), q.head<3>())).transpose();
-  Matrix6d J = Bt;
-  J.rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap(c);
+  Matrix6d J;
+  CalcLegLengthsAndJacobian(model, q, &J);
   return J;
+}
+
+Vector6d CalcLegLengthsAndJacobian(const PlatformModel& model, const Vector6d& q, Matrix6d* J) {
+  const AngleCosSin<double> c = CalcAngleCosSin<double>(q.tail<3>());  // R and E share them
+  const LegRows legs = CalcLegRows(model, CalcRotation(c), q.head<3>());
+  const Matrix6d Bt = CalcInputMatrix(legs).transpose();
+  *J = Bt;
+  J->rightCols<3>() = Bt.rightCols<3>() * CalcAngularVelocityMap(c);
+  return legs.length;
 }
 
 ForwardKinematicsResult SolveForwardKinematics(const PlatformModel& model, const Vector6d& lengths,

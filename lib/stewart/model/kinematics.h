@@ -161,6 +161,11 @@ Matrix6d CalcInputMatrix(const PlatformModel& model, const Vector6d& q);
 /// (doc/model.md erratum 7). Bᵀ alone maps the twist [ṫ; ω] to l̇.
 Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q);
 
+/// CalcLegLengths and (into *J) CalcLegLengthJacobian from one evaluation of
+/// the rotation and the legs: the same values, bit for bit (the filters'
+/// measurement model; issue #16).
+Vector6d CalcLegLengthsAndJacobian(const PlatformModel& model, const Vector6d& q, Matrix6d* J);
+
 /// Options of the forward-kinematics Newton solver.
 struct ForwardKinematicsOptions {
   int max_iterations = 50;
