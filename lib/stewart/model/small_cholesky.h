@@ -49,7 +49,8 @@ bool FactorCholeskyColumns(Eigen::Matrix<double, n, n>& L) {
 /// (callgrind, instructions a factorisation): whole fixed-size columns,
 /// rows above k computed and discarded, 6.2 k at n = 18 and 2.1 k at 12;
 /// run-time-length segments 6.9 k and 2.8 k; Eigen's LLT 9.8 k at 18; these
-/// tails: see the commit that introduced them. Each element of L takes the
+/// tails 3.2 k at 18 (the ekf's check of P⁺, 25.3 M over 8001 samples of
+/// the 8 s step; at 12 they are inlined). Each element of L takes the
 /// same operations in the same order in all three, so the factor is the
 /// same bit for bit. Returns false, *A then partially overwritten, when a
 /// pivot is not > 0 (A not positive definite, or NaN): the verdict of
