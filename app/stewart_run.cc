@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "stewart/experiment/analysis_report.h"
+#include "stewart/experiment/consistency_warning.h"
 #include "stewart/experiment/export_csv.h"
 #include "stewart/experiment/merge.h"
 #include "stewart/experiment/runner.h"
@@ -137,6 +138,9 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
     ++failed;
   }
   if (!args.quiet) {
+    if (const auto warning = stewart::InconsistencyWarning(outcome.runs)) {
+      std::cerr << "stewart-run: warning: " << *warning << "\n";
+    }
     std::cout << "wrote " << args.output;
     if (failed > 0) std::cout << " (" << failed << " of " << Count(outcome.runs.size(), "run") << " failed)";
     if (shard && outcome.runs.empty()) {

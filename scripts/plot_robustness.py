@@ -4,8 +4,9 @@ against each parameter (mass error, encoder resolution, delay, actuator lag).
 
 Usage: scripts/plot_robustness.py DIR -o OUT.png
 DIR holds mass-error.h5, encoder-resolution.h5, sensor-delay.h5 and
-actuator-lag.h5 (scripts/sweeps). Failed runs are drawn as red crosses at
-the top of each panel.
+actuator-lag.h5 (scripts/sweeps). A sweep of several runs (the filter told
+and not told about its sensors) draws one line per run. Failed runs are
+drawn as red crosses at the top of each panel.
 """
 import argparse
 import os
@@ -39,12 +40,18 @@ def main():
         if logx:
             x = np.where(x > 0, x, np.nan)  # 0 (ideal) cannot sit on a log axis
         ok = s["status_ok"] == 1
+        runs = [r.decode() if isinstance(r, bytes) else str(r) for r in s["run"]]
+        names = list(dict.fromkeys(runs))
         for i, (metric, ylabel) in enumerate(METRICS):
             ax = axes[i, j]
-            ax.plot(x[ok], s[metric][ok], "o-")
+            for name in names:
+                mine = np.array([r == name for r in runs]) & ok
+                ax.plot(x[mine], s[metric][mine], "o-",
+                        label=("filter " + name.replace("-", " ")) if len(names) > 1 else None)
             if (~ok).any():
                 top = np.nanmax(s[metric][ok]) if ok.any() else 1.0
                 ax.plot(x[~ok], np.full((~ok).sum(), top), "rx", ms=9, label="run failed")
+            if len(names) > 1 or (~ok).any():
                 ax.legend(fontsize=8)
             ax.set_yscale("log")
             if logx:

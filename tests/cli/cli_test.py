@@ -118,6 +118,17 @@ class BadInput(unittest.TestCase):
         ("name: x\nsensors:\n  point_axes: [w]\n", "sensors.point_axes[0]", 3, []),    # unknown axis
         ("name: x\nsensors:\n  point_axes: [x, y, x]\n", "sensors.point_axes[2]", 3, []),  # repeated
         ("name: x\nestimator:\n  mh: {release_rate: -1}\n", "estimator.mh.release_rate", 3, []),
+        # What the filter believes (doc/model.md "The filter's beliefs about its sensors").
+        ("name: x\nestimator:\n  sensors: {leg_length_resolution: -1e-4}\n",
+         "estimator.sensors.leg_length_resolution", 3, []),
+        ("name: x\nestimator:\n  sensors: {delay: 2.5}\n", "estimator.sensors.delay", 3, []),
+        ("name: x\nduration: 0.01\nestimator:\n  sensors:\n    delay: 10\n",
+         "estimator.sensors.delay", 5, []),                                    # longer than the run
+        ("name: x\nestimator:\n  actuator: {time_constant: -0.005}\n",
+         "estimator.actuator.time_constant", 3, []),
+        ("name: x\nestimator:\n  sensors: {point_std: .inf}\n", "estimator.sensors.point_std", 3, []),
+        ("name: x\nmonitor:\n  nis_limit: -1\n", "monitor.nis_limit", 3, []),
+        ("name: x\nmonitor:\n  divergence_force: 0\n", "monitor.divergence_force", 3, []),
     ]
 
     def test_catalogue(self):

@@ -44,10 +44,10 @@ TEST(Failure, IntegratorFailureStopsTheRunWithCvodesFlag) {
   EXPECT_EQ(r.samples, sink.n);               // the trace holds every sample up to the failure
 }
 
-TEST(Failure, SustainedInnovationIsFilterDivergence) {
+TEST(Failure, AnEstimateThatLosesThePoseIsFilterDivergence) {
   // A filter that believes the force constant and known (no process noise,
-  // tiny initial std) cannot explain a 7 N step: the NIS stays far above
-  // its limit for as long as the force acts.
+  // tiny initial std) cannot explain a 7 N step: its pose prediction runs
+  // away from what the legs measure.
   ScenarioConfig c = Short();
   c.duration = 4.0;
   c.force.on = 0.5;
@@ -63,19 +63,35 @@ TEST(Failure, SustainedInnovationIsFilterDivergence) {
   c.monitor.min_joint_height = -std::numeric_limits<double>::infinity();
   const ClosedLoopResult r = RunClosedLoop(c, nullptr);
   EXPECT_EQ(r.status.reason, StopReason::kFilter);
-  EXPECT_NE(r.status.message.find("diverged"), std::string::npos) << r.status.message;
-  // Detected one window (2 s) after the NIS first exceeds its limit, shortly
-  // after the onset at 0.5 s.
-  EXPECT_GE(r.status.time, 0.5 + c.monitor.nis_window);
-  EXPECT_LE(r.status.time, 0.6 + c.monitor.nis_window);
+  EXPECT_NE(r.status.message.find("the filter diverged: its prediction missed a measured leg by"),
+            std::string::npos)
+      << r.status.message;
+  // Detected one window (0.5 s) after the prediction first misses a leg by
+  // 2 cm, within 0.2 s of the onset at 0.5 s.
+  EXPECT_GE(r.status.time, 0.5 + c.monitor.divergence_window);
+  EXPECT_LE(r.status.time, 0.7 + c.monitor.divergence_window);
+  // The NIS monitor, when asked for, stops it as an inconsistency earlier.
+  c.monitor.nis_limit = 2788;
+  c.monitor.nis_window = 0.1;
+  const ClosedLoopResult strict = RunClosedLoop(c, nullptr);
+  EXPECT_NE(strict.status.message.find("inconsistent"), std::string::npos)
+      << strict.status.message;
+  EXPECT_LT(strict.status.time, r.status.time);
 }
 
 TEST(Failure, PaperScenariosStayFarFromTheDivergenceMonitor) {
-  // The default monitor must never fire on the paper's step (NIS > limit
-  // lasts < 0.3 s there); halving the window still passes.
-  ScenarioConfig c = PaperScenario("step-with-feedforward");
-  c.monitor.nis_window = 1.0;
-  EXPECT_TRUE(RunClosedLoop(c, nullptr).status.ok());
+  // Neither bound comes near on the paper's scenarios: half the innovation
+  // bound (the EKF's pose prediction lags the push at an onset and misses a
+  // leg by up to 6 mm) and a fifth of the force bound, over a window of one
+  // sample, still pass.
+  for (const std::string& name : PaperScenarioNames()) {
+    ScenarioConfig c = PaperScenario(name);
+    c.monitor.divergence_innovation = 1e-2;
+    c.monitor.divergence_force = 0.2 * 10 * (1.5 * 9.81 + c.force.vector.norm());
+    c.monitor.divergence_window = c.sample_period;
+    const Status status = RunClosedLoop(c, nullptr).status;
+    EXPECT_TRUE(status.ok()) << name << ": " << status.message << " at " << status.time;
+  }
 }
 
 TEST(Failure, StrokeRangeStopsTheRun) {

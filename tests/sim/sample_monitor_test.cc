@@ -104,7 +104,7 @@ TEST(SampleMonitor, EstimateNearTheChartSingularityStopsTheRun) {
   EXPECT_EQ(status.message.rfind("estimated θy", 0), 0u) << status.message;
 }
 
-TEST(SampleMonitor, NisAboveItsLimitForTheWholeWindowIsDivergence) {
+TEST(SampleMonitor, NisAboveItsLimitForTheWholeWindowStopsTheRun) {
   const PlatformModel model;
   ScenarioConfig config;
   config.sample_period = 1e-3;
@@ -122,7 +122,63 @@ TEST(SampleMonitor, NisAboveItsLimitForTheWholeWindowIsDivergence) {
   for (long k = 1; k < window; ++k) ASSERT_TRUE(monitor.CheckEstimate(s).ok()) << k;
   const Status status = monitor.CheckEstimate(s);
   EXPECT_EQ(status.reason, StopReason::kFilter);
-  EXPECT_EQ(status.message, "the filter diverged: NIS above 10 for 0.005 s (now 11)");
+  EXPECT_EQ(status.message,
+            "the filter is inconsistent (monitor.nis_limit): NIS above 10 for 0.005 s (now 11)");
+}
+
+TEST(SampleMonitor, TheNisMonitorIsOffByDefault) {
+  const PlatformModel model;
+  const ScenarioConfig config;
+  EXPECT_EQ(config.monitor.nis_limit, std::numeric_limits<double>::infinity());
+  SampleMonitor monitor(model, config);
+  Sample s = AtPose(model.home());
+  s.nis = 1e300;
+  for (int k = 0; k < 5000; ++k) ASSERT_TRUE(monitor.CheckEstimate(s).ok()) << k;
+}
+
+// A window of 5 samples of either divergence quantity beyond its bound
+// stops the run; one sample back inside starts the count again.
+TEST(SampleMonitor, AnEstimateBeyondTheSensorsOrThePhysicsForTheWindowHasDiverged) {
+  const PlatformModel model;
+  ScenarioConfig config;
+  config.monitor.divergence_window = 0.005;
+  const double force_bound = 100;
+  SampleMonitor monitor(model, config, nullptr, force_bound);
+  Sample s = AtPose(model.home());
+  s.leg_innovation = 0.021;  // above the default 0.02 m
+  for (int k = 1; k < 5; ++k) ASSERT_TRUE(monitor.CheckEstimate(s).ok()) << k;
+  s.leg_innovation = 0.02;  // at the bound, not above
+  ASSERT_TRUE(monitor.CheckEstimate(s).ok());
+  EXPECT_EQ(monitor.divergence_run(), 0);
+  s.leg_innovation = 0.03;
+  for (int k = 1; k < 5; ++k) ASSERT_TRUE(monitor.CheckEstimate(s).ok()) << k;
+  Status status = monitor.CheckEstimate(s);
+  EXPECT_EQ(status.reason, StopReason::kFilter);
+  EXPECT_EQ(status.message,
+            "the filter diverged: its prediction missed a measured leg by 0.03 m (bound 0.02 m) "
+            "for 0.005 s");
+
+  SampleMonitor forces(model, config, nullptr, force_bound);
+  s.leg_innovation = 0;
+  s.x_hat.segment<3>(state::kForce) = Vector3d(0, 60, 80);  // |f̂| = 100: at the bound
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(forces.CheckEstimate(s).ok()) << k;
+  s.x_hat(state::kForce + 2) = 81;
+  for (int k = 1; k < 5; ++k) ASSERT_TRUE(forces.CheckEstimate(s).ok()) << k;
+  status = forces.CheckEstimate(s);
+  EXPECT_EQ(status.reason, StopReason::kFilter);
+  EXPECT_TRUE(Contains(status.message, "|f̂| = 100.8 N (bound 100 N)")) << status.message;
+}
+
+TEST(SampleMonitor, TheDefaultForceBoundIsTenTimesTheWeightAndTheLargestForce) {
+  ScenarioConfig config;  // the paper's step, f = (1, -0.5, 7) N
+  const ExternalLoad load = config.force.MakeLoad(config.sample_period);
+  const double expected = 10 * (1.5 * 9.81 + std::sqrt(1 + 0.25 + 49));
+  EXPECT_NEAR(DivergenceForceBound(config, load, 8001), expected, 1e-12 * expected);
+  config.design = config.platform;
+  config.design->mass = 3.0;  // the design's weight, not the plant's
+  EXPECT_NEAR(DivergenceForceBound(config, load, 8001), expected + 10 * 1.5 * 9.81, 1e-9);
+  config.monitor.divergence_force = 42;
+  EXPECT_EQ(DivergenceForceBound(config, load, 8001), 42);
 }
 
 TEST(SampleMonitor, NonFiniteForcesAreAControllerFailure) {

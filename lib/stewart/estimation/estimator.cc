@@ -78,6 +78,8 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
     return out;
   }
   out.nis = update.nis;
+  out.nis_dof = kLegs + ekf->model().measured_point_axes();
+  out.leg_innovation = update.innovation.head<kLegs>().cwiseAbs().maxCoeff();
   Matrix18d L = ekf->covariance();
   if (!FactorCholeskyInPlace(&L)) {  // model/small_cholesky.h
     out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};

@@ -23,6 +23,13 @@ struct EstimatorUpdate {
   /// Normalised innovation squared of the update (of the most probable
   /// hypothesis for mh-ekf), over the measured rows. NaN when it failed.
   double nis = std::numeric_limits<double>::quiet_NaN();
+  /// Degrees of freedom of that NIS: the rows measured (the six legs and the
+  /// measured point axes; the legs alone for mh-ekf's no-force hypothesis).
+  int nis_dof = 0;
+  /// m, max_i |l_i,meas − l_i(x̂⁻)|: how far the prediction missed the
+  /// measured legs (the divergence monitor's quantity, doc/model.md
+  /// "Divergence and consistency"). NaN when the update failed.
+  double leg_innovation = std::numeric_limits<double>::quiet_NaN();
   /// The lower Cholesky factor L of the motion block of covariance() after
   /// this update (its leading 12×12, LLᵀ = P_χχ; model/small_cholesky.h),
   /// from the positive-definiteness check, for the closed loop's NEES

@@ -61,6 +61,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   HypothesisUpdate Update(const Vector9d& y) override {
     const auto result = ekf_.Update(y.head<kLegs>());
     nis_ = result.nis;
+    leg_innovation_ = result.innovation.cwiseAbs().maxCoeff();
     HypothesisUpdate out;
     out.ok = result.status.ok();
     if (out.ok) out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
@@ -111,6 +112,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
   const MotionEkf& filter() const { return ekf_; }
   double nis() const { return nis_; }
+  double leg_innovation() const { return leg_innovation_; }
 
  private:
   MotionEkf ekf_;
@@ -118,6 +120,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   double lag_;
   Vector6d last_u_;
   double nis_ = 0;
+  double leg_innovation_ = 0;
 };
 
 // H1: force. The paper's 18 states; seeded with f ~ N(0, σ_on²) and r from
@@ -371,6 +374,8 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
   } else {
     const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
     out.nis = h0.nis();
+    out.nis_dof = kLegs;
+    out.leg_innovation = h0.leg_innovation();
     // The check's factor is the composed covariance's motion block's
     // (Compose: H0's P), for the NEES (issue #16: no second factorisation).
     Matrix12d L = h0.filter().covariance();

@@ -80,6 +80,22 @@ void EstimatorOptions::Validate() const {
   };
   positive("estimator.unmeasured_point_std", unmeasured_point_std);
   positive("estimator.mh.onset_force_std", mh.onset_force_std);
+  for (const auto& [field, v] :
+       {std::pair<const char*, double>{"estimator.sensors.leg_length_std", believed.leg_length_std},
+        {"estimator.sensors.point_std", believed.point_std},
+        {"estimator.sensors.leg_length_resolution", believed.leg_length_resolution},
+        {"estimator.sensors.delay", believed.delay},
+        {"estimator.actuator.time_constant", believed.time_constant}}) {
+    if (!std::isnan(v) && !(std::isfinite(v) && v >= 0)) {
+      throw InvalidParameter(field, "must be finite and >= 0 (or null: the true value), got " +
+                                        Str(v));
+    }
+  }
+  if (!std::isnan(believed.delay) && believed.delay != std::floor(believed.delay)) {
+    throw InvalidParameter("estimator.sensors.delay",
+                           "must be a whole number of samples (or null: the true sensors.delay), "
+                           "got " + Str(believed.delay));
+  }
   for (const auto& [field, rate] : {std::pair<const char*, double>{"estimator.mh.onset_rate", mh.onset_rate},
                                     {"estimator.mh.release_rate", mh.release_rate},
                                     {"estimator.mh.onset_lag", mh.onset_lag}}) {
@@ -87,6 +103,22 @@ void EstimatorOptions::Validate() const {
       throw InvalidParameter(field, "must be finite and >= 0, got " + Str(rate));
     }
   }
+}
+
+SensorOptions BelievedSensors(const SensorOptions& truth, const EstimatorOptions::Beliefs& believed) {
+  SensorOptions s = truth;
+  const auto take = [](double belief, double* value) {
+    if (!std::isnan(belief)) *value = belief;
+  };
+  take(believed.leg_length_std, &s.leg_length_std);
+  take(believed.point_std, &s.point_std);
+  take(believed.leg_length_resolution, &s.leg_length_resolution);
+  if (!std::isnan(believed.delay)) s.delay = static_cast<int>(believed.delay);
+  return s;
+}
+
+double BelievedTimeConstant(double time_constant, const EstimatorOptions::Beliefs& believed) {
+  return std::isnan(believed.time_constant) ? time_constant : believed.time_constant;
 }
 
 PlatformFilterModel::PlatformFilterModel(const PlatformModel& model, int prediction_substeps,
@@ -195,8 +227,9 @@ Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorO
 
 Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors) {
   Vector9d variance;
+  const double q = sensors.leg_length_resolution;
   variance.segment<kLegs>(measurement::kLegLengths)
-      .setConstant(std::pow(FilterSensorStd(sensors.leg_length_std), 2));
+      .setConstant(std::pow(FilterSensorStd(sensors.leg_length_std), 2) + q * q / 12);
   variance.segment<3>(measurement::kPoint).setConstant(std::pow(FilterSensorStd(sensors.point_std), 2));
   return variance.asDiagonal();
 }

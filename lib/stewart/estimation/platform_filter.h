@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -47,6 +48,19 @@ struct EstimatorOptions {
   /// variance is bounded by this std² (doc/model.md "Unmeasured point axes").
   double unmeasured_point_std = 0.5;
 
+  /// What the filter believes about its sensors and actuators
+  /// (estimator.sensors.*, estimator.actuator.*; doc/model.md "The filter's
+  /// beliefs about its sensors"). NaN (null in a spec, the default): the
+  /// true value of sensors.* / actuator.time_constant, the datasheet.
+  struct Beliefs {
+    double leg_length_std = std::numeric_limits<double>::quiet_NaN();         // m
+    double point_std = std::numeric_limits<double>::quiet_NaN();              // m
+    double leg_length_resolution = std::numeric_limits<double>::quiet_NaN();  // m
+    double delay = std::numeric_limits<double>::quiet_NaN();  // whole samples
+    double time_constant = std::numeric_limits<double>::quiet_NaN();  // s, actuator lag
+  };
+  Beliefs believed;
+
   /// Which estimator runs the loop: the paper's EKF or the two-hypothesis
   /// filter of doc/model.md "Multiple hypotheses" (estimation/mh_ekf.h).
   enum class Kind { kEkf, kMhEkf };
@@ -78,10 +92,20 @@ struct EstimatorOptions {
   /// non-finite or negative process std (zero is allowed), a non-finite or
   /// non-positive initial std (except a negative initial_std.point, the
   /// sentinel above), prediction_substeps < 1, a non-finite or non-positive
-  /// unmeasured_point_std or onset_force_std, or a negative or non-finite
-  /// rate (estimator.mh.onset_rate, …).
+  /// unmeasured_point_std or onset_force_std, a negative or non-finite
+  /// rate (estimator.mh.onset_rate, …), or a believed value that is neither
+  /// NaN nor finite and >= 0 (a believed delay also whole).
   void Validate() const;
 };
+
+/// The sensors as the filter believes them: `truth` with each of
+/// `believed`'s non-NaN values in its place (the point axes stay the
+/// truth's: which axes are measured is known from y).
+SensorOptions BelievedSensors(const SensorOptions& truth, const EstimatorOptions::Beliefs& believed);
+
+/// The actuator time constant (s) the filter believes: `believed`'s when
+/// not NaN, else the true `time_constant`.
+double BelievedTimeConstant(double time_constant, const EstimatorOptions::Beliefs& believed);
 
 /// Throws InvalidParameter("estimator.prediction_substeps") unless
 /// prediction_substeps ≥ 1 (the RK4 steps per prediction interval).
@@ -161,6 +185,10 @@ class PlatformFilterModel {
   const PlatformModel& platform() const { return model_; }
   int prediction_substeps() const { return substeps_; }
   const std::array<bool, 3>& point_axes() const { return point_axes_; }
+  /// How many of the point's axes are measured (0 … 3).
+  int measured_point_axes() const {
+    return static_cast<int>(point_axes_[0]) + point_axes_[1] + point_axes_[2];
+  }
   /// Takes a no-force prediction from `shared` when its inputs are this
   /// prediction's (mh-ekf's H1; null: none, the plain EKF).
   void set_shared_prediction(std::shared_ptr<const ZeroForcePrediction> shared) {
@@ -185,8 +213,11 @@ Matrix18d CalcProcessNoiseCovariance(const EstimatorOptions& estimator);
 /// Does not validate.
 Matrix18d CalcInitialCovariance(const EstimatorOptions& estimator, const SensorOptions& sensors);
 
-/// R = diag(σ_l² ×6, σ_r² ×3) (9×9) with each σ floored at kMinFilterSensorStd.
-/// Does not validate.
+/// R = diag(σ_l² + q²/12 ×6, σ_r² ×3) (9×9), each σ floored at
+/// kMinFilterSensorStd, q = sensors.leg_length_resolution: the variance of
+/// the rounding error, uniform over ±q/2, added to the noise's (doc/model.md
+/// "The filter's beliefs about its sensors" says where that is only
+/// approximate). Does not validate.
 Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors);
 
 /// y as the filter takes it: the unmeasured point axes (NaN in y) set to 0.

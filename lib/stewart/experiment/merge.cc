@@ -4,6 +4,7 @@
 #include <map>
 
 #include "stewart/experiment/runner.h"
+#include "stewart/experiment/runner_resume.h"
 #include "stewart/io/hdf5_writer.h"
 
 namespace stewart {
@@ -45,6 +46,11 @@ struct ShardInfo {
   SummaryTable summary;
 };
 
+// The version line a file was written with.
+std::string WrittenBy(const TraceReader& reader) {
+  return reader.ReadStringAttribute("/", "version");
+}
+
 ShardInfo ReadShard(const std::string& path) {
   namespace ra = root_attribute;
   const TraceReader reader(path);
@@ -67,7 +73,15 @@ ShardInfo ReadShard(const std::string& path) {
                      std::to_string(info.all_points.size()) + " points but its " +
                      ra::kShardTotalPoints + " is " + std::to_string(total));
   }
-  for (const std::string& point : info.all_points) info.holds.push_back(reader.Exists(point));
+  for (const std::string& point : info.all_points) {
+    info.holds.push_back(reader.Exists(point));
+    if (!info.holds.back()) continue;
+    if (const std::string missing = runner::MissingMetric(reader, point); !missing.empty()) {
+      throw MergeError("cannot merge: " + Quote(path) + " was written by an older stewart-run (" +
+                       WrittenBy(reader) + "): its point " + Quote(point) + " has no metric " +
+                       Quote(missing) + "; run its shard again with this version");
+    }
+  }
   info.has_summary = reader.Exists("summary");
   if (info.has_summary) info.summary = reader.ReadSummary();
   return info;

@@ -38,6 +38,11 @@ RunOutcome ReadKeptPoint(const std::string& path, const RunSpec& run, const std:
   o.status.reason = *reason;
   o.status.message = reader.ReadStringAttribute(run.name, "message");
   o.status.time = reader.ReadNumberAttribute(run.name, "status_time");
+  if (const std::string missing = MissingMetric(reader, run.name); !missing.empty()) {
+    throw OutputError("cannot resume: " + path + " was written by an older stewart-run (" +
+                      reader.ReadStringAttribute("/", "version") + "): its point has no metric '" +
+                      missing + "'; remove its folder to start afresh");
+  }
   for (const auto& [name, value] : Metrics{}.Named()) {
     o.stored_metrics.emplace_back(name, reader.ReadScalar(run.name + "/metrics/" + name));
   }
@@ -72,6 +77,16 @@ bool Assemble(const ExperimentSpec& spec, const RunnerOptions& options,
 }
 
 }  // namespace
+
+std::string MissingMetric(const TraceReader& reader, const std::string& group) {
+  for (const auto& [name, value] : Metrics{}.Named()) {
+    if (!reader.Exists(group + "/metrics/" + name)) return name;
+  }
+  for (const auto& [name, value] : IntegratorCounters{}.Named()) {
+    if (!reader.Exists(group + "/metrics/" + name)) return name;
+  }
+  return {};
+}
 
 ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& options,
                                const std::vector<std::size_t>& positions, int jobs,

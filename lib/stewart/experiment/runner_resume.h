@@ -7,9 +7,18 @@
 #include <cstddef>
 #include <vector>
 
+#include <string>
+
 #include "stewart/experiment/runner.h"
+#include "stewart/io/trace_reader.h"
 
 namespace stewart::runner {
+
+/// The first metric or integrator counter of today's layout (Metrics::Named,
+/// IntegratorCounters::Named) missing from `group`/metrics of the file
+/// `reader` reads, "" when none is: a file of an older stewart-run, which
+/// resume and merge refuse rather than mix layouts.
+std::string MissingMetric(const TraceReader& reader, const std::string& group);
 
 /// Runs the points at `positions` of `spec.runs` on `jobs` threads through
 /// options.resume_dir (see RunnerOptions::resume_dir).

@@ -66,6 +66,12 @@ std::string MetricUnits(const std::string& name) {
       {"detection_delay", "s"},
       {"false_alarms", "1"},
       {"steady_force_error", "N"},
+      {"peak_z_onset", "m"},
+      {"peak_z_release", "m"},
+      {"steady_position_error", "m"},
+      {"mode_switches", "1"},
+      {"mean_nis", "1"},
+      {"nis_above_999", "1"},
   };
   const auto it = kUnits.find(name);
   return it == kUnits.end() ? "unknown" : it->second;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "stewart/control/reference_feedforward.h"
+#include "stewart/estimation/latency_compensation.h"
 #include "stewart/estimation/motion_nees.h"
 
 namespace stewart {
@@ -49,12 +50,14 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, const std::atomic<bool>* ca
       controller_(design_, config_.controller),
       actuator_(config_.actuator.time_constant, controller_.u0()),
       reference_(config_.reference, controller_.chi_ref().head<6>()),
-      monitor_(model_, config_, cancel) {
+      monitor_(model_, config_, cancel, DivergenceForceBound(config_, load_, n_samples_)) {
   const Vector12d chi0 = plant_.state();
   s_.y = sensors_.Measure(chi0, load_.point(0.0));
   // initial.filter_from_truth: the filter starts from the true motion state.
-  estimator_ = MakeEstimator(design_, config_.estimator, config_.sensors, s_.y, dt_,
-                             config_.initial.filter_from_truth ? &chi0 : nullptr);
+  // It believes estimator.sensors.* and estimator.actuator.* (default: the truth's).
+  estimator_ = MakeBelievingEstimator(design_, config_.estimator, config_.sensors,
+                                      config_.actuator.time_constant, controller_.u0(), s_.y, dt_,
+                                      config_.initial.filter_from_truth ? &chi0 : nullptr);
 }
 
 const Status& ClosedLoop::Step() {
@@ -113,6 +116,8 @@ const Status& ClosedLoop::Estimate() {
   s_.x_hat = estimator_->estimate();
   s_.P = estimator_->covariance();
   s_.nis = update.nis;
+  s_.nis_dof = update.nis_dof;
+  s_.leg_innovation = update.leg_innovation;
   s_.nees = update.motion_factor
                 ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
                 : MotionNees(s_.x_hat, s_.chi, s_.P);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "stewart/estimation/chi_square.h"
+
 namespace stewart {
 
 std::vector<std::pair<std::string, double>> Metrics::Named() const {
@@ -22,7 +24,13 @@ std::vector<std::pair<std::string, double>> Metrics::Named() const {
           {"rms_tracking_angle_error", rms_tracking_angle_error},
           {"detection_delay", detection_delay},
           {"false_alarms", false_alarms},
-          {"steady_force_error", steady_force_error}};
+          {"steady_force_error", steady_force_error},
+          {"peak_z_onset", peak_z_onset},
+          {"peak_z_release", peak_z_release},
+          {"steady_position_error", steady_position_error},
+          {"mode_switches", mode_switches},
+          {"mean_nis", mean_nis},
+          {"nis_above_999", nis_above_999}};
 }
 
 MetricsAccumulator::MetricsAccumulator(const Vector6d& home, double steady_from, double settle_hold)
@@ -46,9 +54,11 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   if (s.t >= steady_from_ - 1e-9) {
     ++n_steady_;
     sum_steady2_ += angle_error.squaredNorm();
+    sum_steady_pos2_ += position_error.squaredNorm();
   }
 
   const bool force_on = s.f.squaredNorm() > 0;
+  OnConsistency(s, force_on, std::abs(position_error.z()));
   if (force_on && !force_seen_) {
     force_seen_ = true;
     onset_time_ = s.t;
@@ -80,6 +90,33 @@ void MetricsAccumulator::OnSample(const Sample& s) {
         m_.force_settle_time = candidate_ - onset_time_;
       }
     }
+  }
+}
+
+void MetricsAccumulator::OnConsistency(const Sample& s, bool force_on, double z_error) {
+  // The first push's phases; previous_on_ is the force of the sample before.
+  if (push_phase_ == 0 && force_on) {
+    push_phase_ = 1;
+    m_.peak_z_onset = 0;
+  } else if (push_phase_ == 1 && !force_on) {
+    push_phase_ = 2;
+    m_.peak_z_release = 0;
+  }
+  if (push_phase_ == 1) m_.peak_z_onset = std::max(m_.peak_z_onset, z_error);
+  if (push_phase_ == 2) m_.peak_z_release = std::max(m_.peak_z_release, z_error);
+
+  if (std::isfinite(s.mode_probability(1))) {
+    const int mode = s.mode_probability(1) > s.mode_probability(0) ? 1 : 0;
+    if (previous_mode_ >= 0 && mode != previous_mode_) m_.mode_switches += 1;
+    previous_mode_ = mode;
+  }
+
+  if (force_on != previous_on_) last_event_time_ = s.t;  // an onset or a release at t_k
+  const bool transient = s.t < last_event_time_ + kNisTransient - 1e-9;
+  if (!transient && std::isfinite(s.nis)) {
+    ++n_nis_;
+    sum_nis_ += s.nis;
+    if (s.nis > ChiSquareQuantile999(s.nis_dof)) ++n_nis_above_;
   }
 }
 
@@ -136,6 +173,11 @@ Metrics MetricsAccumulator::Result() const {
   m.rms_force_error = rms(sum_force2_, n_force_);
   if (n_nees_ > 0) m.mean_nees = sum_nees_ / n_nees_;
   if (n_steady_ > 0) m.steady_angle_error = rms(sum_steady2_, n_steady_);
+  if (n_steady_ > 0) m.steady_position_error = rms(sum_steady_pos2_, n_steady_);
+  if (n_nis_ > 0) {
+    m.mean_nis = sum_nis_ / n_nis_;
+    m.nis_above_999 = static_cast<double>(n_nis_above_) / n_nis_;
+  }
   if (n_steady_force_ > 0) m.steady_force_error = rms(sum_steady_force2_, n_steady_force_);
   if (pending_) m.detection_delay = std::numeric_limits<double>::infinity();
   return m;

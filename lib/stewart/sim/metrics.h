@@ -11,6 +11,11 @@
 
 namespace stewart {
 
+/// s after each onset or release of the true force left out of mean_nis and
+/// nis_above_999: the paper's EKF needs about 0.6 s after the paper's step
+/// before its NIS is back under χ²'s 99.9 % quantile.
+inline constexpr double kNisTransient = 1.0;
+
 struct Metrics {
   double peak_z = 0;                      // m, max |z − z₀|
   double peak_theta_y = 0;                // rad, the θy of largest magnitude, signed
@@ -37,6 +42,23 @@ struct Metrics {
   /// N, RMS of |f̂ − f| over the samples from 0.5 s after each onset or
   /// release to the next one; NaN if there are none.
   double steady_force_error = std::numeric_limits<double>::quiet_NaN();
+  /// m, max |z − z₀| over [on, off) and over [off, end] of the first push
+  /// (the first sample with f ≠ 0, the first after it with f = 0); NaN
+  /// without a push (or, for the release, without its end).
+  double peak_z_onset = std::numeric_limits<double>::quiet_NaN();
+  double peak_z_release = std::numeric_limits<double>::quiet_NaN();
+  /// m, RMS of |t − t₀| over t ≥ steady_from (beside steady_angle_error).
+  double steady_position_error = std::numeric_limits<double>::quiet_NaN();
+  /// How often the most probable hypothesis changes from one sample to the
+  /// next (mh-ekf); 0 for a single filter.
+  double mode_switches = 0;
+  /// Mean NIS, and the fraction of samples whose NIS exceeds the 99.9 %
+  /// quantile of χ² for the rows measured (0.001 for a consistent filter),
+  /// over the samples with an update outside the kNisTransient seconds after
+  /// each onset or release of the true force (where the random-walk force
+  /// model is known to be violated); NaN without such samples.
+  double mean_nis = std::numeric_limits<double>::quiet_NaN();
+  double nis_above_999 = std::numeric_limits<double>::quiet_NaN();
 
   /// (name, value) in the order of the HDF5 layout.
   std::vector<std::pair<std::string, double>> Named() const;
@@ -74,6 +96,15 @@ class MetricsAccumulator : public SampleSink {
   double previous_force_prob_ = std::numeric_limits<double>::quiet_NaN();
   long n_steady_force_ = 0;
   double sum_steady_force2_ = 0;
+  // The first push (peak_z_onset, peak_z_release): 0 before it, 1 while
+  // on, 2 after its release.
+  int push_phase_ = 0;
+  double sum_steady_pos2_ = 0;
+  int previous_mode_ = -1;  // most probable hypothesis of the previous sample; -1: none
+  long n_nis_ = 0, n_nis_above_ = 0;
+  double sum_nis_ = 0;
+  double last_event_time_ = -std::numeric_limits<double>::infinity();
+  void OnConsistency(const Sample& s, bool force_on, double z_error);
 };
 
 /// Metrics of a whole run of `config`: runs it (no trace kept).

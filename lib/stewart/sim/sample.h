@@ -16,7 +16,10 @@ struct Sample {
   Vector9d y;              // measurement at t_k
   Vector18d x_hat;         // filter estimate after the update at t_k
   Matrix18d P;             // filter covariance after the update
-  double nis = 0;          // normalised innovation squared of the update
+  double nis = 0;          // normalised innovation squared of the update (NaN: none)
+  int nis_dof = 0;         // its degrees of freedom (the rows measured)
+  /// m, max_i |l_i,meas − l_i(x̂⁻)| of the update (EstimatorUpdate::leg_innovation).
+  double leg_innovation = 0;
   /// NEES of the 12 motion states, eᵀP_χχ⁻¹e with e = x̂_χ − χ
   /// (estimation/motion_nees.h), computed once by the closed loop for the
   /// metrics and the trace; NaN when P_χχ is not positive definite.

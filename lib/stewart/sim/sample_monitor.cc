@@ -10,14 +10,36 @@
 
 namespace stewart {
 
+namespace {
+
+// A window of `seconds` in whole samples, at least one.
+long WindowSamples(double seconds, double sample_period) {
+  return std::max(1L, std::lround(seconds / sample_period));
+}
+
+}  // namespace
+
+double DivergenceForceBound(const ScenarioConfig& config, const ExternalLoad& load,
+                            long n_samples) {
+  if (!std::isnan(config.monitor.divergence_force)) return config.monitor.divergence_force;
+  double largest = 0;
+  for (long k = 0; k < n_samples; ++k) {
+    largest = std::max(largest, load.force(static_cast<double>(k) * config.sample_period).norm());
+  }
+  const PlatformParameters& design = config.DesignPlatform();
+  return 10.0 * (design.mass * design.gravity + largest);
+}
+
 SampleMonitor::SampleMonitor(const PlatformModel& model, const ScenarioConfig& config,
-                             const std::atomic<bool>* cancel)
+                             const std::atomic<bool>* cancel, double force_bound)
     : model_(model),
       monitor_(config.monitor),
       stroke_min_(config.actuator.stroke_min),
       stroke_max_(config.actuator.stroke_max),
-      nis_window_samples_(
-          std::max(1L, std::lround(config.monitor.nis_window / config.sample_period))),
+      force_bound_(force_bound),
+      nis_window_samples_(WindowSamples(config.monitor.nis_window, config.sample_period)),
+      divergence_window_samples_(
+          WindowSamples(config.monitor.divergence_window, config.sample_period)),
       cancel_(cancel) {}
 
 Status SampleMonitor::CheckInterruption(double t) const {
@@ -55,10 +77,25 @@ Status SampleMonitor::CheckFilter(Status filter, double t) {
 
 Status SampleMonitor::CheckEstimate(const Sample& s) {
   if (Status chart = CheckEstimateValidity(monitor_, s.x_hat, s.t); !chart.ok()) return chart;
+  const double force = s.x_hat.segment<3>(state::kForce).norm();
+  const bool missed = s.leg_innovation > monitor_.divergence_innovation;
+  const bool runaway = force > force_bound_;
+  divergence_run_ = missed || runaway ? divergence_run_ + 1 : 0;
+  if (divergence_run_ >= divergence_window_samples_) {
+    const std::string what =
+        missed ? "its prediction missed a measured leg by " + FormatNumber(s.leg_innovation, 3) +
+                     " m (bound " + FormatNumber(monitor_.divergence_innovation, 3) + " m)"
+               : "|f̂| = " + FormatNumber(force, 4) + " N (bound " + FormatNumber(force_bound_, 4) +
+                     " N)";
+    return {StopReason::kFilter, s.t,
+            "the filter diverged: " + what + " for " +
+                FormatNumber(monitor_.divergence_window, 3) + " s"};
+  }
   nis_run_ = s.nis > monitor_.nis_limit ? nis_run_ + 1 : 0;
   if (nis_run_ < nis_window_samples_) return {};
   return {StopReason::kFilter, s.t,
-          "the filter diverged: NIS above " + FormatNumber(monitor_.nis_limit, 6) + " for " +
+          "the filter is inconsistent (monitor.nis_limit): NIS above " +
+              FormatNumber(monitor_.nis_limit, 6) + " for " +
               FormatNumber(monitor_.nis_window, 3) + " s (now " + FormatNumber(s.nis, 3) + ")"};
 }
 

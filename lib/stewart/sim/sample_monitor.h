@@ -7,7 +7,8 @@
 //                      (sim/validity_monitor.h)               "below-base", "singular"
 //   CheckFilter        a failed prediction or update          "filter"
 //   CheckEstimate      the estimate's angle chart             "angle-chart"
-//                      a sustained NIS (divergence)           "filter"
+//                      a runaway estimate (divergence)        "filter"
+//                      a sustained NIS (when enabled)         "filter"
 //   CheckControl       non-finite leg forces                  "controller"
 // Each returns an ok Status when nothing trips. Two stops come with their
 // status from elsewhere: the plant's integration to the next sample
@@ -16,21 +17,33 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 
 #include "stewart/model/platform_model.h"
 #include "stewart/model/status.h"
+#include "stewart/sim/external_load.h"
 #include "stewart/sim/sample.h"
 #include "stewart/sim/scenario.h"
 
 namespace stewart {
 
+/// N, the bound on |f̂| beyond which the filter counts as diverged:
+/// config.monitor.divergence_force, or when that is NaN 10 × (m_design g +
+/// the largest |f(t_k)| of `load` over the n_samples sample times): a
+/// runaway estimate, far beyond any push of the spec plus a design error of
+/// the whole weight.
+double DivergenceForceBound(const ScenarioConfig& config, const ExternalLoad& load,
+                            long n_samples);
+
 class SampleMonitor {
  public:
   /// `model`: the true platform (copied); `config`: its monitor, actuator
-  /// (stroke range) and sample period (the NIS window in samples). `cancel`
-  /// (may be null) is read by CheckInterruption and must outlive the monitor.
+  /// (stroke range) and sample period (the windows in samples);
+  /// `cancel` (may be null) is read by CheckInterruption and must outlive
+  /// the monitor; `force_bound` (N): DivergenceForceBound (+infinity: none).
   SampleMonitor(const PlatformModel& model, const ScenarioConfig& config,
-                const std::atomic<bool>* cancel = nullptr);
+                const std::atomic<bool>* cancel = nullptr,
+                double force_bound = std::numeric_limits<double>::infinity());
 
   /// "interrupted" at t once the cancel flag is set.
   Status CheckInterruption(double t) const;
@@ -44,8 +57,11 @@ class SampleMonitor {
   /// know no time), stamped with the sample time t.
   static Status CheckFilter(Status filter, double t);
 
-  /// The estimate after the update: CheckEstimateValidity of s.x_hat, then
-  /// the NIS: "filter" once s.nis has been above monitor.nis_limit for
+  /// The estimate after the update: CheckEstimateValidity of s.x_hat; then
+  /// divergence, "filter" once s.leg_innovation has been above
+  /// monitor.divergence_innovation, or |f̂| above the force bound, for
+  /// max(1, round(divergence_window / Δt)) consecutive samples; then the
+  /// NIS, "filter" once s.nis has been above monitor.nis_limit for
   /// max(1, round(nis_window / Δt)) consecutive samples. Counts, so call it
   /// once per sample, in order.
   Status CheckEstimate(const Sample& s);
@@ -55,14 +71,18 @@ class SampleMonitor {
 
   /// Consecutive samples so far with the NIS above its limit.
   long nis_run() const { return nis_run_; }
+  /// Consecutive samples so far with the estimate beyond a divergence bound.
+  long divergence_run() const { return divergence_run_; }
 
  private:
   PlatformModel model_;
   FailureMonitor monitor_;
   double stroke_min_, stroke_max_;
-  long nis_window_samples_;
+  double force_bound_;
+  long nis_window_samples_, divergence_window_samples_;
   const std::atomic<bool>* cancel_;
   long nis_run_ = 0;
+  long divergence_run_ = 0;
 };
 
 }  // namespace stewart

@@ -25,6 +25,13 @@ void RequirePositive(const char* field, double v) {
   }
 }
 
+// A positive number, or +infinity for "none".
+void RequirePositiveOrNone(const char* field, double v) {
+  if (!(v > 0)) {
+    throw InvalidParameter(field, "must be a positive number (or null / .inf: none), got " + Str(v));
+  }
+}
+
 }  // namespace
 
 Vector3d ForcePointPath::At(double t) const {
@@ -143,6 +150,11 @@ void ScenarioConfig::Validate() const {
   controller.Validate();
   estimator.Validate();
   sensors.Validate();
+  if (const double d = estimator.believed.delay; d >= duration / sample_period) {
+    throw InvalidParameter("estimator.sensors.delay",
+                           "a believed delay of " + Str(d) + " samples is not shorter than the "
+                           "run (" + Str(duration / sample_period) + " sample periods)");
+  }
   RequirePositive("duration", duration);
   RequirePositive("sample_period", sample_period);
   if (estimator.kind == EstimatorOptions::Kind::kMhEkf) {  // per-sample switch probabilities
@@ -162,8 +174,13 @@ void ScenarioConfig::Validate() const {
     throw InvalidParameter("metrics.steady_from", "must be finite and >= 0, got " + Str(steady_from));
   }
   ValidateActuator(actuator);
-  RequirePositive("monitor.nis_limit", monitor.nis_limit);
+  RequirePositiveOrNone("monitor.nis_limit", monitor.nis_limit);
   RequirePositive("monitor.nis_window", monitor.nis_window);
+  RequirePositiveOrNone("monitor.divergence_innovation", monitor.divergence_innovation);
+  if (!std::isnan(monitor.divergence_force)) {
+    RequirePositiveOrNone("monitor.divergence_force", monitor.divergence_force);
+  }
+  RequirePositive("monitor.divergence_window", monitor.divergence_window);
   if (!std::isfinite(monitor.min_leg_length) || monitor.min_leg_length < 0) {
     throw InvalidParameter("monitor.min_leg_length",
                            "must be finite and >= 0, got " + Str(monitor.min_leg_length));

@@ -70,12 +70,27 @@ struct ActuatorLimits {
 };
 
 /// When a run counts as numerically failed (besides integrator failures and
-/// non-finite values). The defaults leave the paper's scenarios far inside:
-/// a 7 N force step keeps the NIS above 1000 for ~0.35 s, above 30 for ~0.5 s.
+/// non-finite values); doc/model.md "Divergence and consistency". A filter
+/// has diverged when its estimate has left what the sensors and the physics
+/// allow, for divergence_window seconds: its prediction misses a measured leg
+/// by more than divergence_innovation, or |f̂| exceeds divergence_force. An
+/// inconsistent filter (its NIS too large for its covariance) is not stopped
+/// by default: the metrics mean_nis and nis_above_999 report it.
 struct FailureMonitor {
-  // 100 × the 99.9% quantile of χ² with 9 degrees of freedom (27.88).
-  double nis_limit = 2788.0;
-  double nis_window = 2.0;  // s the NIS must stay above nis_limit to count as divergence
+  /// NIS above which, for nis_window seconds, the run stops as "filter";
+  /// +infinity (the default, or null in a spec): off.
+  double nis_limit = std::numeric_limits<double>::infinity();
+  double nis_window = 2.0;  // s the NIS must stay above nis_limit
+  /// m: a prediction that misses a measured leg length by more than this
+  /// (2000 × the default σ_l, 200 quanta of a 0.1 mm encoder; the paper's
+  /// EKF misses by up to 6 mm for tens of milliseconds at an onset) has lost
+  /// the pose the legs pin down; +infinity: off.
+  double divergence_innovation = 0.02;
+  /// N: a force estimate larger than this has run away; NaN (the default,
+  /// null in a spec): 10 × (m_design g + the largest |f| of the force
+  /// profile), see DivergenceForceBound; +infinity: off.
+  double divergence_force = std::numeric_limits<double>::quiet_NaN();
+  double divergence_window = 0.5;  // s either quantity must stay beyond its bound
   double min_leg_length = 1e-6;  // m: a shorter true leg is a degenerate pose
   // Physical validity (sim/validity_monitor.h; doc/model.md "Physical validity").
   double angle_chart_margin = 0.2;  // rad from θy = ±π/2 (cond E(θ) ≈ 10 there); 0: off

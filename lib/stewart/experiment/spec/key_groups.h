@@ -14,6 +14,10 @@ using Keys = std::vector<KeySpec>;
 
 KeySpec Key(std::string key, Kind kind, std::string unit, std::string meaning);
 KeySpec Real(std::string key, std::string unit, std::string meaning, double* (*get)(Resolved&));
+/// A number or null, which stands for `null_value` (NaN: a value taken from
+/// elsewhere when the run is built).
+KeySpec RealOrNull(std::string key, std::string unit, std::string meaning,
+                   double* (*get)(Resolved&), double null_value);
 /// A number where null (or .inf) means "none": infinity.
 KeySpec RealOrNone(std::string key, std::string unit, std::string meaning,
                    double* (*get)(Resolved&));

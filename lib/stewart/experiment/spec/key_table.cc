@@ -46,12 +46,18 @@ KeySpec Real(std::string key, std::string unit, std::string meaning, double* (*g
   return k;
 }
 
-KeySpec RealOrNone(std::string key, std::string unit, std::string meaning,
-                   double* (*get)(Resolved&)) {
+KeySpec RealOrNull(std::string key, std::string unit, std::string meaning,
+                   double* (*get)(Resolved&), double null_value) {
   KeySpec k = Key(std::move(key), Kind::kRealOrNull, std::move(unit), std::move(meaning));
   k.reals = get;
-  k.null_value = std::numeric_limits<double>::infinity();
+  k.null_value = null_value;
   return k;
+}
+
+KeySpec RealOrNone(std::string key, std::string unit, std::string meaning,
+                   double* (*get)(Resolved&)) {
+  return RealOrNull(std::move(key), std::move(unit), std::move(meaning), get,
+                    std::numeric_limits<double>::infinity());
 }
 
 KeySpec Reals(std::string key, int size, std::string unit, std::string meaning,

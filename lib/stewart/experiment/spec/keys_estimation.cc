@@ -1,6 +1,10 @@
 // The keys of the estimator and the sensors (key_groups.h).
 #include "stewart/experiment/spec/key_groups.h"
 
+#include <limits>
+#include <string>
+#include <utility>
+
 namespace stewart::spec_detail {
 namespace {
 
@@ -50,7 +54,7 @@ void AddNoiseStdKeys(Keys& t) {
                      std::string("initial std of the ") + f.estimate_of + " estimate", f.initial);
     if (std::string(f.name) == "point") {
       k.kind = Kind::kRealOrNull;
-      k.meaning += "; null: the sensors' point_std";
+      k.meaning += "; null: the believed point std (estimator.sensors.point_std)";
       k.null_value = EstimatorOptions{}.initial_std.point;  // the struct's sentinel
       k.reject_negative = true;
     }
@@ -95,6 +99,43 @@ void AddMultipleHypothesisKeys(Keys& t) {
       [](Resolved& r, int v) { r.config.estimator.mh.mixing = static_cast<Mixing>(v); }));
 }
 
+using Beliefs = EstimatorOptions::Beliefs;
+
+template <double Beliefs::*kField>
+double* Belief(Resolved& r) {
+  return &(r.config.estimator.believed.*kField);
+}
+
+void AddBeliefKeys(Keys& t) {
+  struct Row {
+    const char* key;
+    const char* unit;
+    double* (*get)(Resolved&);
+    const char* meaning;
+  };
+  const Row rows[] = {
+      {"estimator.sensors.leg_length_std", "m", Belief<&Beliefs::leg_length_std>,
+       "the leg-length noise std the filter believes; null: sensors.leg_length_std"},
+      {"estimator.sensors.point_std", "m", Belief<&Beliefs::point_std>,
+       "the force-point noise std the filter believes (and initial_std.point's null); null: "
+       "sensors.point_std"},
+      {"estimator.sensors.leg_length_resolution", "m", Belief<&Beliefs::leg_length_resolution>,
+       "the encoder quantum the filter believes, res²/12 added to each leg's variance; 0: not "
+       "told; null: sensors.leg_length_resolution"},
+      {"estimator.sensors.delay", "samples", Belief<&Beliefs::delay>,
+       "the measurement delay the filter believes (whole samples), compensated by re-predicting "
+       "to the current sample; 0: not told; null: sensors.delay"},
+      {"estimator.actuator.time_constant", "s", Belief<&Beliefs::time_constant>,
+       "the actuator lag the filter believes, part of its input model; 0: not told; null: "
+       "actuator.time_constant"},
+  };
+  // null (NaN) takes the true value.
+  for (const Row& row : rows) {
+    t.push_back(RealOrNull(row.key, row.unit, row.meaning, row.get,
+                           std::numeric_limits<double>::quiet_NaN()));
+  }
+}
+
 }  // namespace
 
 void AddEstimatorKeys(Keys& t) {
@@ -115,6 +156,7 @@ void AddEstimatorKeys(Keys& t) {
                    "prior std of a force-point coordinate that is not measured (mean 0) and "
                    "bound on its estimate's std",
                    [](Resolved& r) { return &r.config.estimator.unmeasured_point_std; }));
+  AddBeliefKeys(t);
 }
 
 void AddSensorKeys(Keys& t) {
@@ -124,11 +166,11 @@ void AddSensorKeys(Keys& t) {
               {"point_std", "m", Sensor<&SensorOptions::point_std>,
                "noise std of each coordinate of the measured force point"},
               {"leg_length_resolution", "m", Sensor<&SensorOptions::leg_length_resolution>,
-               "encoder quantum: measured l = res·round((l + noise)/res); 0: none (the filter is "
-               "not told)"}});
+               "encoder quantum: measured l = res·round((l + noise)/res); 0: none (the filter "
+               "believes estimator.sensors.leg_length_resolution, by default this)"}});
   t.push_back(Int("sensors.delay", "samples",
                   "measurement delay: y_k is the measurement of t_(k−d), the first d samples "
-                  "repeat y_0 (the filter is not told)",
+                  "repeat y_0 (the filter believes estimator.sensors.delay, by default this)",
                   [](Resolved& r) { return &r.config.sensors.delay; }));
   KeySpec axes = Key("sensors.point_axes", Kind::kAxes, "",
                      "measured coordinates of the force point: any subset of [x, y, z] ([] = no "

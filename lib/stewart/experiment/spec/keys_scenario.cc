@@ -3,6 +3,8 @@
 // monitors, the metrics and the output (key_groups.h).
 #include "stewart/experiment/spec/key_groups.h"
 
+#include <limits>
+
 namespace stewart::spec_detail {
 namespace {
 
@@ -127,7 +129,8 @@ void AddActuatorKeys(Keys& t) {
                ".inf: none",
                /*null_is_none=*/true},
               {"time_constant", "s", Actuator<&A::time_constant>,
-               "first-order lag τ u̇ = u_cmd − u of each leg force, u(0) = u₀; 0: ideal"}});
+               "first-order lag τ u̇ = u_cmd − u of each leg force, u(0) = u₀; 0: ideal (the filter "
+               "believes estimator.actuator.time_constant, by default this)"}});
 }
 
 void AddMonitorKeys(Keys& t) {
@@ -135,10 +138,17 @@ void AddMonitorKeys(Keys& t) {
   AddNumbers(
       t, "monitor.",
       {{"nis_limit", "1", Monitor<&M::nis_limit>,
-        "NIS above which the filter counts as diverging (default 100 × the 99.9% quantile of "
-        "χ²(9))"},
+        "NIS above which, for nis_window, the run stops (an inconsistency made fatal); null or "
+        ".inf (the default): off, inconsistency is reported by mean_nis and nis_above_999",
+        /*null_is_none=*/true},
        {"nis_window", "s", Monitor<&M::nis_window>,
-        "how long the NIS must stay above nis_limit to stop the run as diverged"},
+        "how long the NIS must stay above nis_limit to stop the run"},
+       {"divergence_innovation", "m", Monitor<&M::divergence_innovation>,
+        "the filter has diverged when its prediction misses a measured leg length by more than "
+        "this for divergence_window; null or .inf: off",
+        /*null_is_none=*/true},
+       {"divergence_window", "s", Monitor<&M::divergence_window>,
+        "how long an estimate must stay beyond a divergence bound to stop the run"},
        {"min_leg_length", "m", Monitor<&M::min_leg_length>,
         "a true leg shorter than this is a degenerate pose and stops the run"},
        {"angle_chart_margin", "rad", Monitor<&M::angle_chart_margin>,
@@ -150,6 +160,12 @@ void AddMonitorKeys(Keys& t) {
        {"min_conditioning", "1", Monitor<&M::min_conditioning>,
         "σ_min/σ_max of the true B(q) below this (near a singular configuration; the reference "
         "workspace stays above 0.098) stops the run; 0: off"}});
+  t.push_back(RealOrNull("monitor.divergence_force", "N",
+                         "the filter has diverged when the norm of f̂ stays above this for "
+                         "divergence_window; null (the default): 10 × (design mass × gravity + "
+                         "the largest force norm); .inf: off",
+                         Monitor<&FailureMonitor::divergence_force>,
+                         std::numeric_limits<double>::quiet_NaN()));
 }
 
 void AddOutputKeys(Keys& t) {

@@ -58,10 +58,12 @@ YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
     case Kind::kReal:
       return YAML::Node(FormatReal(*spec.reals(r)));
     case Kind::kRealOrNull:
-      // The initial point std's sentinel (< 0) is written null; force.off
-      // = ∞ is written .inf.
-      return spec.reject_negative && *spec.reals(r) < 0 ? Null()
-                                                        : YAML::Node(FormatReal(*spec.reals(r)));
+      // The sentinels of null (< 0 for the initial point std, NaN for the
+      // keys whose null takes a value from elsewhere) are written null;
+      // force.off = ∞ is written .inf.
+      return std::isnan(*spec.reals(r)) || (spec.reject_negative && *spec.reals(r) < 0)
+                 ? Null()
+                 : YAML::Node(FormatReal(*spec.reals(r)));
     case Kind::kPath:
       return spec.text(r)->empty() ? Null() : YAML::Node(*spec.text(r));
     case Kind::kEvents:
