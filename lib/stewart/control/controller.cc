@@ -41,14 +41,14 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const
 }
 
 Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_ref,
-                                   Vector6d* u_ff) const {
+                                   Vector6d* u_ff, const Vector3d& bias_force) const {
   const Vector12d delta_chi = x_hat.head<state::kPlantSize>() - chi_ref;
   Vector6d feedforward = Vector6d::Zero();
   if (options_.feedforward) {
     const Vector3d f = x_hat.segment<3>(state::kForce);
     const Vector3d r = x_hat.segment<3>(state::kPoint);
     Vector6d wrench;
-    wrench << f, r.cross(f);
+    wrench << f + bias_force, r.cross(f);
     // LU with partial pivoting (issue #16: factorisation and solve 1.9 k
     // instructions a sample against full pivoting's 3.0 k), singular when a
     // pivot is below FullPivLU's own threshold for invertibility: 6 ε times

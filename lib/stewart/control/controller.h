@@ -54,8 +54,11 @@ class LinearController {
   /// u_ff to *u_ff when non-null. Throws std::runtime_error if feedforward is
   /// on and B(q̂) is singular (an estimate at a singular pose).
   Vector6d Compute(const Vector18d& x_hat, Vector6d* u_ff = nullptr) const;
-  /// The same tracking `chi_ref` (12) instead of the operating point.
-  Vector6d Compute(const Vector18d& x_hat, const Vector12d& chi_ref, Vector6d* u_ff) const;
+  /// The same tracking `chi_ref` (12) instead of the operating point; with
+  /// feedforward, a bias force (N, W) at the centre of mass is cancelled
+  /// too: u_ff = −B(q̂)⁻¹ [f̂ + b; r̂ × f̂] (Estimator::bias_force).
+  Vector6d Compute(const Vector18d& x_hat, const Vector12d& chi_ref, Vector6d* u_ff,
+                   const Vector3d& bias_force = Vector3d::Zero()) const;
 
   /// State-feedback gain (6×12): the pole placement's, or the LQR's.
   const Mat<double, 6, 12>& K() const { return lqr_ ? lqr_->K : design_.K; }

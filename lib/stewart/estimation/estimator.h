@@ -65,6 +65,10 @@ class Estimator {
   /// Its covariance (18×18, symmetric positive semi-definite).
   virtual const Matrix18d& covariance() const = 0;
   virtual EstimatorDiagnostics diagnostics() const = 0;
+  /// N, W: the bias force at the centre of mass that the estimate holds
+  /// besides the push f̂ (estimator.bias; doc/model.md "Model error and
+  /// abrupt changes"), for the feedforward to cancel. Zero without a bias.
+  virtual Vector3d bias_force() const { return Vector3d::Zero(); }
 };
 
 /// The estimator of `estimator.kind` at sample 0, before its first update

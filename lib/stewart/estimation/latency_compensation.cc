@@ -66,6 +66,7 @@ EstimatorUpdate LatencyCompensation::Update(const Vector9d& y) {
 void LatencyCompensation::Repredict() {
   x_ = inner_->estimate();
   P_ = inner_->covariance();
+  model_.set_known_force(inner_->bias_force());  // the bias acts over the span too
   // States the wrapped filter holds exactly (zero variance: mh-ekf's f ≡ 0
   // under its no-force hypothesis) take no process noise.
   Vector18d q = Q_.diagonal();

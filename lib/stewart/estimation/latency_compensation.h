@@ -72,6 +72,7 @@ class LatencyCompensation : public Estimator {
   const Vector18d& estimate() const override { return x_; }
   const Matrix18d& covariance() const override { return P_; }
   EstimatorDiagnostics diagnostics() const override { return inner_->diagnostics(); }
+  Vector3d bias_force() const override { return inner_->bias_force(); }
   /// The wrapped filter, d samples behind.
   const Estimator& inner() const { return *inner_; }
 

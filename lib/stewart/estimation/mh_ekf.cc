@@ -17,13 +17,17 @@ namespace {
 
 constexpr int kMotion = state::kPlantSize;  // 12
 constexpr int kFull = state::kFilterSize;   // 18
-static_assert(kFull <= kMaxHypothesisStates, "the moments hold the 18 states");
+// The common space of the hypotheses: [q; q̇; f; r] (18), and with
+// estimator.bias the bias force b after them (21).
+constexpr int kBias = kFull;
+constexpr int kWithBias = kFull + 3;
+static_assert(kWithBias <= kMaxHypothesisStates, "the moments hold the 21 states");
 
-HypothesisMoments EmptyMoments() {
+HypothesisMoments EmptyMoments(int size) {
   HypothesisMoments m;
-  m.x = HypothesisMoments::Vector::Zero(kFull);
-  m.P = HypothesisMoments::Matrix::Zero(kFull, kFull);
-  m.carried = HypothesisMoments::Flags::Constant(kFull, false);
+  m.x = HypothesisMoments::Vector::Zero(size);
+  m.P = HypothesisMoments::Matrix::Zero(size, size);
+  m.carried = HypothesisMoments::Flags::Constant(size, false);
   return m;
 }
 
@@ -47,11 +51,43 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   return J * tau + AJ * (tau * tau / 2) + AAJ * (tau * tau * tau / 6);
 }
 
+// H0's seed from any source, in a common space of `size` states: the
+// motion block. From a source with a force, the release jump: had the force
+// stopped τ = lag ago, the motion would differ by −G f, so χ' = χ − G f (a
+// linear map of the source's Gaussian, doc/model.md), at the input u last
+// held.
+HypothesisMoments ReleaseSeed(const PlatformModel& model, const Vector6d& u, double lag,
+                              const HypothesisMoments& source, int size) {
+  HypothesisMoments m = EmptyMoments(size);
+  m.x.head<kMotion>() = source.x.head<kMotion>();
+  m.P.topLeftCorner<kMotion, kMotion>() = source.P.topLeftCorner<kMotion, kMotion>();
+  if (source.carried.segment<3>(state::kForce).all() && lag > 0) {
+    Eigen::Matrix<double, kMotion, 3> dG;
+    const Eigen::Matrix<double, kMotion, 3> G =
+        LagSensitivity(model, source.x.head<kMotion>(), u, source.x.segment<3>(state::kPoint), lag,
+                       &dG);
+    const Eigen::Matrix<double, kMotion, 3> P_xf = source.P.block<kMotion, 3>(0, state::kForce);
+    const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
+    m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
+    Matrix12d P = source.P.topLeftCorner<kMotion, kMotion>();
+    const Matrix12d G_Pxf = internal::ProductByColumns(G, P_xf.transpose());  // G P_fx
+    const Eigen::Matrix<double, kMotion, 3> G_Pff = internal::ProductByColumns(G, P_ff);
+    P += -G_Pxf - G_Pxf.transpose() + internal::ProductByColumns(G_Pff, G.transpose());
+    // The release time is known to about τ: χ' varies by dG/dτ f δτ.
+    const Vector12d spread = dG * source.x.segment<3>(state::kForce) * lag;
+    P += spread * spread.transpose();
+    m.P.topLeftCorner<kMotion, kMotion>() = 0.5 * (P + P.transpose());
+  }
+  m.carried.head<kMotion>().setConstant(true);
+  return m;
+}
+
 // H0: no force. Carries the motion states only.
 class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
   NoForceHypothesis(MotionEkf ekf, const PlatformModel& model, double lag)
       : ekf_(std::move(ekf)), model_(model), lag_(lag), last_u_(CalcOperatingPoint(model).u0) {}
+  static constexpr int size_ = kFull;  // no bias
 
   bool Predict(const Vector6d& u, double dt) override {
     last_u_ = u;
@@ -69,7 +105,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   }
 
   HypothesisMoments Moments() const override {
-    HypothesisMoments m = EmptyMoments();
+    HypothesisMoments m = EmptyMoments(size_);
     m.x.head<kMotion>() = ekf_.state();
     m.P.topLeftCorner<kMotion, kMotion>() = ekf_.covariance();
     m.carried.head<kMotion>().setConstant(true);
@@ -77,34 +113,10 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   }
 
   // The motion block of any source: H0 carries nothing the source could
-  // lack. From a source with a force, the release jump: had the force
-  // stopped τ = onset_lag ago, the motion would differ by −G f, so
-  // χ' = χ − G f (a linear map of the source's Gaussian, doc/model.md).
+  // lack (ReleaseSeed).
   HypothesisMoments Augment(const HypothesisMoments& source) const override {
-    HypothesisMoments m = EmptyMoments();
-    m.x.head<kMotion>() = source.x.head<kMotion>();
-    m.P.topLeftCorner<kMotion, kMotion>() = source.P.topLeftCorner<kMotion, kMotion>();
-    if (source.carried.segment<3>(state::kForce).all() && lag_ > 0) {
-      Eigen::Matrix<double, kMotion, 3> dG;
-      const Eigen::Matrix<double, kMotion, 3> G =
-          LagSensitivity(model_, source.x.head<kMotion>(), last_u_,
-                         source.x.segment<3>(state::kPoint), lag_, &dG);
-      const Eigen::Matrix<double, kMotion, 3> P_xf = source.P.block<kMotion, 3>(0, state::kForce);
-      const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
-      m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
-      Matrix12d P = source.P.topLeftCorner<kMotion, kMotion>();
-      const Matrix12d G_Pxf = internal::ProductByColumns(G, P_xf.transpose());  // G P_fx
-      const Eigen::Matrix<double, kMotion, 3> G_Pff = internal::ProductByColumns(G, P_ff);
-      P += -G_Pxf - G_Pxf.transpose() + internal::ProductByColumns(G_Pff, G.transpose());
-      // The release time is known to about τ: χ' varies by dG/dτ f δτ.
-      const Vector12d spread = dG * source.x.segment<3>(state::kForce) * lag_;
-      P += spread * spread.transpose();
-      m.P.topLeftCorner<kMotion, kMotion>() = 0.5 * (P + P.transpose());
-    }
-    m.carried.head<kMotion>().setConstant(true);
-    return m;
+    return ReleaseSeed(model_, last_u_, lag_, source, size_);
   }
-
   void Reset(const HypothesisMoments& m) override {
     ekf_.set_state(m.x.head<kMotion>());
     ekf_.set_covariance(m.P.topLeftCorner<kMotion, kMotion>());
@@ -123,13 +135,110 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   double leg_innovation_ = 0;
 };
 
+// H0 with a bias: no push, and a bias force b at the centre of mass, a
+// slow random walk (estimator.bias). Its filter is the platform's EKF with
+// the point pinned at the origin (std kPinnedPointStd, no process noise, not
+// measured), so that its force is b and acts at the centre of mass; in the
+// common space b sits after the 18 states.
+class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
+ public:
+  static constexpr double kPinnedPointStd = 1e-6;  // m: r × b < 1e-6 N·m per newton of bias
+
+  BiasedNoForceHypothesis(PlatformEkf ekf, const PlatformModel& model, double lag)
+      : ekf_(std::move(ekf)), model_(model), lag_(lag), last_u_(CalcOperatingPoint(model).u0) {}
+
+  bool Predict(const Vector6d& u, double dt) override {
+    last_u_ = u;
+    return ekf_.Predict(u, dt);
+  }
+
+  HypothesisUpdate Update(const Vector9d& y) override {
+    PlatformEkf::UpdateResult result;
+    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result);
+    HypothesisUpdate out;
+    out.ok = result.status.ok();
+    if (out.ok) {
+      out.log_likelihood = LogGaussian<kLegs>(
+          result.innovation.head<kLegs>(),
+          result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
+    }
+    return out;
+  }
+
+  HypothesisMoments Moments() const override {
+    HypothesisMoments m = EmptyMoments(kWithBias);
+    const Vector18d& x = ekf_.state();
+    const Matrix18d& P = ekf_.covariance();
+    m.x.head<kMotion>() = x.head<kMotion>();
+    m.x.segment<3>(kBias) = x.segment<3>(state::kForce);
+    m.P.topLeftCorner<kMotion, kMotion>() = P.topLeftCorner<kMotion, kMotion>();
+    m.P.block<kMotion, 3>(0, kBias) = P.block<kMotion, 3>(0, state::kForce);
+    m.P.block<3, kMotion>(kBias, 0) = P.block<3, kMotion>(state::kForce, 0);
+    m.P.block<3, 3>(kBias, kBias) = P.block<3, 3>(state::kForce, state::kForce);
+    m.carried.head<kMotion>().setConstant(true);
+    m.carried.segment<3>(kBias).setConstant(true);
+    return m;
+  }
+
+  // The motion of ReleaseSeed, and the bias the source held.
+  HypothesisMoments Augment(const HypothesisMoments& source) const override {
+    HypothesisMoments m = ReleaseSeed(model_, last_u_, lag_, source, kWithBias);
+    m.x.segment<3>(kBias) = source.x.segment<3>(kBias);
+    m.P.block<3, 3>(kBias, kBias) = source.P.block<3, 3>(kBias, kBias);
+    m.carried.segment<3>(kBias).setConstant(true);
+    return m;
+  }
+
+  // A seed of ReleaseSeed is positive semi-definite (see ForceHypothesis::Reset),
+  // its motion and bias blocks uncorrelated.
+  void Reset(const HypothesisMoments& m) override {
+    Vector18d x = Vector18d::Zero();
+    Matrix18d P = Matrix18d::Zero();
+    x.head<kMotion>() = m.x.head<kMotion>();
+    x.segment<3>(state::kForce) = m.x.segment<3>(kBias);
+    P.topLeftCorner<kMotion, kMotion>() = m.P.topLeftCorner<kMotion, kMotion>();
+    P.block<kMotion, 3>(0, state::kForce) = m.P.block<kMotion, 3>(0, kBias);
+    P.block<3, kMotion>(state::kForce, 0) = m.P.block<3, kMotion>(kBias, 0);
+    P.block<3, 3>(state::kForce, state::kForce) = m.P.block<3, 3>(kBias, kBias);
+    P.block<3, 3>(state::kPoint, state::kPoint) =
+        Matrix3d::Identity() * (kPinnedPointStd * kPinnedPointStd);
+    ekf_.Restart(x, P);
+  }
+
+  const PlatformEkf& filter() const { return ekf_; }
+  const EstimatorUpdate& last_update() const { return last_update_; }
+  Vector3d bias() const { return ekf_.state().segment<3>(state::kForce); }
+
+ private:
+  PlatformEkf ekf_;
+  PlatformModel model_;
+  double lag_;
+  Vector6d last_u_;
+  EstimatorUpdate last_update_;
+};
+
+// The options and sensors of H0's filter with a bias: the force is the bias
+// (its random walk and prior), the point pinned at the origin.
+PlatformEkf MakeBiasedNoForceEkf(const PlatformModel& model, const EstimatorOptions& estimator,
+                                 const SensorOptions& sensors, const Vector9d& y0) {
+  EstimatorOptions options = estimator;
+  options.process_std.force = estimator.bias.process_std;
+  options.initial_std.force = estimator.bias.initial_std;
+  options.process_std.point = 0;
+  options.unmeasured_point_std = BiasedNoForceHypothesis::kPinnedPointStd;
+  SensorOptions pinned = sensors;
+  pinned.point_axes = {false, false, false};
+  return MakePlatformEkf(model, options, pinned, y0);
+}
+
 // H1: force. The paper's 18 states; seeded with f ~ N(0, σ_on²) and r from
 // the latest measured point (its prior on an unmeasured axis).
 class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
   ForceHypothesis(PlatformEkf ekf, const EstimatorOptions& estimator, const SensorOptions& sensors,
                   const Vector9d& y0)
-      : ekf_(std::move(ekf)),
+      : size_(estimator.bias.process_std > 0 ? kWithBias : kFull),
+        ekf_(std::move(ekf)),
         point_axes_(sensors.point_axes),
         point_bound_(estimator.unmeasured_point_std),
         onset_std_(estimator.mh.onset_force_std),
@@ -162,16 +271,30 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     return out;
   }
 
+  // With a bias, the bias force it holds fixed follows the 18 states, with
+  // the variance it had when it was taken over and no correlation.
   HypothesisMoments Moments() const override {
-    HypothesisMoments m;
-    m.x = ekf_.state();
-    m.P = ekf_.covariance();
-    m.carried = HypothesisMoments::Flags::Constant(kFull, true);
+    HypothesisMoments m = EmptyMoments(size_);
+    m.x.head<kFull>() = ekf_.state();
+    m.P.topLeftCorner<kFull, kFull>() = ekf_.covariance();
+    if (size_ == kWithBias) {
+      m.x.segment<3>(kBias) = ekf_.model().known_force();
+      m.P.block<3, 3>(kBias, kBias) = bias_covariance_;
+    }
+    m.carried.setConstant(true);
     return m;
   }
 
   HypothesisMoments Augment(const HypothesisMoments& source) const override {
     HypothesisMoments m = source;
+    if (size_ == kWithBias) {
+      // The bias is held fixed while the push acts: known, uncorrelated (the
+      // block-diagonal part of a covariance is one too).
+      const Matrix3d P_bb = m.P.block<3, 3>(kBias, kBias);
+      m.P.bottomRows<3>().setZero();
+      m.P.rightCols<3>().setZero();
+      m.P.block<3, 3>(kBias, kBias) = P_bb;
+    }
     for (int i = 0; i < kFull; ++i) {
       if (source.carried(i)) continue;
       m.x(i) = 0;
@@ -209,7 +332,11 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   // every update, stopping the run if it is not positive definite. So the
   // reset does not factorise P again (ExtendedKalmanFilter::Restart).
   void Reset(const HypothesisMoments& m) override {
-    ekf_.Restart(m.x, m.P);
+    ekf_.Restart(m.x.head<kFull>(), m.P.topLeftCorner<kFull, kFull>());
+    if (size_ == kWithBias) {
+      ekf_.mutable_model().set_known_force(m.x.segment<3>(kBias));
+      bias_covariance_ = m.P.block<3, 3>(kBias, kBias);
+    }
     if (shared_ != nullptr) shared_->next_point = m.x.segment<3>(state::kPoint);
   }
 
@@ -224,6 +351,8 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   const EstimatorUpdate& last_update() const { return last_update_; }
 
  private:
+  int size_;
+  Matrix3d bias_covariance_ = Matrix3d::Zero();
   PlatformEkf ekf_;
   std::array<bool, 3> point_axes_;
   double point_bound_, onset_std_, onset_lag_, point_var_;
@@ -248,17 +377,30 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
   estimator.Validate();
   const double p_on = SwitchProbability("estimator.mh.onset_rate", estimator.mh.onset_rate, dt);
   const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
-  auto motion = MakeMotionEkf(model, estimator, sensors);
-  if (initial_motion != nullptr) motion.set_state(*initial_motion);
-  auto shared = std::make_shared<ZeroForcePrediction>();
-  motion.mutable_model().set_shared_prediction(shared);
-  auto h0 = std::make_unique<NoForceHypothesis>(std::move(motion), model, estimator.mh.onset_lag);
+  std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
   auto h1 = std::make_unique<ForceHypothesis>(MakePlatformEkf(model, estimator, sensors, y0),
                                               estimator, sensors, y0);
-  h1->ShareZeroForcePrediction(shared);
-  h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
-  std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
-  bank.push_back(std::move(h0));
+  if (estimator.bias.process_std > 0) {
+    PlatformEkf biased = MakeBiasedNoForceEkf(model, estimator, sensors, y0);
+    if (initial_motion != nullptr) {
+      Vector18d x = biased.state();
+      x.head<kMotion>() = *initial_motion;
+      biased.set_state(x);
+    }
+    auto h0 = std::make_unique<BiasedNoForceHypothesis>(std::move(biased), model,
+                                                        estimator.mh.onset_lag);
+    h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
+    bank.push_back(std::move(h0));
+  } else {
+    auto motion = MakeMotionEkf(model, estimator, sensors);
+    if (initial_motion != nullptr) motion.set_state(*initial_motion);
+    auto shared = std::make_shared<ZeroForcePrediction>();
+    motion.mutable_model().set_shared_prediction(shared);
+    auto h0 = std::make_unique<NoForceHypothesis>(std::move(motion), model, estimator.mh.onset_lag);
+    h1->ShareZeroForcePrediction(shared);
+    h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
+    bank.push_back(std::move(h0));
+  }
   bank.push_back(std::move(h1));
   Eigen::Matrix2d transition;
   transition << 1 - p_on, p_on, p_off, 1 - p_off;
@@ -349,8 +491,17 @@ MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& esti
 MhEkfEstimator::MhEkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
                                const SensorOptions& sensors, const Vector9d& y0,
                                double sample_period, const Vector12d* initial_motion)
-    : bank_(MakeBank(model, estimator, sensors, y0, sample_period, initial_motion)) {
+    : bank_(MakeBank(model, estimator, sensors, y0, sample_period, initial_motion)),
+      biased_(estimator.bias.process_std > 0) {
   Compose();
+}
+
+Vector3d MhEkfEstimator::bias_force() const {
+  if (!biased_) return Vector3d::Zero();
+  if (bank_.most_probable() == kForce) {
+    return static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).filter().model().known_force();
+  }
+  return static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).bias();
 }
 
 Status MhEkfEstimator::Predict(const Vector6d& u, double dt) {
@@ -371,6 +522,9 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
   if (best == kForce) {
     // Its motion factor is the composed covariance's (Compose: P = H1's).
     out = static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).last_update();
+  } else if (biased_) {
+    out = static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).last_update();
+    out.nis_dof = kLegs;
   } else {
     const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce));
     out.nis = h0.nis();
@@ -396,11 +550,17 @@ void MhEkfEstimator::Compose() {
     P_ = h1.covariance();
     return;
   }
-  const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
   x_.setZero();
   P_.setZero();
-  x_.head<kMotion>() = h0.state();
-  P_.topLeftCorner<kMotion, kMotion>() = h0.covariance();
+  if (biased_) {
+    const auto& h0 = static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
+    x_.head<kMotion>() = h0.state().head<kMotion>();
+    P_.topLeftCorner<kMotion, kMotion>() = h0.covariance().topLeftCorner<kMotion, kMotion>();
+  } else {
+    const auto& h0 = static_cast<const NoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
+    x_.head<kMotion>() = h0.state();
+    P_.topLeftCorner<kMotion, kMotion>() = h0.covariance();
+  }
   x_.segment<3>(state::kPoint) = h1.state().segment<3>(state::kPoint);
   P_.block<3, 3>(state::kPoint, state::kPoint) =
       h1.covariance().block<3, 3>(state::kPoint, state::kPoint);

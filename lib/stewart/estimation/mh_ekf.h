@@ -88,6 +88,9 @@ class MhEkfEstimator : public Estimator {
   const Vector18d& estimate() const override { return x_; }
   const Matrix18d& covariance() const override { return P_; }
   EstimatorDiagnostics diagnostics() const override;
+  /// With estimator.bias: the no-force hypothesis's bias estimate, or the
+  /// bias the force hypothesis holds fixed, whichever is most probable.
+  Vector3d bias_force() const override;
 
   const MultipleModelFilter<Vector6d, Vector9d>& bank() const { return bank_; }
 
@@ -95,6 +98,7 @@ class MhEkfEstimator : public Estimator {
   void Compose();
 
   MultipleModelFilter<Vector6d, Vector9d> bank_;
+  bool biased_;
   Vector18d x_;
   Matrix18d P_;
   double nis_ = 0;

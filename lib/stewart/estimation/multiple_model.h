@@ -41,7 +41,7 @@ namespace stewart {
 /// the bank passes several of them by value every sample, and heap-allocated
 /// 18×18 matrices cost mh-ekf ~3 k instructions a sample in calloc, copies
 /// and frees (issue #16).
-inline constexpr int kMaxHypothesisStates = 18;
+inline constexpr int kMaxHypothesisStates = 21;  // [q; q̇; f; r] and a bias force
 
 /// Gaussian moments in the common state space of a bank of hypotheses (n ≤
 /// kMaxHypothesisStates states).

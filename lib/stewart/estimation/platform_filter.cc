@@ -79,6 +79,11 @@ void EstimatorOptions::Validate() const {
     }
   };
   positive("estimator.unmeasured_point_std", unmeasured_point_std);
+  positive("estimator.bias.initial_std", bias.initial_std);
+  if (!std::isfinite(bias.process_std) || bias.process_std < 0) {
+    throw InvalidParameter("estimator.bias.process_std",
+                           "must be finite and >= 0 (0: no bias), got " + Str(bias.process_std));
+  }
   positive("estimator.mh.onset_force_std", mh.onset_force_std);
   for (const auto& [field, v] :
        {std::pair<const char*, double>{"estimator.sensors.leg_length_std", believed.leg_length_std},
@@ -138,7 +143,8 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
   }
   const double h = dt / substeps_;
   Vector18d x_end = x;
-  if (Phi != nullptr && shared_ != nullptr && shared_->Matches(x, u, dt, substeps_)) {
+  const bool known = (known_force_.array() != 0.0).any();
+  if (Phi != nullptr && shared_ != nullptr && !known && shared_->Matches(x, u, dt, substeps_)) {
     // H0's prediction of these inputs (ZeroForcePrediction): χ⁻, and Φ's
     // left 12 columns; f and r stay (each RK4 step adds (h/6)·0 to them).
     x_end.head<state::kPlantSize>() = shared_->chi_end;
@@ -166,6 +172,24 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
     // Without M's structural zeros (jacobian_products.h, issue #16).
     Phi->setIdentity();
     Phi->topRows<state::kPlantSize>() += internal::SeriesTimesMotionJacobian(M1);
+  }
+  if (known) {
+    // A constant force in W adds a constant to ẗ: the Jacobian is unchanged.
+    const Vector3d acceleration = known_force_ / model_.mass();
+    const auto derivative = [&](const Vector18d& at) {
+      Vector18d x_dot = CalcAugmentedStateDerivative(model_, at, u);
+      x_dot.segment<3>(state::kVelocity) += acceleration;
+      return x_dot;
+    };
+    k1.segment<3>(state::kVelocity) += acceleration;
+    for (int n = 0; n < substeps_; ++n) {
+      if (n > 0) k1 = derivative(x_end);
+      const Vector18d k2 = derivative(x_end + 0.5 * h * k1);
+      const Vector18d k3 = derivative(x_end + 0.5 * h * k2);
+      const Vector18d k4 = derivative(x_end + h * k3);
+      x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    return x_end;
   }
   for (int n = 0; n < substeps_; ++n) {
     if (n > 0) k1 = CalcAugmentedStateDerivative(model_, x_end, u);

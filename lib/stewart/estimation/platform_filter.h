@@ -86,6 +86,17 @@ struct EstimatorOptions {
     Mixing mixing = Mixing::kPrune;
   };
   MultipleHypothesis mh;
+  /// A slowly varying force at the centre of mass that no push explains:
+  /// what a design model that differs from the plant leaves (doc/model.md
+  /// "Model error and abrupt changes"). mh-ekf's no-force hypothesis
+  /// estimates it as a random walk, its force hypothesis holds it fixed
+  /// while a push acts, and the feedforward cancels it. process_std 0 (the
+  /// default): no bias, the filters of the paper.
+  struct Bias {
+    double process_std = 0.0;  // N, per-step std of the bias force's random walk
+    double initial_std = 1.0;  // N, its prior std (mean 0)
+  };
+  Bias bias;
 
   /// Throws InvalidParameter naming the field ("estimator.process_std.force",
   /// "estimator.initial_std.angle", "estimator.prediction_substeps", …) for a
@@ -189,6 +200,11 @@ class PlatformFilterModel {
   int measured_point_axes() const {
     return static_cast<int>(point_axes_[0]) + point_axes_[1] + point_axes_[2];
   }
+  /// A known force (N, W) at the centre of mass added to the model's
+  /// dynamics (ẗ gains f/m), as mh-ekf's force hypothesis holds the bias
+  /// force its no-force hypothesis estimated. Zero by default.
+  void set_known_force(const Vector3d& force) { known_force_ = force; }
+  const Vector3d& known_force() const { return known_force_; }
   /// Takes a no-force prediction from `shared` when its inputs are this
   /// prediction's (mh-ekf's H1; null: none, the plain EKF).
   void set_shared_prediction(std::shared_ptr<const ZeroForcePrediction> shared) {
@@ -200,6 +216,7 @@ class PlatformFilterModel {
   int substeps_;
   std::array<bool, 3> point_axes_;
   bool all_axes_;
+  Vector3d known_force_ = Vector3d::Zero();
   std::shared_ptr<const ZeroForcePrediction> shared_;
 };
 

@@ -122,6 +122,7 @@ const Status& ClosedLoop::Estimate() {
                 ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
                 : MotionNees(s_.x_hat, s_.chi, s_.P);
   s_.mode_probability = estimator_->diagnostics().mode_probability;
+  s_.bias = estimator_->bias_force();
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
     return Stop(std::move(stop));
   }
@@ -136,9 +137,9 @@ const Status& ClosedLoop::Control() {
   s_.q_ref = ref.q;
   try {
     if (reference_.holds()) {
-      s_.u = controller_.Compute(s_.x_hat, &s_.u_ff);
+      s_.u = controller_.Compute(s_.x_hat, controller_.chi_ref(), &s_.u_ff, s_.bias);
     } else {
-      s_.u = controller_.Compute(s_.x_hat, ref.Chi(), &s_.u_ff);
+      s_.u = controller_.Compute(s_.x_hat, ref.Chi(), &s_.u_ff, s_.bias);
       if (config_.controller.reference_feedforward) {
         s_.u += CalcReferenceFeedforward(controller_.model(), controller_.u0(), ref.q, ref.twist,
                                          ref.acceleration);

@@ -28,6 +28,9 @@ struct Sample {
   /// NaN for the ekf.
   Eigen::Vector2d mode_probability{std::numeric_limits<double>::quiet_NaN(),
                                    std::numeric_limits<double>::quiet_NaN()};
+  /// The estimator's bias force at the centre of mass (N, W; zero without
+  /// estimator.bias), cancelled by the feedforward with the push f̂.
+  Vector3d bias = Vector3d::Zero();
   Vector6d u;              // leg forces applied over [t_k, t_k+1), N
   Vector6d u_ff;           // their feedforward part, N
   Vector3d f;              // true external force f(t_k) (zero while off), N; a step holds

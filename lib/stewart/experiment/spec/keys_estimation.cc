@@ -157,6 +157,13 @@ void AddEstimatorKeys(Keys& t) {
                    "bound on its estimate's std",
                    [](Resolved& r) { return &r.config.estimator.unmeasured_point_std; }));
   AddBeliefKeys(t);
+  AddNumbers(t, "estimator.bias.",
+             {{"process_std", "N", [](Resolved& r) { return &r.config.estimator.bias.process_std; },
+               "(mh-ekf) per-step std of the random walk of a bias force at the centre of mass "
+               "(what a model error leaves), estimated apart from the pushes and cancelled; 0: no "
+               "bias"},
+              {"initial_std", "N", [](Resolved& r) { return &r.config.estimator.bias.initial_std; },
+               "(mh-ekf) prior std of the bias force (mean 0)"}});
 }
 
 void AddSensorKeys(Keys& t) {
