@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "stewart/estimation/mh_ekf.h"
+#include "stewart/estimation/quantisation_floor.h"
 #include "stewart/model/small_cholesky.h"
 
 namespace stewart {
@@ -69,13 +70,19 @@ Status EkfEstimator::Predict(const Vector6d& u, double dt) {
 }
 
 EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
-                                           PlatformEkf::UpdateResult* result) {
+                                           PlatformEkf::UpdateResult* result, double leg_floor) {
   EstimatorUpdate out;
   const auto update = ekf->Update(FilterInput(y, ekf->model().point_axes()));
   if (result != nullptr) *result = update;
   if (!update.status.ok()) {
     out.status = update.status;
     return out;
+  }
+  if (leg_floor > 0) {
+    Matrix18d P = ekf->covariance();
+    if (FloorLegVariance(ekf->model().platform(), ekf->state().head<6>(), leg_floor, &P)) {
+      ekf->Restart(ekf->state(), P);
+    }
   }
   out.nis = update.nis;
   out.nis_dof = kLegs + ekf->model().measured_point_axes();

@@ -108,11 +108,14 @@ class EkfEstimator : public Estimator {
   EstimatorDiagnostics diagnostics() const override { return {}; }
   const PlatformEkf& filter() const { return ekf_; }
 
-  /// The update of a PlatformEkf with y (NaN where unmeasured), the checks
-  /// of the closed loop (a failed update, a covariance that lost positive
-  /// definiteness) turned into EstimatorUpdate. Shared with mh-ekf's H1.
+  /// The update of a PlatformEkf with y (NaN where unmeasured), the pose
+  /// covariance then floored at `leg_floor` m² along each leg
+  /// (FloorLegVariance; 0: none), the checks of the closed loop (a failed
+  /// update, a covariance that lost positive definiteness) turned into
+  /// EstimatorUpdate. Shared with mh-ekf's hypotheses.
   static EstimatorUpdate UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
-                                      PlatformEkf::UpdateResult* result = nullptr);
+                                      PlatformEkf::UpdateResult* result = nullptr,
+                                      double leg_floor = 0);
   /// The status of a prediction that became non-finite. Shared with mh-ekf.
   static Status PredictionFailure();
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "stewart/estimation/jacobian_products.h"
+#include "stewart/estimation/quantisation_floor.h"
 #include "stewart/estimation/small_products.h"
 #include "stewart/model/linearization.h"
 #include "stewart/model/augmented_model.h"
@@ -85,8 +86,12 @@ HypothesisMoments ReleaseSeed(const PlatformModel& model, const Vector6d& u, dou
 // H0: no force. Carries the motion states only.
 class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
-  NoForceHypothesis(MotionEkf ekf, const PlatformModel& model, double lag)
-      : ekf_(std::move(ekf)), model_(model), lag_(lag), last_u_(CalcOperatingPoint(model).u0) {}
+  NoForceHypothesis(MotionEkf ekf, const PlatformModel& model, double lag, double leg_floor)
+      : ekf_(std::move(ekf)),
+        model_(model),
+        lag_(lag),
+        leg_floor_(leg_floor),
+        last_u_(CalcOperatingPoint(model).u0) {}
   static constexpr int size_ = kFull;  // no bias
 
   bool Predict(const Vector6d& u, double dt) override {
@@ -96,6 +101,12 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
   HypothesisUpdate Update(const Vector9d& y) override {
     const auto result = ekf_.Update(y.head<kLegs>());
+    if (result.status.ok() && leg_floor_ > 0) {
+      Matrix12d P = ekf_.covariance();
+      if (FloorLegVariance(model_, ekf_.state().head<6>(), leg_floor_, &P)) {
+        ekf_.Restart(ekf_.state(), P);
+      }
+    }
     nis_ = result.nis;
     leg_innovation_ = result.innovation.cwiseAbs().maxCoeff();
     HypothesisUpdate out;
@@ -130,6 +141,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   MotionEkf ekf_;
   PlatformModel model_;
   double lag_;
+  double leg_floor_;
   Vector6d last_u_;
   double nis_ = 0;
   double leg_innovation_ = 0;
@@ -144,8 +156,13 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
   static constexpr double kPinnedPointStd = 1e-6;  // m: r × b < 1e-6 N·m per newton of bias
 
-  BiasedNoForceHypothesis(PlatformEkf ekf, const PlatformModel& model, double lag)
-      : ekf_(std::move(ekf)), model_(model), lag_(lag), last_u_(CalcOperatingPoint(model).u0) {}
+  BiasedNoForceHypothesis(PlatformEkf ekf, const PlatformModel& model, double lag,
+                          double leg_floor)
+      : ekf_(std::move(ekf)),
+        model_(model),
+        lag_(lag),
+        leg_floor_(leg_floor),
+        last_u_(CalcOperatingPoint(model).u0) {}
 
   bool Predict(const Vector6d& u, double dt) override {
     last_u_ = u;
@@ -154,7 +171,7 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
   HypothesisUpdate Update(const Vector9d& y) override {
     PlatformEkf::UpdateResult result;
-    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result);
+    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
     HypothesisUpdate out;
     out.ok = result.status.ok();
     if (out.ok) {
@@ -213,6 +230,7 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   PlatformEkf ekf_;
   PlatformModel model_;
   double lag_;
+  double leg_floor_;
   Vector6d last_u_;
   EstimatorUpdate last_update_;
 };
@@ -245,7 +263,8 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
         onset_lag_(estimator.mh.onset_lag),
         point_var_(CalcMeasurementNoiseCovariance(sensors)(measurement::kPoint, measurement::kPoint)),
         last_point_(FilterInput(y0, sensors.point_axes).segment<3>(measurement::kPoint)),
-        last_u_(CalcOperatingPoint(ekf_.model().platform()).u0) {}
+        last_u_(CalcOperatingPoint(ekf_.model().platform()).u0),
+        leg_floor_(LegVarianceFloor(sensors.leg_length_std, sensors.leg_length_resolution)) {}
 
   bool Predict(const Vector6d& u, double dt) override {
     last_u_ = u;
@@ -256,7 +275,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
   HypothesisUpdate Update(const Vector9d& y) override {
     PlatformEkf::UpdateResult result;
-    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result);
+    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
     const Vector3d point = FilterInput(y, point_axes_).segment<3>(measurement::kPoint);
     if (point.allFinite()) last_point_ = point;
     HypothesisUpdate out;
@@ -358,6 +377,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   double point_bound_, onset_std_, onset_lag_, point_var_;
   Vector3d last_point_;
   Vector6d last_u_;
+  double leg_floor_;
   EstimatorUpdate last_update_;
   std::shared_ptr<ZeroForcePrediction> shared_;
 };
@@ -377,6 +397,7 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
   estimator.Validate();
   const double p_on = SwitchProbability("estimator.mh.onset_rate", estimator.mh.onset_rate, dt);
   const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
+  const double leg_floor = LegVarianceFloor(sensors.leg_length_std, sensors.leg_length_resolution);
   std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
   auto h1 = std::make_unique<ForceHypothesis>(MakePlatformEkf(model, estimator, sensors, y0),
                                               estimator, sensors, y0);
@@ -388,7 +409,7 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
       biased.set_state(x);
     }
     auto h0 = std::make_unique<BiasedNoForceHypothesis>(std::move(biased), model,
-                                                        estimator.mh.onset_lag);
+                                                        estimator.mh.onset_lag, leg_floor);
     h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
     bank.push_back(std::move(h0));
   } else {
@@ -396,7 +417,8 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
     if (initial_motion != nullptr) motion.set_state(*initial_motion);
     auto shared = std::make_shared<ZeroForcePrediction>();
     motion.mutable_model().set_shared_prediction(shared);
-    auto h0 = std::make_unique<NoForceHypothesis>(std::move(motion), model, estimator.mh.onset_lag);
+    auto h0 = std::make_unique<NoForceHypothesis>(std::move(motion), model, estimator.mh.onset_lag,
+                                                  leg_floor);
     h1->ShareZeroForcePrediction(shared);
     h1->Reset(h1->Augment(h0->Moments()));  // H1 starts as a seed of H0
     bank.push_back(std::move(h0));
