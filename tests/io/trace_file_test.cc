@@ -3,8 +3,7 @@
 // (/summary, matrices, scalars, strings, attributes, copies).
 #include "stewart/io/hdf5_writer.h"
 
-#include <sched.h>
-#include <sys/mount.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,11 +17,13 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "io/small_disk.h"
 #include "io/trace_test_support.h"
 
 namespace stewart::trace_test {
@@ -328,11 +329,6 @@ TEST_F(Hdf5Test, CopyFromAnotherFile) {
   EXPECT_EQ(reader.ReadStringAttribute("/", "spec_name"), "merged");
 }
 
-// Child-process exit codes of FullDiskFailsCleanly.
-constexpr int kChildPassed = 0;
-constexpr int kChildFailed = 1;
-constexpr int kChildCannotMount = 77;
-
 // Writes to a nearly full disk until an OutputError; checks that nothing is
 // left behind. Returns false (after printing why) on a failed expectation.
 bool FillDiskScenario(const std::string& path, long samples_per_run, int max_runs) {
@@ -366,35 +362,34 @@ bool FillDiskScenario(const std::string& path, long samples_per_run, int max_run
 // A full disk: the write fails with one OutputError, the temporary file is
 // removed, and the process then exits normally. (HDF5 1.10 crashes in its
 // exit handler after a close whose final flush failed, unless the writer
-// avoids such closes; the normal exit of the child checks that.) The child
-// mounts a 256 KiB tmpfs over the test folder in a mount namespace of its
-// own, which needs CAP_SYS_ADMIN; without it the test is skipped.
+// avoids such closes; the normal exit of the child checks that.)
 TEST_F(Hdf5Test, FullDiskFailsCleanly) {
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    if (::unshare(CLONE_NEWNS) != 0 ||
-        ::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
-        ::mount("tmpfs", dir_.c_str(), "tmpfs", 0, "size=256k") != 0) {
-      ::_exit(kChildCannotMount);
-    }
+  RunOnSmallDisk(dir_, "256k", [this] {
     // The rows of one long run overflow the disk while samples stream in;
     // many short runs fill it at a run's Finish or at Commit instead.
-    const bool ok = FillDiskScenario(dir_ + "/long.h5", 20000, 1) &&
-                    FillDiskScenario(dir_ + "/short.h5", 150, 200);
-    std::exit(ok ? kChildPassed : kChildFailed);  // runs HDF5's exit handlers
-  }
-  int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kChildCannotMount) {
-    GTEST_SKIP() << "cannot mount a small tmpfs in a private mount namespace (needs CAP_SYS_ADMIN)";
-  }
-  ASSERT_FALSE(WIFSIGNALED(status)) << "the child died of signal " << WTERMSIG(status);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), kChildPassed);
+    return FillDiskScenario(dir_ + "/long.h5", 20000, 1) &&
+           FillDiskScenario(dir_ + "/short.h5", 150, 200);
+  });
+}
+
+// The same from a thread other than the first to call HDF5: a thread-safe
+// HDF5 keeps its error handler per thread, and nothing may reach stderr
+// from any of them (the one line is the caller's to print).
+TEST_F(Hdf5Test, FullDiskOnAnotherThreadPrintsNothing) {
+  RunOnSmallDisk(dir_, "256k", [this] {
+    const int original = ::dup(STDERR_FILENO);
+    const int captured = ::memfd_create("stderr", 0);
+    if (original < 0 || captured < 0 || ::dup2(captured, STDERR_FILENO) < 0) return false;
+    WriteOneRunFile("first.h5", "t", "run", 10);  // HDF5 used by this thread first
+    bool ok = false;
+    std::thread writer([&] { ok = FillDiskScenario(dir_ + "/long.h5", 20000, 1); });
+    writer.join();
+    std::fflush(stderr);
+    ::dup2(original, STDERR_FILENO);
+    const std::string printed = ReadText("/proc/self/fd/" + std::to_string(captured));
+    if (!printed.empty()) std::cerr << "printed on stderr:\n" << printed.substr(0, 2000) << "\n";
+    return ok && printed.empty();
+  });
 }
 
 }  // namespace

@@ -4,16 +4,20 @@ namespace stewart::io_detail {
 namespace {
 
 // Collects the outermost (API-level) and innermost (most specific) non-empty
-// descriptions of an error stack walked downward.
+// descriptions of an error stack walked downward, and the first that reports
+// a failed system call (its errno's text).
 struct ErrorEnds {
-  std::string outermost, innermost;
+  std::string outermost, innermost, system;
 };
+
+bool IsSystemError(const std::string& desc) { return desc.find("error message = '") != std::string::npos; }
 
 herr_t CollectEnds(unsigned /*n*/, const H5E_error2_t* error, void* data) {
   auto* ends = static_cast<ErrorEnds*>(data);
   if (error != nullptr && error->desc != nullptr && error->desc[0] != '\0') {
     if (ends->outermost.empty()) ends->outermost = error->desc;
     ends->innermost = error->desc;
+    if (ends->system.empty() && IsSystemError(error->desc)) ends->system = error->desc;
   }
   return 0;
 }
@@ -45,7 +49,9 @@ herr_t CaptureHdf5Error(hid_t stack, void* /*client_data*/) {
     g_first_hdf5_error = "unknown HDF5 error";
     return 0;
   }
-  const std::string inner = ShortenSystemError(ends.innermost);
+  // The system's reason (a full disk, a quota, an I/O error) says more than
+  // any internal error HDF5 reports beneath it.
+  const std::string inner = ShortenSystemError(ends.system.empty() ? ends.innermost : ends.system);
   g_first_hdf5_error =
       OneLine(ends.outermost == inner ? inner : ends.outermost + " (" + inner + ")");
   return 0;
@@ -70,7 +76,9 @@ std::string OneLine(const std::string& text) {
 }
 
 void SilenceHdf5() {
-  static bool silenced = false;
+  // HDF5 built thread-safe (as Debian's is) keeps one error stack, and one
+  // automatic handler, per thread: every thread that calls HDF5 installs it.
+  thread_local bool silenced = false;
   if (!silenced) {
     H5Eset_auto2(H5E_DEFAULT, &CaptureHdf5Error, nullptr);
     silenced = true;

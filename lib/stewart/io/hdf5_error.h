@@ -12,22 +12,25 @@
 
 namespace stewart::io_detail {
 
-/// Serialises every HDF5 call of the process (the library here is not built
-/// thread-safe).
+/// Serialises every HDF5 call of the process (the C++ API and the objects
+/// shared between threads are not thread-safe, whatever the C library's
+/// build).
 std::mutex& Hdf5Mutex();
 
 /// `text` on one line: newlines and tabs become spaces, runs of spaces
 /// collapse, trailing spaces go.
 std::string OneLine(const std::string& text);
 
-/// Call with Hdf5Mutex() held: from now on HDF5 errors are captured (see
-/// Hdf5Error), never printed.
+/// Call with Hdf5Mutex() held: from now on HDF5 errors of the calling thread
+/// are captured (see Hdf5Error), never printed. A thread-safe HDF5 keeps the
+/// setting per thread, so every thread calls this before its first HDF5 call.
 void SilenceHdf5();
 /// Forgets the captured error. Call with Hdf5Mutex() held.
 void ResetHdf5Error();
 /// "<outermost> (<innermost>)" of the first HDF5 failure since the last
-/// ResetHdf5Error(), or OneLine(fallback) when none was captured. Call with
-/// Hdf5Mutex() held.
+/// ResetHdf5Error(), the innermost being the failed system call and its
+/// reason (strerror: "No space left on device") when the stack holds one;
+/// OneLine(fallback) when none was captured. Call with Hdf5Mutex() held.
 std::string Hdf5Error(const std::string& fallback);
 
 /// Runs `body` with the HDF5 mutex held, converting H5::Exception to

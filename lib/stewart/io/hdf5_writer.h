@@ -38,10 +38,12 @@
 // destructor) remains. (This also works around HDF5 1.10 crashing at exit
 // after a close whose flush failed: see trace_file_impl.h.)
 //
-// Thread-safety: the HDF5 library on this machine is built without thread
-// safety, so every HDF5 call made through these headers (TraceFile,
-// RunWriter, TraceReader, in any number of objects) is serialised by one
-// process-wide mutex. Each object may therefore be used from any thread, and
+// Thread-safety: HDF5's C++ API is not thread-safe (and a C library built
+// without thread safety would not be either), so every HDF5 call made
+// through these headers (TraceFile, RunWriter, TraceReader, in any number of
+// objects) is serialised by one process-wide mutex; the C library's error
+// handling, per thread when it is built thread-safe, is silenced on every
+// thread that calls it. Each object may therefore be used from any thread, and
 // several RunWriters of one TraceFile may be fed concurrently, each by one
 // thread (the run it records: a RunWriter's OnSample/Finish/destructor must
 // not race with each other). Commit() and Abort() close every live
