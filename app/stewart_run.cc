@@ -127,6 +127,9 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
   options.jobs = jobs;
   options.shard = shard;
   if (args.resume) options.resume_dir = stewart::ResumeFolder(args.output);
+  if (!args.quiet) {
+    options.note = [](const std::string& line) { std::cerr << "stewart-run: " << line << "\n"; };
+  }
   const stewart::ExperimentOutcome outcome = stewart::RunExperiment(spec, options, &g_cancel);
   if (outcome.interrupted) return 128 + g_signal.load();
   std::size_t failed = 0;

@@ -85,14 +85,20 @@ TEST_F(Hdf5Test, TargetAppearingDuringRunIsNotReplaced) {
     ADD_FAILURE() << "expected OutputError";
   } catch (const OutputError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path));
-    EXPECT_THAT(e.what(), HasSubstr(file.temporary_path()));
+    EXPECT_THAT(e.what(), HasSubstr(file.kept_path()));
     EXPECT_THAT(e.what(), HasSubstr("appeared while the experiment ran"));
   }
   EXPECT_EQ(ReadText(path), "someone else's");
-  // The complete results are kept in the temporary file, even after Abort.
+  // The complete results are kept, even after Abort, under a name that is
+  // not a temporary's (no clean-up of dead runs' temporaries removes it).
   file.Abort();
-  ASSERT_TRUE(Exists(file.temporary_path()));
-  CheckRun(TraceReader(file.temporary_path()), "hover", 10, 1);
+  const std::string kept = file.kept_path();
+  EXPECT_THAT(kept, ::testing::StartsWith(Path("trace.kept.")));
+  EXPECT_THAT(kept, ::testing::EndsWith(".h5"));
+  EXPECT_FALSE(Exists(file.temporary_path()));
+  EXPECT_TRUE(Temporaries().empty());
+  ASSERT_TRUE(Exists(kept));
+  CheckRun(TraceReader(kept), "hover", 10, 1);
 }
 
 TEST_F(Hdf5Test, AbortAndDestructorRemoveTemporary) {

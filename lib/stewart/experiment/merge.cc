@@ -5,11 +5,13 @@
 
 #include "stewart/experiment/runner.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/io/message_text.h"
 
 namespace stewart {
 namespace {
 
 constexpr std::size_t kNoShard = static_cast<std::size_t>(-1);
+constexpr std::size_t kShownPoints = 8;  // point names listed in a message
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -24,15 +26,6 @@ std::vector<std::string> SplitLines(const std::string& text) {
     start = end + 1;
   }
   return lines;
-}
-
-// "a, b, c" or "a, b, c, d, e, f, g, h and 5 more".
-std::string ListSome(const std::vector<std::string>& names) {
-  constexpr std::size_t kShown = 8;
-  std::string text;
-  for (std::size_t i = 0; i < names.size() && i < kShown; ++i) text += (i ? ", " : "") + names[i];
-  if (names.size() > kShown) text += " and " + std::to_string(names.size() - kShown) + " more";
-  return text;
 }
 
 // What a shard file says about itself.
@@ -114,11 +107,11 @@ std::vector<std::size_t> AssignPoints(const std::vector<ShardInfo>& shards) {
   std::string message = "cannot merge: ";
   if (!missing.empty()) {
     message += std::to_string(missing.size()) + " of " + std::to_string(points.size()) +
-               " points in no shard: " + ListSome(missing);
+               " points in no shard: " + ListSome(missing, kShownPoints);
   }
   if (!duplicate.empty()) {
     message += std::string(missing.empty() ? "" : "; ") + std::to_string(duplicate.size()) +
-               " points in more than one shard: " + ListSome(duplicate);
+               " points in more than one shard: " + ListSome(duplicate, kShownPoints);
   }
   throw MergeError(message);
 }

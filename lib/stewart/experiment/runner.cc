@@ -43,6 +43,7 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
                                         static_cast<int>(runs.size())));
 
   TraceFile::CheckWritable(options.output_path, options.overwrite);
+  runner::RemoveDeadTemporaries(options);
   TraceFile file(options.output_path, options.overwrite, spec.name, options.version);
   runner::WriteRootAttributes(spec, options.shard, &file);
   runner::Reporter reporter(options.out, options.progress, jobs > 1, runs.size(), total_samples);

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -72,6 +73,10 @@ struct RunnerOptions {
   /// once every point is there the output is assembled from them (the same
   /// datasets as an uninterrupted run) and the folder is removed.
   std::string resume_dir;
+  /// Receives, before any simulation, one line about the temporaries of
+  /// dead runs found beside the output (and in the resume folder): removed,
+  /// or kept and why (io/stale_temporaries.h). Null: not reported.
+  std::function<void(const std::string&)> note;
 };
 
 /// The resume folder of `output_path`: "<folder>/.<basename>.resume".
@@ -120,6 +125,9 @@ struct ExperimentOutcome {
 /// status_ok = 0 for the failed points. A signal (`cancel`) stops every run
 /// at its next sample and removes the file (with --resume, the points
 /// finished before stay in the resume folder).
+///
+/// Before any simulation it removes the temporaries of dead runs beside the
+/// output (and in the resume folder; see RunnerOptions::note).
 ///
 /// Throws OutputError (io/hdf5_writer.h) before any simulation when the
 /// output cannot be written, std::invalid_argument for a bad shard; an

@@ -10,6 +10,7 @@
 #include "stewart/experiment/runner_shard.h"
 #include "stewart/experiment/runner_summary.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/io/stale_temporaries.h"
 
 namespace stewart {
 namespace runner {
@@ -73,16 +74,24 @@ bool Assemble(const ExperimentSpec& spec, const RunnerOptions& options,
 
 }  // namespace
 
+void RemoveDeadTemporaries(const RunnerOptions& options) {
+  const auto report = [&options](const TemporaryCleanup& cleanup) {
+    if (!cleanup.empty() && options.note) options.note(DescribeCleanup(cleanup));
+  };
+  report(stewart::RemoveDeadTemporaries(options.output_path));
+  std::error_code ec;
+  if (!options.resume_dir.empty() && std::filesystem::is_directory(options.resume_dir, ec)) {
+    report(RemoveDeadTemporariesIn(options.resume_dir));
+  }
+}
+
 ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& options,
                                const std::vector<std::size_t>& positions, int jobs,
                                const std::atomic<bool>* cancel) {
   const std::string& dir = options.resume_dir;
   TraceFile::CheckWritable(options.output_path, options.overwrite);
+  RemoveDeadTemporaries(options);
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir)) {
-    throw OutputError("cannot create the resume folder '" + dir + "'");
-  }
   const std::string hash = ExperimentHash(spec);
   std::vector<RunOutcome> outcomes(positions.size());
   std::vector<std::string> paths;
@@ -102,6 +111,10 @@ ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& 
     todo_paths.push_back(paths.back());
     todo_index.push_back(k);
     total_samples += CountSamples(run.config);
+  }
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir)) {
+    throw OutputError("cannot create the resume folder '" + dir + "'");
   }
   const int used = std::max(1, std::min(jobs, static_cast<int>(todo.size())));
   Reporter reporter(options.out, options.progress, used > 1, todo.size(), total_samples);

@@ -11,6 +11,10 @@
 
 namespace stewart::runner {
 
+/// Removes the temporaries of dead runs beside options.output_path and, with
+/// --resume, in options.resume_dir, telling options.note what was found.
+void RemoveDeadTemporaries(const RunnerOptions& options);
+
 /// Runs the points at `positions` of `spec.runs` on `jobs` threads through
 /// options.resume_dir (see RunnerOptions::resume_dir).
 ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& options,

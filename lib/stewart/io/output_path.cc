@@ -11,6 +11,7 @@
 
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
+#include "stewart/io/temporary_names.h"
 
 namespace stewart::io_detail {
 namespace {
@@ -83,8 +84,8 @@ void CheckOutputPath(const std::string& path, bool overwrite) {
 
 std::string TemporaryPathFor(const std::string& path) {
   const std::string prefix = (path.find('/') == std::string::npos) ? "" : FolderOf(path) + "/";
-  return prefix + "." + BasenameOf(path) + ".tmp." + std::to_string(::getpid()) + "." +
-         std::to_string(g_temporary_counter.fetch_add(1));
+  return prefix + "." + BasenameOf(path) + ".tmp." +
+         TemporarySuffix(g_temporary_counter.fetch_add(1));
 }
 
 int SyncToDisk(const std::string& path) {

@@ -18,7 +18,8 @@ std::string ErrnoText(int error);
 /// unless `path` can be created (or, with `overwrite`, replaced).
 void CheckOutputPath(const std::string& path, bool overwrite);
 
-/// A new temporary name next to `path`: "<folder>/.<basename>.tmp.<pid>.<n>",
+/// A new temporary name next to `path`:
+/// "<folder>/.<basename>.tmp.<host>.<pid>.<start>.<n>" (temporary_names.h),
 /// n counting the temporaries of the process.
 std::string TemporaryPathFor(const std::string& path);
 

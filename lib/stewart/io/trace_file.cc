@@ -7,6 +7,7 @@
 #include "stewart/io/hdf5_objects.h"
 #include "stewart/io/output_path.h"
 #include "stewart/io/run_writer_state.h"
+#include "stewart/io/temporary_names.h"
 #include "stewart/io/temporary_registry.h"
 #include "stewart/io/trace_file_impl.h"
 
@@ -68,6 +69,7 @@ TraceFile::~TraceFile() { Abort(); }
 
 const std::string& TraceFile::path() const { return impl_->path; }
 const std::string& TraceFile::temporary_path() const { return impl_->temporary_path; }
+const std::string& TraceFile::kept_path() const { return impl_->kept_path; }
 bool TraceFile::committed() const {
   std::lock_guard<std::mutex> lock(Hdf5Mutex());
   return impl_->phase == Impl::Phase::kCommitted;
@@ -125,10 +127,14 @@ void TraceFile::Commit() {
   const int error = MoveIntoPlace(impl.temporary_path, impl.path, impl.overwrite);
   if (error != 0) {
     impl.Close(Impl::Phase::kKept);
+    // Out of the temporaries' names, so that no later run removes them.
+    const std::string kept = KeptPathFor(impl.path);
+    impl.kept_path = MoveIntoPlace(impl.temporary_path, kept, false) == 0 ? kept
+                                                                           : impl.temporary_path;
     const std::string reason =
         error == EEXIST ? "it appeared while the experiment ran" : ErrnoText(error);
     throw OutputError("cannot move the results into " + Quote(impl.path) + " (" + reason +
-                      "); they are kept in " + Quote(impl.temporary_path));
+                      "); they are kept in " + Quote(impl.kept_path));
   }
   impl.Close(Impl::Phase::kCommitted);
 }

@@ -16,7 +16,9 @@
 namespace stewart {
 
 /// An output file written to a temporary path in the target's folder
-/// ("<folder>/.<basename>.tmp.<pid>.<n>") and renamed into place by Commit(),
+/// ("<folder>/.<basename>.tmp.<host>.<pid>.<start>.<n>": the host, the
+/// process and its start time, so that a later run can tell a dead run's
+/// temporary, see stale_temporaries.h) and renamed into place by Commit(),
 /// so that the target is never seen half-written. An uncommitted file is
 /// removed by Abort(), by the destructor, or by RemoveAllTemporaries() from a
 /// signal handler.
@@ -45,6 +47,11 @@ class TraceFile {
   const std::string& temporary_path() const;
   /// True once Commit() succeeded.
   bool committed() const;
+  /// Where the complete file was kept when Commit() could not move it into
+  /// place (path() appeared meanwhile): "<path without .h5>.kept.<host>.
+  /// <pid>.<start>.h5", or temporary_path() when even that rename failed;
+  /// empty otherwise.
+  const std::string& kept_path() const;
 
   /// Starts the run group `group` (e.g. "hover" or "circle/3"; intermediate
   /// groups are created) with attributes `spec` = `resolved_yaml`, `seed`,
@@ -108,7 +115,8 @@ class TraceFile {
   /// is: "failed"/"incomplete" unless finished), closes the file, syncs it to
   /// disk and renames it into place atomically. Without `overwrite`, refuses
   /// to replace a target that appeared meanwhile: then the complete file is
-  /// kept at temporary_path() and the OutputError says so. Throws
+  /// kept at kept_path() (a name that no clean-up of temporaries removes)
+  /// and the OutputError says so. Throws
   /// OutputError; a second call, a call after Abort() or on a broken file
   /// throws OutputError too (the file is then still uncommitted: Abort()).
   void Commit();

@@ -31,6 +31,7 @@ struct TraceFile::Impl {
   enum class Phase { kOpen, kCommitted, kAborted, kKept };
 
   std::string path, temporary_path, version;
+  std::string kept_path;  // set when Commit() could not move the file into place
   bool overwrite = false;
   Phase phase = Phase::kOpen;
   int slot = -1;  // in the temporary registry (temporary_registry.h)
