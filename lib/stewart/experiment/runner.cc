@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "stewart/experiment/output_size.h"
 #include "stewart/experiment/runner_pool.h"
 #include "stewart/experiment/runner_progress.h"
 #include "stewart/experiment/runner_resume.h"
@@ -44,6 +45,7 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
 
   TraceFile::CheckWritable(options.output_path, options.overwrite);
   runner::RemoveDeadTemporaries(options);
+  RequireRoomFor(spec, positions, options.shard, options.output_path, nullptr);
   TraceFile file(options.output_path, options.overwrite, spec.name, options.version);
   runner::WriteRootAttributes(spec, options.shard, &file);
   runner::Reporter reporter(options.out, options.progress, jobs > 1, runs.size(), total_samples);

@@ -127,10 +127,13 @@ struct ExperimentOutcome {
 /// finished before stay in the resume folder).
 ///
 /// Before any simulation it removes the temporaries of dead runs beside the
-/// output (and in the resume folder; see RunnerOptions::note).
+/// output (and in the resume folder; see RunnerOptions::note), then checks
+/// that an upper bound of the output fits in the free space of its file
+/// system (experiment/output_size.h).
 ///
 /// Throws OutputError (io/hdf5_writer.h) before any simulation when the
-/// output cannot be written, std::invalid_argument for a bad shard; an
+/// output cannot be written or may not fit, std::invalid_argument for a bad
+/// shard; an
 /// exception from a run (e.g. a write failure) stops the others, removes the
 /// file and is rethrown.
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,

@@ -6,6 +6,7 @@
 #include <string>
 #include <system_error>
 
+#include "stewart/experiment/output_size.h"
 #include "stewart/experiment/runner_pool.h"
 #include "stewart/experiment/runner_shard.h"
 #include "stewart/experiment/runner_summary.h"
@@ -98,6 +99,7 @@ ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& 
   std::vector<const RunSpec*> todo;
   std::vector<std::string> todo_paths;
   std::vector<std::size_t> todo_index;
+  std::vector<std::size_t> todo_positions;
   long total_samples = 0;
   for (std::size_t k = 0; k < positions.size(); ++k) {
     const RunSpec& run = spec.runs[positions[k]];
@@ -110,8 +112,11 @@ ExperimentOutcome RunResumable(const ExperimentSpec& spec, const RunnerOptions& 
     todo.push_back(&run);
     todo_paths.push_back(paths.back());
     todo_index.push_back(k);
+    todo_positions.push_back(positions[k]);
     total_samples += CountSamples(run.config);
   }
+  // Checked before the folder is made, so that a refusal leaves nothing.
+  RequireRoomFor(spec, positions, options.shard, options.output_path, &todo_positions);
   std::filesystem::create_directories(dir, ec);
   if (!std::filesystem::is_directory(dir)) {
     throw OutputError("cannot create the resume folder '" + dir + "'");

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "stewart/experiment/output_size.h"
 #include "stewart/sim/closed_loop.h"
 
 namespace stewart {
@@ -47,6 +48,7 @@ std::string FormatShow(const ExperimentSpec& spec, const std::string& output_pat
     os << "| " << i << " | " << run.name << " | " << run.config.seed << " | "
        << CountSamples(run.config) << " | " << swept << " |\n";
   }
+  os << FormatTraceSizes(spec);
   std::set<std::string> shown;
   for (const RunSpec& run : spec.runs) {
     const std::string base = spec.is_sweep ? run.base_run : run.name;

@@ -16,8 +16,9 @@ std::vector<std::string> SpecWarnings(const ExperimentSpec& spec);
 
 /// What `stewart-run show` prints: the spec file, its name, the output path,
 /// the table of runs / sweep points (position, name, seed, samples, swept
-/// values) and the resolved YAML of each base run (of its first point, for a
-/// sweep).
+/// values), each run's estimated trace size and the total
+/// (FormatTraceSizes, output_size.h) and the resolved YAML of each base run
+/// (of its first point, for a sweep).
 std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path);
 
 }  // namespace stewart

@@ -256,6 +256,23 @@ std::size_t StoredSize(std::size_t size) { return size + 5 * (size / 65535 + 1);
 
 }  // namespace
 
+std::size_t CompressedChunkBound(std::size_t count, std::size_t filled,
+                                 const ChunkSettings& settings) {
+  constexpr std::size_t kSize = sizeof(double);
+  const std::size_t planes = settings.shuffle ? kSize : 1;
+  const std::size_t per_element = kSize / planes;  // bytes an element puts in a plane
+  const std::size_t data = std::min(filled, count) * per_element;
+  const std::size_t padding = count * per_element - data;
+  const std::size_t symbols_per_block = std::size_t{1} << (settings.mem_level + 6);
+  constexpr std::size_t kBlockHeader = 128;
+  constexpr std::size_t kMeeting = 512;  // 1/8 of the data of a block of 4096 symbols
+  constexpr std::size_t kSyncFlush = 6;
+  std::size_t per_plane = data + kBlockHeader * (data / symbols_per_block + 2) + kSyncFlush;
+  if (padding > 0) per_plane += padding / 64 + kMeeting + kBlockHeader;
+  constexpr std::size_t kHeaderFinalTrailer = 2 + 2 + 4;
+  return planes * per_plane + kHeaderFinalTrailer;
+}
+
 void ChunkCompressor::Compress(const double* values, std::size_t count,
                                std::vector<unsigned char>* out) {
   Compress(values, count, count, out);

@@ -169,6 +169,20 @@ void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffl
 /// 16-byte blocks summed in 32 bits.
 std::uint32_t Adler32(const unsigned char* bytes, std::size_t size);
 
+/// The most bytes ChunkCompressor::Compress writes for a chunk of `count`
+/// doubles of which the first `filled` are data and the rest padding
+/// (zeros), with `settings`. Each byte plane of data is stored, in blocks of
+/// at most 65535 bytes with a 5-byte header, or deflated, which costs no more
+/// than storing plus a block header (zlib emits a block stored when that is
+/// smaller; a dynamic block's header is bounded by 128 bytes here) for each
+/// of zlib's blocks of at most 2^(mem_level + 6) symbols; padding is
+/// deflated (runs of zeros: under 2 bytes a 258-byte match), the block
+/// where data and padding meet costing at most 9/8 of its data (fixed
+/// codes); then the sync flush ending a plane, the zlib header, the final
+/// block and the Adler-32 trailer.
+std::size_t CompressedChunkBound(std::size_t count, std::size_t filled,
+                                 const ChunkSettings& settings);
+
 /// Compresses chunks of float64 the way HDF5's shuffle (when
 /// settings.shuffle) + deflate filters would read them back: a zlib stream
 /// (RFC 1950) of stored blocks written here and deflated planes, each from
