@@ -61,6 +61,14 @@ add_test(NAME Cli.Validity
                  ${STEWART_TEST_PREFIX}/bin/stewart-run)
 set_tests_properties(Cli.Validity PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
 
+# Faults of the machine through the binary: a full disk (small tmpfs mounts
+# of its own), SIGKILLed runs, experiments too big for their disk, --resume
+# under a full disk, the size bound against real files.
+add_test(NAME Cli.Faults
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fault_test.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR}/experiments)
+set_tests_properties(Cli.Faults PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
+
 # The multiple-hypothesis EKF's targets on force steps that are not the
 # paper's (scripts/mh_scenarios.py --quick: six steps, about 5 s).
 add_test(NAME Cli.MhScenarios
