@@ -233,6 +233,39 @@ class KilledRuns(unittest.TestCase):
             self.assertEqual(f["rs/2/t"].shape, (60001,))
 
 
+class Collision(unittest.TestCase):
+    def test_two_runs_into_one_output_keep_both_results(self):
+        # The longer run finishes second: OUT is the other's, its own results
+        # are kept under a name no later run removes.
+        d = Folder(self)
+        out = os.path.join(d.path, "out.h5")
+        slow = subprocess.Popen([BINARY, d.write("slow.yaml", "name: slow\nduration: 30\n"),
+                                 "-o", out, "-q"], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.PIPE, text=True)
+        self.assertTrue(wait_for(lambda: temporaries(d.path)))
+        p = run([d.write("fast.yaml", "name: fast\nduration: 0.2\nmetrics: {steady_from: 0.1}\n"),
+                 "-o", out, "-q"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        err = slow.communicate(timeout=120)[1]
+        self.assertEqual(slow.returncode, 2, err)
+        lines = err.strip().splitlines()
+        self.assertEqual(len(lines), 1, err)
+        self.assertIn("appeared while the experiment ran", lines[0])
+        kept = "out.kept.%s.%d." % (host(), slow.pid)
+        names = d.files()
+        self.assertEqual(len([n for n in names if n.startswith(kept) and n.endswith(".h5")]), 1, names)
+        self.assertIn(kept, lines[0])
+        self.assertEqual(temporaries(d.path), [])
+        with h5py.File(out) as f:
+            self.assertEqual(list(f["/"]), ["fast"])
+        with h5py.File(os.path.join(d.path, [n for n in names if n.startswith(kept)][0])) as f:
+            self.assertEqual(f["slow/t"].shape, (30001,))
+        # The next run into OUT leaves the kept file alone.
+        p = run([os.path.join(d.path, "fast.yaml"), "-o", out, "--force"])
+        self.assertEqual((p.returncode, p.stderr), (0, ""))
+        self.assertEqual(d.files(), names)
+
+
 class TooBig(unittest.TestCase):
     def test_refused_before_simulating_naming_bound_free_space_and_output_every(self):
         d = Folder(self, "2m")
