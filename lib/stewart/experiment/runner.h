@@ -133,9 +133,8 @@ struct ExperimentOutcome {
 ///
 /// Throws OutputError (io/hdf5_writer.h) before any simulation when the
 /// output cannot be written or may not fit, std::invalid_argument for a bad
-/// shard; an
-/// exception from a run (e.g. a write failure) stops the others, removes the
-/// file and is rethrown.
+/// shard; an exception from a run (e.g. a write failure) stops the others,
+/// removes the file and is rethrown.
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,
                                 const std::atomic<bool>* cancel = nullptr);
 
