@@ -103,7 +103,9 @@ def fill(folder):
 
 
 def host():
-    return re.sub(r"[^A-Za-z0-9._-]", "_", socket.gethostname())
+    """The host part of a temporary's name: the host and the PID namespace."""
+    ns = re.search(r"\[(\d+)\]", os.readlink("/proc/self/ns/pid"))
+    return re.sub(r"[^A-Za-z0-9._-]", "_", socket.gethostname()) + ("~" + ns.group(1) if ns else "")
 
 
 def assert_same_files(test, path_a, path_b):

@@ -67,6 +67,11 @@ TEST_F(TemporariesTest, NameCarriesHostPidAndStartTime) {
   EXPECT_EQ(owner.process.pid, ::getpid());
   EXPECT_EQ(owner.process.start, *start);
   EXPECT_EQ(owner.process.host, ThisProcess().host);
+  char ns[64] = {};
+  ASSERT_GT(::readlink("/proc/self/ns/pid", ns, sizeof ns - 1), 0);
+  const std::string inode(ns);  // "pid:[4026531836]"
+  EXPECT_THAT(ThisProcess().host,
+              ::testing::EndsWith("~" + inode.substr(5, inode.size() - 6)));
   // A host name with dots parses from the right.
   const auto dotted = io_detail::ParseTemporarySuffix("node1.cluster.org.12.345.6");
   EXPECT_EQ(dotted.process.host, "node1.cluster.org");
@@ -123,6 +128,11 @@ TEST_F(TemporariesTest, LiveProcessesAndOtherHostsAreNeverTouched) {
   // The same PID with another start time: a process that died, its PID reused.
   const std::string reused = Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1));
   const std::string foreign = Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, "other-host"));
+  // This host's name in another PID namespace (a container on the host's
+  // network): its PIDs are not ours to judge.
+  const std::string& me = ThisProcess().host;
+  const std::string other_namespace =
+      Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, me.substr(0, me.find('~')) + "~1"));
   const std::string old_form = Touch(".trace.h5.tmp.999999.0");
   const std::string other_output = Touch(".other.h5.tmp." + Tail(sleeper, *sleeper_start + 1));
   const TemporaryCleanup cleanup = RemoveDeadTemporaries(path);
@@ -134,6 +144,7 @@ TEST_F(TemporariesTest, LiveProcessesAndOtherHostsAreNeverTouched) {
   EXPECT_TRUE(Exists(live));
   EXPECT_FALSE(Exists(reused));
   EXPECT_TRUE(Exists(foreign));
+  EXPECT_TRUE(Exists(other_namespace));
   EXPECT_TRUE(Exists(old_form));
   EXPECT_TRUE(Exists(other_output));
   EXPECT_THAT(DescribeCleanup(cleanup), HasSubstr("kept 1 temporary named by an older stewart-run"));

@@ -11,13 +11,24 @@
 namespace stewart::io_detail {
 namespace {
 
-std::string SanitisedHostName() {
+// The host's name, sanitised, and the PID namespace's inode: containers
+// that share a host name (Kubernetes pods on the host's network) each number
+// their processes apart, so a PID means something only within its namespace.
+std::string MachineName() {
   char name[256] = {};
-  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "unknown-host";
-  std::string host(name);
+  std::string host = ::gethostname(name, sizeof name - 1) == 0 && name[0] != '\0'
+                         ? std::string(name)
+                         : std::string("unknown-host");
   for (char& c : host) {
     const unsigned char u = static_cast<unsigned char>(c);
     if (!std::isalnum(u) && c != '-' && c != '_' && c != '.') c = '_';
+  }
+  char link[64] = {};
+  const ssize_t n = ::readlink("/proc/self/ns/pid", link, sizeof link - 1);
+  const std::string ns(link, n > 0 ? static_cast<std::size_t>(n) : 0);  // "pid:[4026531836]"
+  const std::size_t open = ns.find('['), close = ns.find(']');
+  if (open != std::string::npos && close != std::string::npos && close > open + 1) {
+    host += "~" + ns.substr(open + 1, close - open - 1);
   }
   return host;
 }
@@ -66,7 +77,7 @@ const ProcessMark& ThisProcess() {
   // the process lives (a fork gets its own PID, so the PID is read anew).
   static const ProcessMark base = [] {
     ProcessMark m;
-    m.host = SanitisedHostName();
+    m.host = MachineName();
     return m;
   }();
   thread_local ProcessMark mark;

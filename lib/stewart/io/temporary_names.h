@@ -5,7 +5,8 @@
 //   <folder>/.<basename>.tmp.<host>.<pid>.<start>.<n>
 //
 // <host> is this machine's name (characters other than letters, digits,
-// '-', '_' and '.' replaced by '_'), <pid> the writing process, <start> its
+// '-', '_' and '.' replaced by '_') and "~<inode>" of its PID namespace
+// (e.g. "node1~4026531836"), <pid> the writing process, <start> its
 // start time (field 22 of /proc/<pid>/stat: clock ticks since boot; a later
 // process with the same PID starts later), <n> a counter of the process's
 // temporaries. Output folders may be shared by a cluster's nodes and PIDs
@@ -20,7 +21,7 @@ namespace stewart::io_detail {
 
 /// The process that writes a file.
 struct ProcessMark {
-  std::string host;             // sanitised host name
+  std::string host;              // sanitised host name and PID namespace
   long pid = 0;
   unsigned long long start = 0;  // clock ticks since boot
 };
