@@ -39,7 +39,7 @@ foreach(source ${STEWART_IO_TESTS})
     STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
     STEWART_PYTHON="/usr/bin/python3")
 endforeach()
-foreach(name spec_yaml_test yaml_number_test)
+foreach(name spec_yaml_test yaml_number_test pose_check_test)
   target_link_libraries(${name} PRIVATE stewart_spec)
 endforeach()
 if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash

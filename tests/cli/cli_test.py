@@ -118,6 +118,14 @@ class BadInput(unittest.TestCase):
         ("name: x\nsensors:\n  point_axes: [w]\n", "sensors.point_axes[0]", 3, []),    # unknown axis
         ("name: x\nsensors:\n  point_axes: [x, y, x]\n", "sensors.point_axes[2]", 3, []),  # repeated
         ("name: x\nestimator:\n  mh: {release_rate: -1}\n", "estimator.mh.release_rate", 3, []),
+        # Poses a run would stop at (sim/pose_preflight.h), with unit hints.
+        ("name: x\nplatform: {platform_radius: 0.01}\n", "platform.platform_radius", 2, []),
+        ("name: x\ninitial: {pose: [0, 0, 1, 0, 90, 0]}\n", "looks like degrees", 2, []),
+        ("name: x\ndesign: {home: [0, 0, 1000, 0, 0, 0]}\n", "design.home", 2, []),
+        ("name: x\nplatform: {base_radius: 600, platform_radius: 400}\n",
+         "platform.base_radius = 600 m looks like millimetres", 2, []),
+        ("name: x\nreference:\n  path: sinusoid\n  amplitude: [0, 0, 0, 0, 1.5, 0]\n",
+         "reference.amplitude", 4, []),
     ]
 
     def test_catalogue(self):

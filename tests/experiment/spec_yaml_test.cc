@@ -870,7 +870,7 @@ const std::vector<BadInput> kValueErrors = {
      {},
      "spec.yaml",
      3,
-     "platform.home",
+     "platform.platform_angles_deg",
      "degenerate"},
     {"sample period longer than the duration",
      "duration: 0.0005\n",
@@ -1091,6 +1091,82 @@ const std::vector<BadInput> kOverrideErrors = {
     {"design override", "", {"design.gravity=-1"}, "--set", 0, "design.gravity", ">= 0"},
 };
 
+// Poses the run would stop at its first sample (or later, for a reference),
+// named by the key that is wrong, with a unit hint where the value looks like
+// another unit.
+const std::vector<BadInput> kPoseErrors = {
+    {"platform radius too small for the conditioning monitor",
+     "platform: {platform_radius: 0.01}\n",
+     {},
+     "spec.yaml",
+     1,
+     "platform.platform_radius",
+     "would stop the run at t = 0 s (singular): B(q) has σ_min/σ_max = 0.00386"},
+    {"initial pose in degrees",
+     "initial: {pose: [0, 0, 1, 0, 90, 0]}\n",
+     {},
+     "spec.yaml",
+     1,
+     "initial.pose",
+     "θy = 90 rad looks like degrees (90° = 1.571 rad?)"},
+    {"design home in millimetres",
+     "design: {home: [0, 0, 1000, 0, 0, 0]}\n",
+     {},
+     "spec.yaml",
+     1,
+     "design.home",
+     "z = 1000 m looks like millimetres (1 m?)"},
+    {"platform radii in millimetres",
+     "seed: 1\nplatform: {base_radius: 600, platform_radius: 400}\n",
+     {},
+     "spec.yaml",
+     2,
+     "platform.base_radius",
+     "platform.base_radius = 600 m looks like millimetres (0.6 m?)"},
+    {"reference past the angle chart",
+     "reference:\n  path: sinusoid\n  frequency: 0.25\n  amplitude: [0, 0, 0, 0, 1.5, 0]\n",
+     {},
+     "spec.yaml",
+     4,
+     "reference.amplitude",
+     "at t = 0.734 s (angle-chart)"},
+    {"reference amplitude in millimetres",
+     "reference:\n  path: sinusoid\n  amplitude: [0, 0, 900, 0, 0, 0]\n",
+     {},
+     "spec.yaml",
+     3,
+     "reference.amplitude",
+     "z = 900 m looks like millimetres (0.9 m?)"},
+    {"stroke range shorter than the legs at home",
+     "actuator:\n  stroke_max: 0.5\n",
+     {},
+     "spec.yaml",
+     2,
+     "actuator.stroke_max",
+     "(stroke): leg 1 length 1.07345 m above the stroke range (0.5 m)"},
+    {"conditioning limit above the platform's",
+     "monitor:\n  min_conditioning: 0.5\n",
+     {},
+     "spec.yaml",
+     2,
+     "monitor.min_conditioning",
+     "σ_min/σ_max = 0.154, below monitor.min_conditioning = 0.5"},
+    {"initial pose below the base",
+     "initial:\n  pose: [0, 0, 0.1, 0.5, 0, 0]\n",
+     {},
+     "spec.yaml",
+     2,
+     "initial.pose",
+     "(below-base)"},
+    {"initial pose by --set in degrees",
+     "",
+     {"initial.pose=[0, 0, 1, 0, 30, 0]"},
+     "--set",
+     0,
+     "initial.pose",
+     "θy = 30 rad looks like degrees (30° = 0.5236 rad?)"},
+};
+
 class SpecErrorCatalogue : public testing::TestWithParam<BadInput> {};
 
 TEST_P(SpecErrorCatalogue, NamesFileLineAndKey) {
@@ -1121,11 +1197,12 @@ INSTANTIATE_TEST_SUITE_P(Values, SpecErrorCatalogue, testing::ValuesIn(kValueErr
 INSTANTIATE_TEST_SUITE_P(Runs, SpecErrorCatalogue, testing::ValuesIn(kRunErrors), CaseName);
 INSTANTIATE_TEST_SUITE_P(Sweeps, SpecErrorCatalogue, testing::ValuesIn(kSweepErrors), CaseName);
 INSTANTIATE_TEST_SUITE_P(Overrides, SpecErrorCatalogue, testing::ValuesIn(kOverrideErrors), CaseName);
+INSTANTIATE_TEST_SUITE_P(Poses, SpecErrorCatalogue, testing::ValuesIn(kPoseErrors), CaseName);
 
 TEST(SpecErrors, CatalogueHasAtLeastTwentyCases) {
   const std::size_t cases = kSyntaxErrors.size() + kKeyErrors.size() + kTypeErrors.size() +
                             kValueErrors.size() + kRunErrors.size() + kSweepErrors.size() +
-                            kOverrideErrors.size();
+                            kOverrideErrors.size() + kPoseErrors.size();
   ASSERT_GE(cases, 20u);
 }
 

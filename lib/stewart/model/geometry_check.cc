@@ -20,8 +20,7 @@ std::string HomeConditioningProblem(const PlatformModel& model) {
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "the legs are nearly degenerate at the home pose: B(q0) has sigma_min/sigma_max "
-                "= %.3g (the reference platform has 0.154; at least %g is required); the joint "
-                "angles are in degrees: were radians given?",
+                "= %.3g (the reference platform has 0.154; at least %g is required)",
                 ratio, kMinHomeConditioning);
   return buf;
 }

@@ -21,7 +21,7 @@ double HomeConditioning(const PlatformModel& model);
 inline constexpr double kMinHomeConditioning = 1e-3;
 
 /// Empty if HomeConditioning(model) ≥ kMinHomeConditioning, else the reason
-/// (one line, with a hint about units).
+/// (one line; the spec reader adds the hint about units, knowing the keys).
 std::string HomeConditioningProblem(const PlatformModel& model);
 
 }  // namespace stewart

@@ -4,6 +4,7 @@
 
 #include "stewart/control/controller.h"
 #include "stewart/experiment/spec/field_location.h"
+#include "stewart/experiment/spec/pose_keys.h"
 #include "stewart/experiment/spec/serialise.h"
 #include "stewart/model/geometry_check.h"
 #include "stewart/model/platform_model.h"
@@ -50,18 +51,34 @@ void CheckKeyCombinations(const Resolved& r, const Layer& leaves, const FieldFai
   }
 }
 
+// Builds the model of `params` and checks its conditioning at home; a
+// failure of the legs at home names the geometry key most likely wrong.
+void CheckGeometry(const std::string& prefix, const PlatformParameters& params,
+                   const Layer& leaves) {
+  std::string problem;
+  try {
+    const PlatformModel model(params);  // the legs at the home pose
+    problem = HomeConditioningProblem(model);
+  } catch (const InvalidParameter& e) {
+    if (e.field() != "platform.home") throw;
+    problem = std::string(e.what()).substr(e.field().size() + 2);
+  }
+  if (!problem.empty()) FailGeometry(prefix, params, leaves, problem);
+}
+
 /// The config's own checks; throws InvalidParameter.
 void CheckConfig(const Resolved& r, const Layer& leaves) {
-  r.config.Validate();
-  const PlatformModel model(r.config.platform);  // also checks the legs at the home pose
-  if (const std::string problem = HomeConditioningProblem(model); !problem.empty()) {
-    // The joint angles given, else the home pose.
-    const char* field = leaves.count("platform.base_angles_deg") ? "platform.base_angles_deg"
-                        : leaves.count("platform.platform_angles_deg")
-                            ? "platform.platform_angles_deg"
-                            : "platform.home";
-    throw InvalidParameter(field, problem);
+  try {
+    r.config.Validate();
+  } catch (const InvalidParameter& e) {
+    // The design's legs at its home: named by its geometry keys, as the platform's.
+    if (e.field() != "design.home" || !r.config.design) throw;
+    CheckGeometry("design", *r.config.design, leaves);
+    throw;
   }
+  CheckGeometry("platform", r.config.platform, leaves);
+  if (r.config.design) CheckGeometry("design", *r.config.design, leaves);
+  CheckRunPoses(r.config, leaves);
   if (r.config.controller.kind == ControllerOptions::Kind::kLqr) {
     // The LQR design can fail only through its weights (checked above) or
     // its accuracy: build it now, so that a failure is bad input.

@@ -1,0 +1,68 @@
+#include "stewart/sim/pose_preflight.h"
+
+#include "stewart/sim/closed_loop.h"
+#include "stewart/sim/reference.h"
+#include "stewart/sim/sample_monitor.h"
+#include "stewart/sim/validity_monitor.h"
+
+namespace stewart {
+namespace {
+
+// The true-pose checks of one sample (the run's own, SampleMonitor::CheckTruth)
+// of `pose` at rest at time t.
+Status CheckPose(const SampleMonitor& monitor, const Vector6d& pose, double t) {
+  Sample s;
+  s.t = t;
+  s.chi.setZero();
+  s.chi.head<6>() = pose;
+  return monitor.CheckTruth(s);
+}
+
+}  // namespace
+
+std::optional<PoseProblem> FindPoseProblem(const ScenarioConfig& config) {
+  const PlatformModel truth(config.platform);
+  const PlatformModel design(config.DesignPlatform());
+  const SampleMonitor truth_monitor(truth, config);
+  const bool initial_given = !config.initial.pose.array().isNaN().all();
+  const Vector6d start = initial_given ? config.initial.pose : truth.home();
+  const PoseSource start_source = initial_given ? PoseSource::kInitialPose : PoseSource::kPlatformHome;
+  const PoseSource design_source = config.design ? PoseSource::kDesignHome : PoseSource::kPlatformHome;
+
+  if (Status s = CheckPose(truth_monitor, start, 0.0); !s.ok()) {
+    return PoseProblem{start_source, start, s};
+  }
+  // The design home: where the controller drives the truth (the reference
+  // of a hold), where the filter starts, where B(q̂) of the design is used.
+  if (Status s = CheckPose(truth_monitor, design.home(), 0.0); !s.ok()) {
+    return PoseProblem{design_source, design.home(), s};
+  }
+  if (config.design) {
+    const SampleMonitor design_monitor(design, config);
+    if (Status s = CheckPose(design_monitor, design.home(), 0.0); !s.ok()) {
+      return PoseProblem{PoseSource::kDesignHome, design.home(), s, /*design_model=*/true};
+    }
+  }
+  if (!config.initial.filter_from_truth) {
+    Vector18d prior = Vector18d::Zero();
+    prior.head<6>() = design.home();
+    if (Status s = CheckEstimateValidity(config.monitor, prior, 0.0); !s.ok()) {
+      return PoseProblem{design_source, design.home(), s};
+    }
+  }
+  // The reference at every sample time the run has: exact for any path,
+  // whatever it does between the knots of a profile.
+  const ReferenceTrajectory reference(config.reference, design.home());
+  if (reference.holds()) return std::nullopt;
+  const long samples = CountSamples(config);
+  for (long k = 0; k < samples; ++k) {
+    const double t = static_cast<double>(k) * config.sample_period;
+    const Vector6d q_ref = reference.At(t).q;
+    if (Status s = CheckPose(truth_monitor, q_ref, t); !s.ok()) {
+      return PoseProblem{PoseSource::kReference, q_ref, s};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace stewart
