@@ -126,6 +126,7 @@ class BadInput(unittest.TestCase):
          "platform.base_radius = 600 m looks like millimetres", 2, []),
         ("name: x\nreference:\n  path: sinusoid\n  amplitude: [0, 0, 0, 0, 1.5, 0]\n",
          "reference.amplitude", 4, []),
+        ("name: x\nsensors:\n  delay: 0.005\n", "(unit: samples)", 3, []),
     ]
 
     def test_catalogue(self):

@@ -34,7 +34,7 @@ void DecodeRealOrNull(const KeySpec& spec, const YAML::Node& node, const Locatio
     *spec.reals(r) = spec.null_value;
     return;
   }
-  *spec.reals(r) = DecodeReal(node, spec.key, loc);
+  *spec.reals(r) = DecodeReal(node, spec.key, loc, spec.unit);
   if (spec.reject_negative && *spec.reals(r) < 0) {
     Fail(loc, spec.key, "must be > 0 (or null for the default), got " + node.Scalar());
   }
@@ -45,7 +45,7 @@ void DecodeReals(const KeySpec& spec, const Leaf& leaf, const Location& loc, Res
     std::fill(spec.reals(r), spec.reals(r) + spec.size, std::numeric_limits<double>::quiet_NaN());
     return;
   }
-  DecodeRealsInto(leaf.value, spec.size, spec.key, loc, *leaf.source, spec.reals(r));
+  DecodeRealsInto(leaf.value, spec.size, spec.key, loc, *leaf.source, spec.reals(r), spec.unit);
 }
 
 void DecodePath(const KeySpec& spec, const YAML::Node& node, const Location& loc, Resolved& r) {
@@ -63,7 +63,7 @@ void DecodeUnsigned(const KeySpec& spec, const YAML::Node& node, const Location&
   const auto digits = text.find_first_not_of('+');
   std::uint64_t v = 0;
   if (!text.empty() && text[0] == '-') {
-    DecodeInteger(node, spec.key, loc);  // "expected an integer" for "-1.5"
+    DecodeInteger(node, spec.key, loc, spec.unit);  // "expected an integer" for "-1.5"
     Fail(loc, spec.key, "must be a non-negative integer, got " + text);
   }
   if (!IsPlainScalar(node) || digits > 1 || text.empty() ||
@@ -75,7 +75,7 @@ void DecodeUnsigned(const KeySpec& spec, const YAML::Node& node, const Location&
 }
 
 void DecodeInt(const KeySpec& spec, const YAML::Node& node, const Location& loc, Resolved& r) {
-  const long long v = DecodeInteger(node, spec.key, loc);
+  const long long v = DecodeInteger(node, spec.key, loc, spec.unit);
   if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
     Fail(loc, spec.key, "integer out of range: " + node.Scalar());
   }
@@ -116,18 +116,24 @@ void DecodeChoice(const KeySpec& spec, const YAML::Node& node, const Location& l
 
 }  // namespace
 
-double DecodeReal(const YAML::Node& node, const std::string& key, const Location& loc) {
+std::string UnitNote(const std::string& unit) {
+  return unit.empty() || unit == "1" ? "" : " (unit: " + unit + ")";
+}
+
+double DecodeReal(const YAML::Node& node, const std::string& key, const Location& loc,
+                  const std::string& unit) {
   double v = 0;
   if (!IsPlainScalar(node) || !ParseRealText(node.Scalar(), &v)) {
-    Fail(loc, key, "expected a number, got " + Describe(node));
+    Fail(loc, key, "expected a number, got " + Describe(node) + UnitNote(unit));
   }
   return v;
 }
 
-long long DecodeInteger(const YAML::Node& node, const std::string& key, const Location& loc) {
+long long DecodeInteger(const YAML::Node& node, const std::string& key, const Location& loc,
+                        const std::string& unit) {
   long long v = 0;
   if (!IsPlainScalar(node) || !ParseIntegerText(node.Scalar(), &v)) {
-    Fail(loc, key, "expected an integer, got " + Describe(node));
+    Fail(loc, key, "expected an integer, got " + Describe(node) + UnitNote(unit));
   }
   return v;
 }
@@ -144,7 +150,7 @@ void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
   switch (spec.kind) {
     case Kind::kText: return DecodeText(spec, node, loc, r);
     case Kind::kBool: return DecodeBool(spec, node, loc, r);
-    case Kind::kReal: *spec.reals(r) = DecodeReal(node, spec.key, loc); return;
+    case Kind::kReal: *spec.reals(r) = DecodeReal(node, spec.key, loc, spec.unit); return;
     case Kind::kRealOrNull: return DecodeRealOrNull(spec, node, loc, r);
     case Kind::kReals: return DecodeReals(spec, leaf, loc, r);
     case Kind::kPath: return DecodePath(spec, node, loc, r);

@@ -13,11 +13,19 @@
 
 namespace stewart::spec_detail {
 
-/// A YAML float (not a quoted string); throws "expected a number" at `loc`.
-double DecodeReal(const YAML::Node& node, const std::string& key, const Location& loc);
+/// " (unit: UNIT)", appended to a type error of a key with a unit; "" for
+/// none or "1".
+std::string UnitNote(const std::string& unit);
 
-/// A YAML integer (not a quoted string); throws "expected an integer" at `loc`.
-long long DecodeInteger(const YAML::Node& node, const std::string& key, const Location& loc);
+/// A YAML float (not a quoted string); throws "expected a number" (with
+/// UnitNote(unit)) at `loc`.
+double DecodeReal(const YAML::Node& node, const std::string& key, const Location& loc,
+                  const std::string& unit = "");
+
+/// A YAML integer (not a quoted string); throws "expected an integer" (with
+/// UnitNote(unit)) at `loc`.
+long long DecodeInteger(const YAML::Node& node, const std::string& key, const Location& loc,
+                        const std::string& unit = "");
 
 /// Writes the value of `leaf`, a value of the key `spec`, into `r`.
 void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r);

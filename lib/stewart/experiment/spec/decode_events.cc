@@ -53,17 +53,20 @@ ForceEvent DecodeEvent(const YAML::Node& e, const std::string& event_key, const 
 }  // namespace
 
 void DecodeRealsInto(const YAML::Node& node, int size, const std::string& key, const Location& loc,
-                     const Source& source, double* out) {
+                     const Source& source, double* out, const std::string& unit) {
   const std::string expected = "a sequence of " + std::to_string(size) + " numbers";
-  if (!node.IsSequence()) Fail(loc, key, "expected " + expected + ", got " + Describe(node));
+  if (!node.IsSequence()) {
+    Fail(loc, key, "expected " + expected + ", got " + Describe(node) + UnitNote(unit));
+  }
   if (static_cast<int>(node.size()) != size) {
     Fail(loc, key,
          "expected " + expected + ", got " + std::to_string(node.size()) + " element" +
-             (node.size() == 1 ? "" : "s"));
+             (node.size() == 1 ? "" : "s") + UnitNote(unit));
   }
   for (int i = 0; i < size; ++i) {
     const YAML::Node element = node[i];
-    out[i] = DecodeReal(element, key + "[" + std::to_string(i) + "]", LocationOf(element, source));
+    out[i] = DecodeReal(element, key + "[" + std::to_string(i) + "]", LocationOf(element, source),
+                        unit);
   }
 }
 
