@@ -61,8 +61,8 @@ add_test(NAME Cli.Validity
                  ${STEWART_TEST_PREFIX}/bin/stewart-run)
 set_tests_properties(Cli.Validity PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
 
-# scripts/plot_run on traces of the installed binary: a plot of every
-# experiment and of a point of every sweep (~15 s).
+# scripts/animate and scripts/plot_run on traces of the installed binary: the
+# animation's frames and drawn platform, a plot of every experiment (~20 s).
 add_test(NAME Cli.Scripts
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
                  ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR})

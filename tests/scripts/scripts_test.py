@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Tests of scripts/plot_run on traces of the installed binary.
+"""Tests of scripts/animate and scripts/plot_run on traces of the installed binary.
 
 Usage: scripts_test.py STEWART_RUN SOURCE_DIR
-One run of every experiment of experiments/ and one point of every sweep
-renders, a failed run carries its failure time, bad input is exit 2 with
-nothing written. Runs under Debian's /usr/bin/python3 (h5py, matplotlib,
-numpy, Pillow).
+The animation: its frame count for --fps and --speed, and that the platform it
+draws is where the trace's q puts it (joint heights from the rotation's last
+row in closed form, not the script's rotation). The plot: one run of every
+experiment of experiments/ and one point of every sweep renders, a failed run
+carries its failure time, bad input is exit 2 with nothing written.
+Runs under Debian's /usr/bin/python3 (h5py, matplotlib, numpy, Pillow).
 """
 import glob
 import importlib.machinery
@@ -59,6 +61,7 @@ class ScriptsTest(unittest.TestCase):
         p = run([BINARY, spec, "-o", cls.step, "-q", "-j", "1"])
         assert p.returncode == 0, p.stderr
         sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+        cls.animate = load_script("animate")
         cls.plot_run = load_script("plot_run")
 
     @classmethod
@@ -67,6 +70,70 @@ class ScriptsTest(unittest.TestCase):
 
     def path(self, name):
         return os.path.join(self.dir, name)
+
+    # -- animate ---------------------------------------------------------
+
+    def test_frame_count_follows_fps_and_speed(self):
+        # 3 s at 10 frames a second, real time: frames at 0, 0.1, …, 3.0 s; at 5
+        # frames a second and three times real time: 0, 0.6, …, 3.0 s.
+        for fps, speed, frames in [(10, 1, 31), (5, 3, 6)]:
+            with self.subTest(fps=fps, speed=speed):
+                out = self.path("a-%g-%g.gif" % (fps, speed))
+                p = run([os.path.join(SOURCE, "scripts", "animate"), self.step, "--fps", str(fps),
+                         "--speed", str(speed), "-o", out, "--dpi", "20"])
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertIn("(%d frames)" % frames, p.stdout)
+                with Image.open(out) as im:
+                    self.assertEqual(im.n_frames, frames)
+                    # The frame duration of real time at this fps (GIFs keep 10 ms steps).
+                    self.assertAlmostEqual(im.info["duration"], 1000 / fps, delta=10)
+
+    def test_frames_show_the_sample_of_their_time(self):
+        t = np.arange(0, 3.0005, 0.001)
+        k = self.animate.frame_samples(t, 10, 1)
+        self.assertEqual(len(k), 31)
+        np.testing.assert_allclose(t[k], np.arange(31) * 0.1, atol=1e-9)
+        kept = t[::7]  # output.every 7: the last kept sample at or before the frame's time
+        k = self.animate.frame_samples(kept, 10, 1)
+        self.assertEqual(len(k), 30)  # the last kept sample is at 2.996 s
+        times = np.arange(30) * 0.1
+        self.assertTrue(np.all(kept[k] <= times + 1e-9))
+        self.assertTrue(np.all(kept[k] > times - 0.007))
+
+    def test_drawn_platform_height_follows_q(self):
+        r = self.animate.Run(self.step, None)
+        scene = self.animate.Scene(r, "force", dpi=20)
+        _, p_pp = r.geometry()
+        q = r["q"]
+        heights = []
+        for k in self.animate.frame_samples(r.t, 10, 1):
+            scene.draw(k)
+            x, y, z = scene.platform.get_data_3d()
+            self.assertEqual(len(z), 7)  # six joints, closed
+            tx, ty = q[k, 3], q[k, 4]
+            last_row = np.array([-np.sin(ty), np.cos(ty) * np.sin(tx), np.cos(ty) * np.cos(tx)])
+            np.testing.assert_allclose(z[:6], q[k, 2] + p_pp @ last_row, atol=1e-12)
+            np.testing.assert_allclose(np.mean(x[:6]), q[k, 0], atol=1e-12)  # joints symmetric
+            for leg, joint_z in zip(scene.legs, z[:6]):
+                self.assertAlmostEqual(leg.get_data_3d()[2][1], joint_z, places=12)
+            heights.append(np.mean(z[:6]))
+        self.assertGreater(max(heights) - min(heights), 0.3)  # it really moved
+
+    def test_animate_bad_input_is_exit_2_and_writes_nothing(self):
+        script = os.path.join(SOURCE, "scripts", "animate")
+        cases = [
+            ([self.step, "-o", self.path("x.avi")], "must end in .gif or .mp4"),
+            ([self.step, "-o", self.path("x.gif"), "--fps", "0"], "--fps"),
+            ([self.step, "-o", self.path("x.gif"), "--run", "nope"], "no run 'nope'"),
+        ]
+        for args, message in cases:
+            with self.subTest(args=args):
+                p = run([script] + args)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+                self.assertIn(message, p.stderr)
+                self.assertFalse(os.path.exists(self.path("x.gif")))
+                self.assertFalse(os.path.exists(self.path("x.avi")))
 
     # -- plot_run --------------------------------------------------------
 
