@@ -302,13 +302,15 @@ int ExportMain(int argc, char** argv) {
                "column and unit) plus summary.csv",
                "stewart-run export"};
   std::string trace, run, dir;
+  bool force = false;
   app.add_option("trace", trace, "trace file (HDF5) written by stewart-run")->required();
   app.add_option("--run", run, "export only this run (e.g. with-feedforward or sw/3)");
   app.add_option("--csv", dir, "folder for the CSV files (created if missing)")->required();
+  app.add_flag("--force", force, "replace existing CSV files (default: refuse, writing none)");
   if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
   return WithExitCodes("", [&] {
     try {
-      const std::vector<std::string> files = stewart::ExportCsv(trace, run, dir);
+      const std::vector<std::string> files = stewart::ExportCsv(trace, run, dir, force);
       std::cout << "wrote " << Count(files.size(), "CSV file") << " to " << dir << "\n";
     } catch (const std::invalid_argument& e) {
       std::cerr << "stewart-run: " << e.what() << "\n";
@@ -351,7 +353,7 @@ int main(int argc, char** argv) {
                          "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] [--resume]\n"
                          "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force]\n"
                          "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]   (runs nothing)\n"
-                         "  stewart-run export OUT.h5 [--run RUN] --csv DIR\n"
+                         "  stewart-run export OUT.h5 [--run RUN] --csv DIR [--force]\n"
                          "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
                          "  stewart-run keys    (every spec key with its default, unit and meaning)",
                analyze ? "stewart-run analyze" : "stewart-run"};

@@ -3,7 +3,8 @@
 
 Usage: scripts/plot_sweep.py SWEEP.h5 KEY METRIC [METRIC ...] -o OUT.png [--logx]
 KEY is the swept dotted key (a /summary column); a list value (e.g. a pole
-pair) is plotted by its first element. One panel per metric.
+pair) is plotted by its first element. One panel per metric, labelled with
+its unit from the `units` attribute of /summary.
 """
 import argparse
 
@@ -13,9 +14,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-UNITS = {"peak_z": "m", "peak_theta_y": "rad", "peak_angle": "rad", "rms_position_error": "m",
-         "rms_angle_error": "rad", "force_settle_time": "s", "rms_force_error": "N",
-         "rms_angular_velocity_error": "rad/s", "mean_nees": "1", "steady_angle_error": "rad"}
+
+def summary_units(dataset):
+    """Column name -> unit, from the `units` attribute of /summary (one per column)."""
+    units = dataset.attrs.get("units")
+    if units is None:
+        raise SystemExit("plot_sweep.py: /summary has no units attribute (written by an older "
+                         "stewart-run?)")
+    units = units.decode() if isinstance(units, bytes) else units
+    return dict(zip(dataset.dtype.names, units.split(", ")))
 
 
 def first_number(value):
@@ -36,6 +43,7 @@ def main():
     a = ap.parse_args()
     with h5py.File(a.file) as f:
         summary = f["summary"][()]
+        units = summary_units(f["summary"])
         name = f.attrs.get("spec_name", a.file)
     x = np.array([first_number(v) for v in summary[a.key]])
     ok = summary["status_ok"] == 1
@@ -43,11 +51,12 @@ def main():
                              squeeze=False)
     for ax, metric in zip(axes[:, 0], a.metrics):
         ax.plot(x[ok], summary[metric][ok], "o-")
-        ax.set_ylabel("%s (%s)" % (metric, UNITS.get(metric, "")))
+        ax.set_ylabel("%s (%s)" % (metric, units[metric]))
         ax.grid(alpha=0.4)
         if a.logx:
             ax.set_xscale("log")
-    axes[-1, 0].set_xlabel(a.key + (" (first pole)" if "poles" in a.key else ""))
+    axes[-1, 0].set_xlabel("%s (%s)" % (a.key + (", first pole" if "poles" in a.key else ""),
+                                        units.get(a.key, "")))
     fig.suptitle("sweep %s: %d points%s" % (name if isinstance(name, str) else name.decode(),
                                            len(x), "" if ok.all() else
                                            " (%d failed, not drawn)" % (~ok).sum()))

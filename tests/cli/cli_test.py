@@ -755,6 +755,8 @@ class Analysable(unittest.TestCase):
                 self.assertEqual(ranks[name][0, 3], 18)  # every axis measured: full rank
             k = f["observability/analysis/K"]
             self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
+            units = k.attrs["units"].split(", ")  # one per column, as `columns`
+            self.assertEqual(units, ["N/m"] * 3 + ["N/rad"] * 3 + ["N s/m"] * 3 + ["N s/rad"] * 3)
 
     def test_sweep_run_lines_show_the_swept_values(self):
         d = Folder(self)
@@ -780,22 +782,61 @@ class Analysable(unittest.TestCase):
             width = sum(1 if cols is None else cols for cols in DATASETS.values())
             self.assertEqual(len(header), width)
             self.assertEqual(header[0], "t [s]")
-            self.assertIn("q.θy [rad]", header)
+            self.assertIn("q.theta_y [rad]", header)  # ASCII, as MATLAB and spreadsheets read it
+            self.assertIn("qdot.omega_x [rad/s]", header)
+            self.assertIn("P_diag.xdot [(m/s)^2]", header)
+            self.assertEqual(f["sw/2/q"].attrs["columns"], "x, y, z, θx, θy, θz")  # HDF5 unchanged
             self.assertEqual(len(rows) - 1, g["t"].shape[0])
             col = header.index("q.z [m]")
             self.assertEqual([float(r[col]) for r in rows[1:]], g["q"][:, 2].tolist())  # bit for bit
             with open(os.path.join(csv_dir, "summary.csv")) as c:
                 summary = list(csv.reader(c))
-            self.assertEqual(summary[0][:4], ["run", "base_run", "sensors.point_std", "seed"])
+            self.assertEqual(summary[0][:4],
+                             ["run [-]", "base_run [-]", "sensors.point_std [m]", "seed [1]"])
             self.assertEqual([r[0] for r in summary[1:]], ["sw/0", "sw/1", "sw/2", "sw/3"])
-            self.assertEqual(float(summary[3][summary[0].index("peak_z")]),
+            self.assertEqual(float(summary[3][summary[0].index("peak_z [m]")]),
                              f["sw/2/metrics/peak_z"][()])
+            # /summary's units: one per column, the metrics' as in their datasets.
+            table = f["summary"]
+            units = dict(zip(table.dtype.names, table.attrs["units"].split(", ")))
+            self.assertEqual(len(units), len(table.dtype.names))
+            self.assertEqual(len(table.attrs["units"].split(", ")), len(table.dtype.names))
+            for m in METRICS:
+                self.assertEqual(units[m], f["sw/2/metrics"][m].attrs["units"], m)
+            self.assertEqual(units["sensors.point_std"], "m")
+            self.assertEqual(units["steps"], "1")
+            for cell in header + summary[0]:
+                self.assertTrue(cell.isascii(), cell)
+                self.assertRegex(cell, r"^\S+ \[[^\]]+\]$")  # every column with its unit
+        before = open(os.path.join(csv_dir, "summary.csv")).read()
+        p = run(["export", out, "--csv", csv_dir])  # the CSVs exist: refused, nothing written
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("--force", p.stderr)
+        self.assertEqual(p.stdout, "")
+        self.assertEqual(run(["export", out, "--csv", csv_dir, "--force"]).returncode, 0)
+        self.assertEqual(open(os.path.join(csv_dir, "summary.csv")).read(), before)
         p = run(["export", out, "--run", "nope", "--csv", csv_dir])
         self.assertEqual(p.returncode, 2)
         self.assertIn("sw/0", p.stderr)
         one = os.path.join(d.path, "one")
         self.assertEqual(run(["export", out, "--run", "sw/1", "--csv", one]).returncode, 0)
         self.assertEqual(sorted(os.listdir(one)), ["summary.csv", "sw_1.csv"])
+
+    def test_export_summary_of_runs_is_in_spec_order_with_units(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "o.h5")
+        spec = d.write("r.yaml", SHORT + "runs:\n  - {name: zeta}\n  - {name: alpha}\n"
+                                         "  - {name: mid, seed: 3}\n")
+        self.assertEqual(run([spec, "-o", out, "-q"]).returncode, 0)
+        csv_dir = os.path.join(d.path, "csv")
+        self.assertEqual(run(["export", out, "--csv", csv_dir]).returncode, 0)
+        import csv
+        with open(os.path.join(csv_dir, "summary.csv")) as c:
+            rows = list(csv.reader(c))
+        self.assertEqual([r[0] for r in rows[1:]], ["zeta", "alpha", "mid"])
+        self.assertEqual(rows[0][:3], ["run [-]", "status [-]", "peak_z [m]"])
+        self.assertIn("steps [1]", rows[0])
 
 
 class DryRunAndShards(unittest.TestCase):

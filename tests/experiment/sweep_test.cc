@@ -65,6 +65,7 @@ void ExpectSameMatrix(const std::string& where, const Eigen::MatrixXd& a, const 
 void ExpectSameSummary(const SummaryTable& a, const SummaryTable& b) {
   EXPECT_EQ(a.string_columns, b.string_columns);
   EXPECT_EQ(a.number_columns, b.number_columns);
+  EXPECT_EQ(a.units, b.units);
   EXPECT_EQ(a.strings, b.strings);
   ASSERT_EQ(a.numbers.size(), b.numbers.size());
   for (std::size_t r = 0; r < a.numbers.size(); ++r) {
@@ -177,6 +178,18 @@ TEST_F(SweepTest, JobsDoNotChangeOneBit) {
   EXPECT_EQ(summary.integer_columns[1], "sweep_index");
   EXPECT_EQ(summary.integer_columns[2], "status_ok");
   EXPECT_EQ(summary.integer_columns[3], "saturated_samples");
+  // A unit per column: the swept key's, each metric's as in its dataset, 1 for counts.
+  ASSERT_EQ(summary.units.size(), order.size());
+  EXPECT_EQ(summary.units[0], "");  // run
+  EXPECT_EQ(summary.units[2], "m");  // sensors.point_std
+  EXPECT_EQ(summary.units[3], "1");  // seed
+  for (std::size_t c = 4; c < order.size(); ++c) {
+    const std::string dataset = "sw/0/metrics/" + order[c];
+    if (reader.Exists(dataset)) {
+      EXPECT_EQ(summary.units[c], reader.ReadUnits(dataset)) << order[c];
+    }
+  }
+  EXPECT_EQ(summary.units.back(), "1");  // a counter
   ASSERT_EQ(summary.rows(), 4u);
   const double point_std[] = {0.001, 0.001, 0.01, 0.01};
   for (std::size_t r = 0; r < 4; ++r) {

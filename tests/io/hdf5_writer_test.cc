@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "io/trace_test_support.h"
+#include "stewart/sim/metric_units.h"
 
 namespace stewart::trace_test {
 namespace {
@@ -85,8 +86,7 @@ TEST_F(Hdf5Test, MetricsAndCountersRoundTrip) {
       EXPECT_EQ(reader.ReadScalar(p), value) << p;
     }
     EXPECT_TRUE(reader.ReadShape(p).empty()) << p << " is a scalar";
-    const std::string units = reader.ReadUnits(p);
-    EXPECT_NE(units, "unknown") << p << ": add its unit to MetricUnits() in io/trace_columns.cc";
+    EXPECT_EQ(reader.ReadUnits(p), MetricUnit(name)) << p;
   }
   EXPECT_EQ(reader.ReadUnits("hover/metrics/peak_z"), "m");
   EXPECT_EQ(reader.ReadUnits("hover/metrics/force_settle_time"), "s");

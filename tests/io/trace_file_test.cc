@@ -210,6 +210,7 @@ TEST_F(Hdf5Test, SummaryTableRoundTrips) {
   table.numbers = {{1e-3, 0.25}, {2e-3, std::numeric_limits<double>::quiet_NaN()}, {-3.5, 1e300}};
   table.integers = {{1}, {0}, {std::numeric_limits<std::int64_t>::min()}};
   table.order = {"run", "peak_z", "status_ok", "sensors.point_std", "force_settle_time"};
+  table.units = {"", "m", "1", "m", "s"};
   {
     TraceFile file(path, false, "sweep", kVersion);
     file.WriteSummary(table);
@@ -219,6 +220,8 @@ TEST_F(Hdf5Test, SummaryTableRoundTrips) {
   TraceReader reader(path);
   const SummaryTable read = reader.ReadSummary();
   EXPECT_EQ(read.order, table.order);
+  EXPECT_EQ(read.units, table.units);
+  EXPECT_EQ(reader.ReadUnits("summary"), ", m, 1, m, s");
   EXPECT_EQ(read.string_columns, table.string_columns);
   EXPECT_EQ(read.number_columns, table.number_columns);
   EXPECT_EQ(read.integer_columns, table.integer_columns);
@@ -253,6 +256,13 @@ TEST_F(Hdf5Test, EmptySummaryAndBadTables) {
   unordered.string_columns = {"run"};
   unordered.order = {"run", "zzz"};
   EXPECT_THROW(file.WriteSummary(unordered), std::invalid_argument);  // unknown column
+  SummaryTable units;
+  units.string_columns = {"run"};
+  units.number_columns = {"x"};
+  units.units = {"m"};  // one unit for two columns
+  EXPECT_THROW(file.WriteSummary(units), std::invalid_argument);
+  units.units = {"", "m, rad"};  // the separator inside a unit
+  EXPECT_THROW(file.WriteSummary(units), std::invalid_argument);
 
   SummaryTable empty;
   empty.string_columns = {"run"};
@@ -263,6 +273,7 @@ TEST_F(Hdf5Test, EmptySummaryAndBadTables) {
   const SummaryTable read = reader.ReadSummary();
   EXPECT_EQ(read.string_columns, empty.string_columns);
   EXPECT_EQ(read.number_columns, empty.number_columns);
+  EXPECT_TRUE(read.units.empty());  // none given: no attribute
   EXPECT_EQ(read.rows(), 0u);
 }
 

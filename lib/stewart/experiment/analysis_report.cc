@@ -125,7 +125,10 @@ void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisR
                    "SI: 1/kg (tdot rows: m/s^2 per N), 1/(kg m) (omega rows: rad/s^2 per N), 0 "
                    "elsewhere",
                    "u1, u2, u3, u4, u5, u6");
-  file.WriteMatrix(group + "K", r.K, "N/m, N/rad, N s/m, N s/rad", kStateColumns);
+  file.WriteMatrix(group + "K", r.K,
+                   "N/m, N/m, N/m, N/rad, N/rad, N/rad, N s/m, N s/m, N s/m, N s/rad, N s/rad, "
+                   "N s/rad",
+                   kStateColumns);
   if (r.lqr) {
     file.WriteMatrix(group + "P", r.lqr->P,
                      "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "stewart/experiment/ascii_header.h"
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/model/number_format.h"
 
@@ -74,7 +75,7 @@ void ExportRun(const TraceReader& reader, const std::string& run, const std::str
       if (shape.size() == 2) {
         column += "." + (static_cast<long>(columns.size()) == width ? columns[c] : std::to_string(c));
       }
-      header.push_back(column + " [" + unit + "]");
+      header.push_back(CsvHeaderCell(column, unit, /*numeric=*/true));
     }
   }
   CsvFile csv(path);
@@ -94,7 +95,14 @@ void ExportSummary(const TraceReader& reader, const std::vector<std::string>& ru
   CsvFile csv(path);
   if (reader.Exists("summary")) {
     const SummaryTable t = reader.ReadSummary();
-    csv.Row(t.order);
+    std::vector<std::string> header;
+    for (std::size_t c = 0; c < t.order.size(); ++c) {
+      const std::string& name = t.order[c];
+      const bool text = std::find(t.string_columns.begin(), t.string_columns.end(), name) !=
+                        t.string_columns.end();
+      header.push_back(CsvHeaderCell(name, t.units.empty() ? "" : t.units[c], !text));
+    }
+    csv.Row(header);
     for (std::size_t r = 0; r < t.rows(); ++r) {
       std::vector<std::string> cells;
       for (const std::string& name : t.order) {
@@ -114,9 +122,10 @@ void ExportSummary(const TraceReader& reader, const std::vector<std::string>& ru
   } else {
     std::vector<std::string> metrics;
     if (!runs.empty()) metrics = reader.ListChildren(runs.front() + "/metrics", true);
-    std::vector<std::string> header = {"run", "status"};
+    std::vector<std::string> header = {CsvHeaderCell("run", "", false),
+                                       CsvHeaderCell("status", "", false)};
     for (const std::string& m : metrics) {
-      header.push_back(m + " [" + reader.ReadUnits(runs.front() + "/metrics/" + m) + "]");
+      header.push_back(CsvHeaderCell(m, reader.ReadUnits(runs.front() + "/metrics/" + m), true));
     }
     csv.Row(header);
     for (const std::string& run : runs) {
@@ -136,12 +145,26 @@ void ExportSummary(const TraceReader& reader, const std::vector<std::string>& ru
   csv.Close();
 }
 
+// The runs under `group` (groups holding a `t` dataset), depth first in
+// creation order: the spec's order for a file stewart-run wrote (a sweep's
+// points 0, 1, 2, …, 10, not 0, 1, 10, 2).
+void ListRunsInCreationOrder(const TraceReader& reader, const std::string& group,
+                             std::vector<std::string>* runs) {
+  for (const std::string& name : reader.ListChildren(group.empty() ? "/" : group, true)) {
+    const std::string child = group.empty() ? name : group + "/" + name;
+    if (reader.IsDataset(child)) continue;
+    if (reader.IsDataset(child + "/t")) runs->push_back(child);
+    ListRunsInCreationOrder(reader, child, runs);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> ExportCsv(const std::string& trace_path, const std::string& run,
-                                   const std::string& dir) {
+                                   const std::string& dir, bool overwrite) {
   const TraceReader reader(trace_path);
-  std::vector<std::string> runs = reader.ListRuns();
+  std::vector<std::string> runs;
+  ListRunsInCreationOrder(reader, "", &runs);
   if (!run.empty()) {
     if (std::find(runs.begin(), runs.end(), run) == runs.end()) {
       std::string known;
@@ -162,9 +185,22 @@ std::vector<std::string> ExportCsv(const std::string& trace_path, const std::str
     std::string file = r;
     std::replace(file.begin(), file.end(), '/', '_');
     written.push_back(dir + "/" + file + ".csv");
-    ExportRun(reader, r, written.back());
   }
   written.push_back(dir + "/summary.csv");
+  if (!overwrite) {  // every file checked before any is written
+    std::vector<std::string> existing;
+    for (const std::string& path : written) {
+      if (std::filesystem::exists(path, ec)) existing.push_back(path);
+    }
+    if (!existing.empty()) {
+      throw OutputError("'" + existing.front() + "' already exists" +
+                        (existing.size() > 1 ? " (and " + std::to_string(existing.size() - 1) +
+                                                   " more of the files to write)"
+                                             : "") +
+                        "; not replacing CSV files without --force");
+    }
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) ExportRun(reader, runs[i], written[i]);
   ExportSummary(reader, runs, written.back());
   return written;
 }

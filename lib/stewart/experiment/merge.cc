@@ -135,6 +135,7 @@ SummaryTable MergeSummaries(const std::vector<ShardInfo>& shards,
   merged.number_columns = shards.front().summary.number_columns;
   merged.integer_columns = shards.front().summary.integer_columns;
   merged.order = shards.front().summary.order;
+  merged.units = shards.front().summary.units;
   const auto run_column =
       std::find(merged.string_columns.begin(), merged.string_columns.end(), "run");
   if (run_column == merged.string_columns.end()) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "stewart/sim/metric_units.h"
+
 namespace stewart::runner {
 namespace {
 
@@ -57,31 +59,50 @@ SweptKind KindOf(const ExperimentSpec& spec, const std::string& key) {
 // Metrics that count samples go into integer columns of `/summary`.
 bool IsCountMetric(const std::string& name) { return name == "saturated_samples"; }
 
+// The unit of a swept key (`stewart-run keys`), one entry of the ", "-separated
+// units attribute: a vector key's "m, rad" becomes "m; rad"; a number
+// without a unit (seed) is "1", a text without one "".
+std::string SweptUnit(const std::string& key, SweptKind kind) {
+  for (const SpecKeyDoc& doc : DocumentSpecKeys()) {
+    if (doc.key != key) continue;
+    std::string unit = doc.unit.empty() && kind != SweptKind::kText ? "1" : doc.unit;
+    for (std::size_t at = unit.find(", "); at != std::string::npos; at = unit.find(", ", at)) {
+      unit.replace(at, 2, "; ");
+    }
+    return unit;
+  }
+  return "";
+}
+
 }  // namespace
 
 SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const RunSpec*>& runs,
                           const std::vector<RunOutcome>& outcomes) {
   SummaryTable table;
-  auto add = [&](std::vector<std::string>* kind, const std::string& name) {
+  auto add = [&](std::vector<std::string>* kind, const std::string& name, const std::string& unit) {
     kind->push_back(name);
     table.order.push_back(name);
+    table.units.push_back(unit);
   };
-  add(&table.string_columns, "run");
-  add(&table.string_columns, "base_run");
+  add(&table.string_columns, "run", "");
+  add(&table.string_columns, "base_run", "");
   std::vector<SweptKind> kinds;
   for (const std::string& key : spec.sweep_keys) {
     kinds.push_back(KindOf(spec, key));
     add(kinds.back() == SweptKind::kText      ? &table.string_columns
         : kinds.back() == SweptKind::kInteger ? &table.integer_columns
                                               : &table.number_columns,
-        key);
+        key, SweptUnit(key, kinds.back()));
   }
-  add(&table.integer_columns, "sweep_index");
-  add(&table.integer_columns, "status_ok");
+  add(&table.integer_columns, "sweep_index", "1");
+  add(&table.integer_columns, "status_ok", "1");
   for (const auto& [name, value] : Metrics{}.Named()) {
-    add(IsCountMetric(name) ? &table.integer_columns : &table.number_columns, name);
+    add(IsCountMetric(name) ? &table.integer_columns : &table.number_columns, name,
+        MetricUnit(name));
   }
-  for (const auto& [name, value] : IntegratorCounters{}.Named()) add(&table.integer_columns, name);
+  for (const auto& [name, value] : IntegratorCounters{}.Named()) {
+    add(&table.integer_columns, name, kCounterUnit);
+  }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunSpec& run = *runs[i];
     const RunOutcome& outcome = outcomes[i];

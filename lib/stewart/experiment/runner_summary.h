@@ -14,7 +14,10 @@ namespace stewart::runner {
 /// on the whole experiment only, so that shards agree: a swept key's values
 /// are integers when every value of the whole experiment is an integer
 /// literal, numbers when every value is a finite number, else their YAML
-/// text (vectors, strings); metrics that count samples are integers.
+/// text (vectors, strings); metrics that count samples are integers. Every
+/// column has its unit (SummaryTable::units): a swept key's (`keys`), a
+/// metric's (sim/metric_units.h), "1" for indices, flags and counters, ""
+/// for the run names.
 SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const RunSpec*>& runs,
                           const std::vector<RunOutcome>& outcomes);
 

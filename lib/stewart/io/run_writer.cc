@@ -8,6 +8,7 @@
 #include "stewart/io/hdf5_objects.h"
 #include "stewart/io/run_writer_state.h"
 #include "stewart/model/number_format.h"
+#include "stewart/sim/metric_units.h"
 
 namespace stewart {
 
@@ -164,12 +165,12 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
   const H5::Group metrics_group = g.openGroup("metrics");
   for (const auto& [metric, value] : metrics.Named()) {
     WriteScalarAt(metrics_group, metric, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
-                  &value, MetricUnits(metric));
+                  &value, MetricUnit(metric));
   }
   for (const auto& [counter, value] : counters.Named()) {
     const std::int64_t v = value;
     WriteScalarAt(metrics_group, counter, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, &v,
-                  "1");
+                  kCounterUnit);
   }
   std::string message = status.message;
   if (!status.ok() && message.empty()) {

@@ -161,6 +161,15 @@ SummaryLayout LayoutOf(const SummaryTable& table) {
   SummaryLayout layout;
   layout.columns = ColumnsOf(table);
   CheckRows(table);
+  if (!table.units.empty() && table.units.size() != layout.columns.size()) {
+    throw std::invalid_argument("summary table: " + std::to_string(table.units.size()) +
+                                " units for " + std::to_string(layout.columns.size()) + " columns");
+  }
+  for (const std::string& unit : table.units) {
+    if (unit.find(", ") != std::string::npos) {
+      throw std::invalid_argument("summary table: unit " + Quote(unit) + " holds the separator");
+    }
+  }
   for (SummaryColumn& c : layout.columns) {
     if (c.kind == SummaryKind::kString) {
       c.size = 1;  // bytes of the fixed-length string
@@ -194,11 +203,15 @@ std::vector<char> PackRows(const SummaryTable& table, const SummaryLayout& layou
 
 void WriteSummaryDataset(const H5::H5Location& where, const std::string& path,
                          const SummaryLayout& layout, const std::vector<char>& packed,
-                         std::size_t rows) {
+                         std::size_t rows, const std::vector<std::string>& units) {
   const H5::CompType type = CompoundType(layout);
   const hsize_t dims[1] = {rows};
   H5::DataSet dataset = where.createDataSet(path, type, H5::DataSpace(1, dims));
   if (rows > 0) dataset.write(packed.data(), type);
+  if (units.empty()) return;
+  std::string joined;
+  for (std::size_t i = 0; i < units.size(); ++i) joined += (i ? ", " : "") + units[i];
+  SetStringAttribute(dataset, "units", joined);
 }
 
 SummaryTable ReadSummaryDataset(const H5::DataSet& d, const std::string& describe) {
@@ -207,7 +220,24 @@ SummaryTable ReadSummaryDataset(const H5::DataSet& d, const std::string& describ
   const std::size_t rows = static_cast<std::size_t>(d.getSpace().getSimpleExtentNpoints());
   std::vector<char> buffer(rows * layout.row_size, '\0');
   if (rows > 0) d.read(buffer.data(), memory_type);
-  return UnpackRows(layout, buffer, rows);
+  SummaryTable table = UnpackRows(layout, buffer, rows);
+  if (d.attrExists("units")) {
+    const H5::Attribute a = d.openAttribute("units");
+    std::string joined;
+    a.read(a.getStrType(), joined);
+    for (std::size_t start = 0; start <= joined.size();) {
+      std::size_t end = joined.find(", ", start);
+      if (end == std::string::npos) end = joined.size();
+      table.units.push_back(joined.substr(start, end - start));
+      start = end + 2;
+    }
+    if (table.units.size() != layout.columns.size()) {
+      throw OutputError(describe + ": its units attribute names " +
+                        std::to_string(table.units.size()) + " units for " +
+                        std::to_string(layout.columns.size()) + " columns");
+    }
+  }
+  return table;
 }
 
 }  // namespace stewart::io_detail

@@ -33,22 +33,25 @@ struct SummaryLayout {
 
 /// The layout of `table` (strings as wide as their longest cell, at least 1
 /// byte). Throws std::invalid_argument when a column name is empty or
-/// repeated, `order` does not name every column once, or a row's sizes do
-/// not match the columns.
+/// repeated, `order` does not name every column once, a row's sizes do not
+/// match the columns, or `units` is neither empty nor one per column
+/// (without ", ").
 SummaryLayout LayoutOf(const SummaryTable& table);
 
 /// The rows of `table` packed as `layout` says (strings null-padded).
 std::vector<char> PackRows(const SummaryTable& table, const SummaryLayout& layout);
 
 /// Creates the one-dimensional compound dataset `path` of `where` holding
-/// the `rows` packed rows `packed`. Throws H5::Exception.
+/// the `rows` packed rows `packed`, with the attribute `units` (one per
+/// column, ", "-separated) unless `units` is empty. Throws H5::Exception.
 void WriteSummaryDataset(const H5::H5Location& where, const std::string& path,
                          const SummaryLayout& layout, const std::vector<char>& packed,
-                         std::size_t rows);
+                         std::size_t rows, const std::vector<std::string>& units);
 
 /// Reads the compound dataset `d` back (floating-point members as float64,
-/// integers as int64); `describe` names it in errors. Throws OutputError if
-/// a member is a variable-length string or neither a string nor a number,
+/// integers as int64, its `units` attribute if any); `describe` names it in
+/// errors. Throws OutputError if a member is a variable-length string or
+/// neither a string nor a number or the units do not match the columns,
 /// H5::Exception.
 SummaryTable ReadSummaryDataset(const H5::DataSet& d, const std::string& describe);
 

@@ -24,6 +24,10 @@ struct SummaryTable {
   std::vector<std::vector<std::int64_t>> integers;  // [row][integer column]; may be empty
                                                     // when there are no integer columns
   std::vector<std::string> order;  // file order of the columns; empty: see above
+  /// The unit of each column in file order (the dataset's `units`
+  /// attribute, ", "-separated): "1" for counts, "" for names; empty: no
+  /// attribute.
+  std::vector<std::string> units;
 
   /// Number of rows (strings.size(), which must equal numbers.size()).
   std::size_t rows() const { return strings.size(); }

@@ -1,7 +1,5 @@
 #include "stewart/io/trace_columns.h"
 
-#include <map>
-
 namespace stewart::io_detail {
 namespace {
 
@@ -47,28 +45,5 @@ constexpr ColumnSpec kColumns[kNumColumns] = {
      [](const Sample& s, double* r) { Put(s.mode_probability, r); }},
 };
 static_assert(kColumns[kNumColumns - 1].name != nullptr, "kNumColumns counts kColumns");
-
-std::string MetricUnits(const std::string& name) {
-  static const std::map<std::string, std::string> kUnits = {
-      {"peak_z", "m"},
-      {"peak_theta_y", "rad"},
-      {"peak_angle", "rad"},
-      {"rms_position_error", "m"},
-      {"rms_angle_error", "rad"},
-      {"force_settle_time", "s"},
-      {"rms_force_error", "N"},
-      {"rms_angular_velocity_error", "rad/s"},
-      {"mean_nees", "1"},
-      {"steady_angle_error", "rad"},
-      {"saturated_samples", "1"},
-      {"rms_tracking_position_error", "m"},
-      {"rms_tracking_angle_error", "rad"},
-      {"detection_delay", "s"},
-      {"false_alarms", "1"},
-      {"steady_force_error", "N"},
-  };
-  const auto it = kUnits.find(name);
-  return it == kUnits.end() ? "unknown" : it->second;
-}
 
 }  // namespace stewart::io_detail

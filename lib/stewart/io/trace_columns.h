@@ -1,6 +1,6 @@
 // Internal to lib/stewart/io/: the datasets of a run's group (the layout of
-// hdf5_writer.h) and how each is filled from a Sample, and the units of the
-// metrics. No HDF5.
+// hdf5_writer.h) and how each is filled from a Sample (the metrics' units:
+// sim/metric_units.h). No HDF5.
 #pragma once
 
 #include <string>
@@ -29,9 +29,5 @@ struct ColumnSpec {
 /// a row at the end).
 constexpr int kNumColumns = 14;
 extern const ColumnSpec kColumns[kNumColumns];
-
-/// The unit of the Metrics::Named() entry `name` (sim/metrics.h documents
-/// them); "unknown" for a name not listed.
-std::string MetricUnits(const std::string& name);
 
 }  // namespace stewart::io_detail

@@ -68,7 +68,7 @@ void TraceFile::WriteSummary(const SummaryTable& table) {
   GuardedWrite(*impl_, "cannot write /summary of " + impl_->Describe(), [&] {
     impl_->RequireWritable("write /summary");
     RequireFreePath(*impl_->file, "/summary", "cannot write /summary", impl_->Describe());
-    WriteSummaryDataset(*impl_->file, "/summary", layout, packed, table.rows());
+    WriteSummaryDataset(*impl_->file, "/summary", layout, packed, table.rows(), table.units);
   });
 }
 
