@@ -96,6 +96,17 @@ void PrintWarnings(const stewart::ExperimentSpec& spec) {
   for (const std::string& w : stewart::SpecWarnings(spec)) std::cerr << "stewart-run: warning: " << w << "\n";
 }
 
+// A resume folder beside the output that a run without --resume neither
+// uses nor removes: one warning line.
+void WarnOfStaleResumeFolder(const std::string& output, bool resume) {
+  const std::string folder = stewart::ResumeFolder(output);
+  std::error_code ec;
+  if (resume || !std::filesystem::is_directory(folder, ec)) return;
+  std::cerr << "stewart-run: warning: '" << folder << "' holds the points of an interrupted run "
+            << "with --resume; this run without --resume neither uses nor removes it (add "
+            << "--resume to keep its points, or delete the folder)\n";
+}
+
 // Without a sweep as in a sweep, every run runs (a numerical failure ends
 // that run only), each failure is reported on stderr, the file is written
 // with the failed runs' traces kept up to the failure and marked "failed",
@@ -117,7 +128,10 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
     std::filesystem::create_directories("results", ec);
   }
   stewart::TraceFile::CheckWritable(args.output, args.force);
-  if (!args.quiet) PrintWarnings(spec);
+  if (!args.quiet) {
+    PrintWarnings(spec);
+    WarnOfStaleResumeFolder(args.output, args.resume);
+  }
   stewart::RunnerOptions options;
   options.output_path = args.output;
   options.overwrite = args.force;
@@ -156,15 +170,18 @@ int Merge(const std::string& output, const std::vector<std::string>& shards, boo
   return kOk;
 }
 
+// `quiet`: nothing on stdout and no warnings, only errors (and the file).
 int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
-            const std::string& output, bool force) {
+            const std::string& output, bool force, bool quiet) {
   const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
-  PrintWarnings(spec);
+  if (!quiet) PrintWarnings(spec);
   if (!output.empty()) stewart::TraceFile::CheckWritable(output, force);
   std::vector<stewart::AnalysisReport> reports;
   for (const stewart::RunSpec& run : spec.runs) {
     reports.push_back(stewart::AnalyzeScenario(run.config));
-    std::cout << "== " << run.name << " ==\n" << stewart::FormatAnalysis(reports.back()) << "\n";
+    if (!quiet) {
+      std::cout << "== " << run.name << " ==\n" << stewart::FormatAnalysis(reports.back()) << "\n";
+    }
   }
   if (!output.empty()) {
     stewart::TraceFile file(output, force, spec.name, VersionLine());
@@ -194,7 +211,7 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
       stewart::StoreLinearModel(file, g, r);  // A, D, K, P, unobservable directions
     }
     file.Commit();
-    std::cout << "wrote " << output << "\n";
+    if (!quiet) std::cout << "wrote " << output << "\n";
   }
   return kOk;
 }
@@ -285,14 +302,19 @@ int ShowMain(int argc, char** argv) {
                "stewart-run show"};
   std::string spec_path, output;
   std::vector<std::string> sets;
+  bool diff = false;
   app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
   app.add_option("--set", sets, "override a spec key, as for a run; repeatable");
   app.add_option("-o,--output", output, "the output the run would write; default results/<name>.h5");
+  app.add_flag("--diff", diff,
+               "instead of each run's resolved spec, only its keys that differ from the defaults "
+               "(design.* from the run's platform.*)");
   if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
   return WithExitCodes(spec_path, [&] {
     const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
     PrintWarnings(spec);
-    std::cout << stewart::FormatShow(spec, output.empty() ? DefaultOutput(spec) : output);
+    std::cout << stewart::FormatShow(spec, output.empty() ? DefaultOutput(spec) : output, !diff);
+    if (diff) std::cout << stewart::FormatKeyDiffs(spec);
     return static_cast<int>(kOk);
   });
 }
@@ -351,8 +373,8 @@ int main(int argc, char** argv) {
                          "closed-loop eigenvalues and the observability table (Table 1)"
                        : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
                          "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] [--resume]\n"
-                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force]\n"
-                         "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5]   (runs nothing)\n"
+                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force] [--quiet]\n"
+                         "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--diff]   (runs nothing)\n"
                          "  stewart-run export OUT.h5 [--run RUN] --csv DIR [--force]\n"
                          "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
                          "  stewart-run keys    (every spec key with its default, unit and meaning)",
@@ -367,8 +389,8 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "override a spec key by dotted path, value parsed as YAML "
                                 "(e.g. --set sensors.point_std=0.05); repeatable");
   app.add_flag("--force", args.force, "overwrite an existing output file (default: refuse)");
+  app.add_flag("-q,--quiet", args.quiet, "print nothing but errors");
   if (!analyze) {
-    app.add_flag("-q,--quiet", args.quiet, "print nothing but errors");
     app.add_option("-j,--jobs", args.jobs,
                    "runs / sweep points simulated at once, one thread each (default: the number "
                    "of cores); the numbers do not depend on it");
@@ -383,6 +405,7 @@ int main(int argc, char** argv) {
     return *done;
   }
   return WithExitCodes(spec_path, [&] {
-    return analyze ? Analyze(spec_path, sets, args.output, args.force) : Run(spec_path, sets, args);
+    return analyze ? Analyze(spec_path, sets, args.output, args.force, args.quiet)
+                   : Run(spec_path, sets, args);
   });
 }

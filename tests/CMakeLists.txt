@@ -45,9 +45,11 @@ endforeach()
 if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash
   target_link_libraries(scenario_profiles_test PRIVATE stewart_experiment)
 endif()
-if(TARGET ascii_header_test)  # the CSV export's headers
-  target_link_libraries(ascii_header_test PRIVATE stewart_experiment)
-endif()
+foreach(name ascii_header_test summary_line_test)  # the CSV headers, the summary line
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE stewart_experiment)
+  endif()
+endforeach()
 
 # End to end through the installed binary: install into the build tree first.
 set(STEWART_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)

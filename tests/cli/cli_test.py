@@ -921,6 +921,67 @@ class DryRunAndShards(unittest.TestCase):
             self.assertEqual(f.attrs["spec_name"], "my-test")
 
 
+class SmallThings(unittest.TestCase):
+    """show --diff, analyze --quiet, a stale resume folder, the summary line by scenario."""
+
+    def test_show_diff_prints_only_the_keys_that_differ(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", "name: s\nduration: 0.2\nplatform: {mass: 2.0}\n"
+                                 "runs:\n  - {name: a}\n  - {name: b, design: {mass: 1.5}}\n")
+        p = run(["show", spec, "--diff", "--set", "seed=4"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("sample_period:", p.stdout)  # no resolved YAML
+        a = p.stdout.split("# keys of run 'a'")[1].split("# keys of run 'b'")[0]
+        b = p.stdout.split("# keys of run 'b'")[1]
+        self.assertEqual(a.strip().splitlines()[1:], ["seed: 4", "duration: 0.2", "platform.mass: 2.0"])
+        self.assertIn("design.mass: 1.5", b)  # against the run's platform.mass, not the default
+        full = run(["show", spec])
+        self.assertIn("sample_period: 0.001", full.stdout)  # without --diff: the resolved YAML
+        self.assertLess(len(p.stdout.splitlines()), len(full.stdout.splitlines()) / 5)
+
+    def test_analyze_quiet_prints_nothing_and_still_writes(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "a.h5")
+        p = run(["analyze", os.path.join(EXPERIMENTS, "step.yaml"), "--quiet", "-o", out,
+                 "--set", "metrics.steady_from=9"])  # a warning, silenced
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual((p.stdout, p.stderr), ("", ""))
+        with h5py.File(out) as f:
+            self.assertIn("K", f["with-feedforward/analysis"])
+        loud = run(["analyze", os.path.join(EXPERIMENTS, "step.yaml")])
+        self.assertIn("Table 1", loud.stdout)
+
+    def test_a_stale_resume_folder_is_warned_of(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT + "metrics: {steady_from: 0.2}\n")
+        out = os.path.join(d.path, "o.h5")
+        os.mkdir(os.path.join(d.path, ".o.h5.resume"))
+        p = run([spec, "-o", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("warning: '%s' holds the points of an interrupted run" %
+                      os.path.join(d.path, ".o.h5.resume"), p.stderr)
+        self.assertEqual(run([spec, "-o", out, "--force", "-q"]).stderr, "")  # --quiet: silent
+        os.rmdir(os.path.join(d.path, ".o.h5.resume"))
+        self.assertEqual(run([spec, "-o", out, "--force"]).stderr, "")  # no folder: no warning
+
+    def test_summary_line_leads_with_the_scenario_metrics(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT + "runs:\n  - {name: track, reference: {path: sinusoid, "
+                                         "amplitude: [0, 0, 0.01, 0, 0, 0]}}\n"
+                                         "  - {name: hold}\n"
+                                         "  - {name: mh, estimator: {kind: mh-ekf}}\n")
+        p = run([spec, "-o", os.path.join(d.path, "o.h5"), "-j", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = {line.split(":")[0]: line for line in p.stdout.splitlines() if ": ok" in line}
+        self.assertIn("tracking_position", lines["track"])
+        self.assertNotIn("steady_angle", lines["track"])
+        self.assertIn("steady_angle", lines["hold"])
+        self.assertNotIn("tracking", lines["hold"])
+        self.assertRegex(lines["mh"], r"  (mode_switches|false_alarms) \d+  \(")
+        self.assertNotRegex(lines["hold"], r"mode_switches|false_alarms")
+
+
 if __name__ == "__main__":
     BINARY, EXPERIMENTS = os.path.abspath(sys.argv[1]), sys.argv[2]
     unittest.main(argv=[sys.argv[0], "-v"])

@@ -1105,6 +1105,23 @@ const std::vector<BadInput> kOverrideErrors = {
     {"design override", "", {"design.gravity=-1"}, "--set", 0, "design.gravity", ">= 0"},
 };
 
+// `show --diff`: the keys that differ from the defaults, a design key
+// against the run's own platform value.
+TEST(KeysDifferingFromDefaults, PlatformAgainstDefaultsDesignAgainstPlatform) {
+  const RunSpec run = ParseOne(
+      "seed: 3\nplatform: {mass: 2.0}\ndesign: {mass: 1.5, inertia: [0.28, 0.28, 0.56], "
+      "gravity: 9.0}\ncontroller: {feedforward: false}\n");
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"seed", "3"},
+      {"platform.mass", "2.0"},
+      {"design.mass", "1.5"},  // the default, but not the run's platform.mass
+      {"design.gravity", "9.0"},
+      {"controller.feedforward", "false"},
+  };  // design.inertia equals the platform's: not listed
+  EXPECT_EQ(KeysDifferingFromDefaults(run), expected);
+  EXPECT_TRUE(KeysDifferingFromDefaults(ParseOne("name: x\n")).empty());
+}
+
 // Poses the run would stop at its first sample (or later, for a reference),
 // named by the key that is wrong, with a unit hint where the value looks like
 // another unit.

@@ -82,6 +82,11 @@ struct RunOutcome {
   std::string name;
   std::string label;  // a sweep point's swept values ("sensors.point_std=0.02 seed=2"), else empty
   Status status;
+  /// What the summary line leads with (FormatSummaryLine): the tracking
+  /// errors for a run with a reference (reference.path not hold), the
+  /// hypothesis changes for mh-ekf.
+  bool tracking = false;
+  bool multiple_hypothesis = false;
   Metrics metrics;
   IntegratorCounters counters;
   long samples = 0;
@@ -128,7 +133,12 @@ struct ExperimentOutcome {
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,
                                 const std::atomic<bool>* cancel = nullptr);
 
-/// One line with the headline metrics of a run.
+/// One line with the headline metrics of a run, picked by name from
+/// Metrics::Named(): peak_z, peak_theta_y, force_settle_time; then the
+/// tracking errors (rms_tracking_position_error, rms_tracking_angle_error)
+/// for a tracking run, else steady_angle_error; mean_nees; for mh-ekf,
+/// mode_switches where the metrics have it, else false_alarms; then the
+/// samples, the wall time and, for a failed run, why.
 std::string FormatSummaryLine(const RunOutcome& run);
 
 }  // namespace stewart

@@ -93,6 +93,8 @@ void Scheduler::RunOne(std::size_t i, RunWriter* writer) {
   RunOutcome& ro = outcomes_[i];
   ro.name = run.name;
   ro.label = PointLabel(run);
+  ro.tracking = run.config.reference.path != ReferenceOptions::Path::kHold;
+  ro.multiple_hypothesis = run.config.estimator.kind == EstimatorOptions::Kind::kMhEkf;
   reporter_->Started();
   const Clock::time_point start = Clock::now();
   const PlatformModel model(run.config.platform);

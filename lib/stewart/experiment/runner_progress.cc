@@ -98,14 +98,30 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 std::string FormatSummaryLine(const RunOutcome& run) {
-  const Metrics& m = run.metrics;
+  const std::vector<std::pair<std::string, double>> named = run.metrics.Named();
+  // "  LABEL VALUE UNIT" for the metric `name`, if the metrics have it.
+  auto show = [&](const char* name, const char* label, int digits, const char* unit) {
+    for (const auto& [n, value] : named) {
+      if (n == name) return std::string("  ") + label + " " + Fixed(value, digits) + unit;
+    }
+    return std::string();
+  };
   std::string line = run.name + (run.label.empty() ? "" : " (" + run.label + ")") + ": " +
-                     (run.status.ok() ? "ok" : "FAILED") + "  peak_z " + Fixed(m.peak_z, 4) +
-                     " m  peak_theta_y " + Fixed(m.peak_theta_y, 4) + " rad  force_settle " +
-                     Fixed(m.force_settle_time, 3) + " s  steady_angle " +
-                     Fixed(m.steady_angle_error, 5) + " rad  nees " + Fixed(m.mean_nees, 2) +
-                     "  (" + std::to_string(run.samples) + " samples, " +
-                     Fixed(run.wall_seconds, 2) + " s)";
+                     (run.status.ok() ? "ok" : "FAILED") + show("peak_z", "peak_z", 4, " m") +
+                     show("peak_theta_y", "peak_theta_y", 4, " rad") +
+                     show("force_settle_time", "force_settle", 3, " s");
+  if (run.tracking) {
+    line += show("rms_tracking_position_error", "tracking_position", 5, " m") +
+            show("rms_tracking_angle_error", "tracking_angle", 5, " rad");
+  } else {
+    line += show("steady_angle_error", "steady_angle", 5, " rad");
+  }
+  line += show("mean_nees", "nees", 2, "");
+  if (run.multiple_hypothesis) {
+    const std::string switches = show("mode_switches", "mode_switches", 0, "");
+    line += switches.empty() ? show("false_alarms", "false_alarms", 0, "") : switches;
+  }
+  line += "  (" + std::to_string(run.samples) + " samples, " + Fixed(run.wall_seconds, 2) + " s)";
   if (!run.status.ok()) {
     line += "  ";
     line += StopReasonName(run.status.reason);

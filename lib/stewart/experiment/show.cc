@@ -28,7 +28,8 @@ std::vector<std::string> SpecWarnings(const ExperimentSpec& spec) {
   return warnings;
 }
 
-std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path) {
+std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path,
+                       bool resolved) {
   std::ostringstream os;
   os << "spec: " << spec.source << "\n"
      << "name: " << spec.name << "\n"
@@ -48,7 +49,7 @@ std::string FormatShow(const ExperimentSpec& spec, const std::string& output_pat
        << CountSamples(run.config) << " | " << swept << " |\n";
   }
   std::set<std::string> shown;
-  for (const RunSpec& run : spec.runs) {
+  for (const RunSpec& run : resolved ? spec.runs : std::vector<RunSpec>{}) {
     const std::string base = spec.is_sweep ? run.base_run : run.name;
     if (!shown.insert(base).second) continue;
     os << "\n# resolved spec of run '" << base << "'"

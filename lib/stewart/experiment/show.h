@@ -16,8 +16,15 @@ std::vector<std::string> SpecWarnings(const ExperimentSpec& spec);
 
 /// What `stewart-run show` prints: the spec file, its name, the output path,
 /// the table of runs / sweep points (position, name, seed, samples, swept
-/// values) and the resolved YAML of each base run (of its first point, for a
-/// sweep).
-std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path);
+/// values) and, if `resolved`, the resolved YAML of each base run (of its
+/// first point, for a sweep).
+std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path,
+                       bool resolved = true);
+
+/// What `stewart-run show --diff` prints after FormatShow without the
+/// resolved YAML: for each base run (its first point, for a sweep) the keys
+/// whose value differs from the defaults (KeysDifferingFromDefaults), one
+/// `key: value` line each.
+std::string FormatKeyDiffs(const ExperimentSpec& spec);
 
 }  // namespace stewart

@@ -82,4 +82,9 @@ struct SpecKeyDoc {
 /// Every key of the spec with its default, unit and meaning, in file order.
 std::vector<SpecKeyDoc> DocumentSpecKeys();
 
+/// The keys of `run`'s resolved spec whose value differs from its default,
+/// as (dotted key, value as one-line YAML), in file order: a design.* key
+/// against the run's own platform.* value (its default), `name` left out.
+std::vector<std::pair<std::string, std::string>> KeysDifferingFromDefaults(const RunSpec& run);
+
 }  // namespace stewart
