@@ -21,7 +21,11 @@
 // calling the loader, the target estimates the number of runs with yaml-cpp
 // (the same sweep/--set semantics) and skips inputs between kRunBudget and
 // the loader's limit; inputs beyond the limit still go through, since the
-// loader must reject them at once.
+// loader must reject them at once. A reference that moves is checked at
+// every sample of the run (a sinusoid over one period when its periods span
+// whole samples), about 10 µs a sample under ASan: inputs that may have a
+// moving reference and more than kSampleBudget samples in all are valid but
+// slow too.
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -30,6 +34,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -52,6 +57,7 @@ void Split(const std::string& input, std::string* yaml, std::vector<std::string>
 }
 
 constexpr double kRunBudget = 64;          // runs resolved per input, at most
+constexpr double kSampleBudget = 2e5;      // reference samples checked per input, at most
 constexpr double kLoaderMaxRuns = 100000;  // kMaxRuns of lib/stewart/experiment/spec/sweep.h
 
 /// Points of one sweep axis (1 when the loader would reject it anyway).
@@ -107,6 +113,61 @@ double EstimateRuns(const std::string& yaml, const std::vector<std::string>& ove
   }
 }
 
+/// The most samples a run of the input may have: the largest duration over
+/// the smallest sample period found anywhere in it (keys, runs, sweep
+/// values, --set), with the defaults (8 s, 1 ms); 0 when it does not parse.
+double EstimateSamples(const std::string& yaml, const std::vector<std::string>& overrides) {
+  double duration = 8, period = 1e-3;
+  auto scan = [&](const std::string& key, const YAML::Node& value) {
+    std::vector<YAML::Node> values;
+    if (value.IsSequence()) {
+      for (const YAML::Node& v : value) values.push_back(v);
+    } else {
+      values.push_back(value);
+    }
+    for (const YAML::Node& v : values) {
+      if (!v.IsScalar()) continue;
+      try {
+        const double x = v.as<double>();
+        if (key == "duration") duration = std::max(duration, x);
+        if (key == "sample_period" && x > 0) period = std::min(period, x);
+      } catch (const YAML::Exception&) {
+      }
+    }
+  };
+  std::function<void(const YAML::Node&, int)> walk = [&](const YAML::Node& node, int depth) {
+    if (depth > 8) return;
+    if (node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        if (it->first.IsScalar()) scan(it->first.Scalar(), it->second);
+        walk(it->second, depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (const YAML::Node& v : node) walk(v, depth + 1);
+    }
+  };
+  try {
+    walk(YAML::Load(yaml), 0);
+    for (const std::string& o : overrides) {
+      const std::size_t eq = o.find('=');
+      if (eq == std::string::npos) continue;
+      std::string key = o.substr(0, eq);
+      key = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
+      const YAML::Node value = YAML::Load(o.substr(eq + 1));
+      scan(key, value);
+      walk(value, 0);
+    }
+  } catch (...) {  // yaml-cpp's exceptions: the loader reports them itself
+    return 0;
+  }
+  return duration / period;
+}
+
+/// Whether the input may give a run a reference that moves.
+bool MayMoveReference(const std::string& input) {
+  return input.find("sinusoid") != std::string::npos || input.find("profile") != std::string::npos;
+}
+
 [[noreturn]] void Bug(const char* what, const std::string& detail) {
   std::fprintf(stderr, "spec_fuzz: BUG: %s: %s\n", what, detail.c_str());
   std::fflush(stderr);
@@ -139,6 +200,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Split(std::string(reinterpret_cast<const char*>(data), size), &yaml, &overrides);
   const double runs = EstimateRuns(yaml, overrides);
   if (runs > kRunBudget && runs <= kLoaderMaxRuns) return -1;  // valid but slow: skip
+  if (MayMoveReference(std::string(reinterpret_cast<const char*>(data), size)) &&
+      std::max(1.0, runs) * EstimateSamples(yaml, overrides) > kSampleBudget) {
+    return -1;  // valid but slow: skip
+  }
   stewart::ExperimentSpec spec;
   try {
     spec = stewart::ParseExperimentSpec(yaml, "fuzz.yaml", overrides);

@@ -4,6 +4,7 @@
 // every sample time, for combined phases and between the knots of a profile.
 #include "stewart/sim/pose_preflight.h"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -86,6 +87,29 @@ TEST(PosePreflight, AReferencePastTheChartIsFoundAtTheSampleTheRunStops) {
   EXPECT_NEAR(p->pose(4), 1.45 * std::sin(2 * kPi * 0.25 * p->status.time), 1e-12);
   // The run, allowed to start, stops at the chart too.
   EXPECT_EQ(RunFor(c, CountSamples(c)).reason, StopReason::kAngleChart);
+}
+
+// An hour of a 0.5 Hz sinusoid: one period of samples (2000) stands for all
+// 3.6 million (they repeat), so the check stays cheap; its finding is the
+// same as for the first period alone.
+TEST(PosePreflight, ALongSinusoidIsCheckedOverOnePeriod) {
+  ScenarioConfig c = Short(3600.0);
+  c.reference.path = ReferenceOptions::Path::kSinusoid;
+  c.reference.amplitude << 0, 0, 0, 0, 1.45, 0;
+  c.reference.frequency = 0.5;
+  const auto p = FindPoseProblem(c);
+  ASSERT_TRUE(p);
+  c.duration = 2.0;
+  const auto one_period = FindPoseProblem(c);
+  ASSERT_TRUE(one_period);
+  EXPECT_EQ(p->status.time, one_period->status.time);
+  c.reference.amplitude(4) = 0.3;  // a tilt the legs follow throughout: passes
+  c.duration = 3600.0;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(FindPoseProblem(c));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 0.5);  // 3.6 million checks take over a second (tens under ASan)
 }
 
 // Two sinusoids that are harmless apart: z down by 0.3 m, θx by 0.5 rad

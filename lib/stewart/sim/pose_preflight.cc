@@ -1,5 +1,8 @@
 #include "stewart/sim/pose_preflight.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/reference.h"
 #include "stewart/sim/sample_monitor.h"
@@ -16,6 +19,26 @@ Status CheckPose(const SampleMonitor& monitor, const Vector6d& pose, double t) {
   s.chi.setZero();
   s.chi.head<6>() = pose;
   return monitor.CheckTruth(s);
+}
+
+// Whether the reference poses from sample k on repeat those already checked:
+// a sinusoid once a whole number of its periods spans k samples (up to 1e-9
+// of a period: the same phases again), a profile once t_k reaches its last
+// knot (the last pose held).
+bool ReferenceRepeats(const ReferenceOptions& reference, long k, double dt) {
+  const double t = static_cast<double>(k) * dt;
+  if (reference.path == ReferenceOptions::Path::kProfile) {
+    return k > 0 && static_cast<double>(k - 1) * dt >= reference.profile->t.back();
+  }
+  const double cycles = reference.frequency * t;
+  return k > 0 && std::fabs(cycles - std::round(cycles)) < 1e-9;
+}
+
+// A profile holds its first pose until its first knot: the first sample to
+// check after sample 0.
+long FirstMovingSample(const ReferenceOptions& reference, double dt) {
+  if (reference.path != ReferenceOptions::Path::kProfile) return 1;
+  return std::max(1L, static_cast<long>(std::floor(reference.profile->t.front() / dt)));
 }
 
 }  // namespace
@@ -50,13 +73,17 @@ std::optional<PoseProblem> FindPoseProblem(const ScenarioConfig& config) {
       return PoseProblem{design_source, design.home(), s};
     }
   }
-  // The reference at every sample time the run has: exact for any path,
-  // whatever it does between the knots of a profile.
+  // The reference at every sample time the run has (exact for combined
+  // phases, whatever a profile does between its knots), each distinct pose
+  // once: a sinusoid's samples repeat after a whole number of periods, a
+  // profile holds its end poses.
   const ReferenceTrajectory reference(config.reference, design.home());
   if (reference.holds()) return std::nullopt;
   const long samples = CountSamples(config);
-  for (long k = 0; k < samples; ++k) {
-    const double t = static_cast<double>(k) * config.sample_period;
+  const double dt = config.sample_period;
+  for (long k = 0; k < samples && !ReferenceRepeats(config.reference, k, dt);
+       k = k == 0 ? FirstMovingSample(config.reference, dt) : k + 1) {
+    const double t = static_cast<double>(k) * dt;
     const Vector6d q_ref = reference.At(t).q;
     if (Status s = CheckPose(truth_monitor, q_ref, t); !s.ok()) {
       return PoseProblem{PoseSource::kReference, q_ref, s};

@@ -36,9 +36,11 @@ struct PoseProblem {
 };
 
 /// The first problem in the order above, or none. `config` must be valid
-/// (ScenarioConfig::Validate). Costs one SampleMonitor::CheckTruth per
-/// sample for a reference that moves (about a microsecond each), a few
-/// otherwise.
+/// (ScenarioConfig::Validate). Costs one SampleMonitor::CheckTruth (about a
+/// microsecond) per distinct reference pose of the run's samples: at most
+/// one period of a sinusoid (2000 samples at 0.5 Hz and 1 ms, when its
+/// periods span whole samples), the knots' span of a profile; a few for a
+/// hold.
 std::optional<PoseProblem> FindPoseProblem(const ScenarioConfig& config);
 
 }  // namespace stewart
