@@ -134,25 +134,32 @@ TEST(PosePreflight, CombinedPhasesAreCheckedAtEverySample) {
 // overshoots between them: t = 0, 1, 2 s at θy = 0, 1.3, 1.3 rad gives the
 // middle knot the tangent 0.65 rad/s, and the last segment rises to
 // 1.3 + 0.65·4/27 = 1.396 rad near t = 1.33 s, past the edge at 1.371 rad.
+// The same knots 5 s later (the first pose held until then) are found 5 s
+// later.
 TEST(PosePreflight, AProfileThatOvershootsBetweenKnotsIsFound) {
-  ScenarioConfig c = Short(2.0);
-  auto table = std::make_shared<PoseTable>();
-  for (const double t : {0.0, 1.0, 2.0}) {
-    Vector6d q = c.platform.home[2] * Vector6d::Unit(2);
-    q(4) = t == 0.0 ? 0.0 : 1.3;
-    table->t.push_back(t);
-    table->q.push_back(q);
+  for (const double offset : {0.0, 5.0}) {
+    SCOPED_TRACE(offset);
+    ScenarioConfig c = Short(2.0 + offset);
+    auto table = std::make_shared<PoseTable>();
+    for (const double t : {0.0, 1.0, 2.0}) {
+      Vector6d q = c.platform.home[2] * Vector6d::Unit(2);
+      q(4) = t == 0.0 ? 0.0 : 1.3;
+      table->t.push_back(t + offset);
+      table->q.push_back(q);
+    }
+    ASSERT_LT(1.3, kChartEdge);
+    c.reference.path = ReferenceOptions::Path::kProfile;
+    c.reference.profile_file = "knots.csv";
+    c.reference.profile = table;
+    const auto p = FindPoseProblem(c);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->source, PoseSource::kReference);
+    EXPECT_EQ(p->status.reason, StopReason::kAngleChart);
+    EXPECT_GT(p->status.time, 1.0 + offset);
+    EXPECT_LT(p->status.time, 1.34 + offset);
+    c.duration = 1.0 + offset;  // ends before the overshoot: passes
+    EXPECT_FALSE(FindPoseProblem(c));
   }
-  ASSERT_LT(1.3, kChartEdge);
-  c.reference.path = ReferenceOptions::Path::kProfile;
-  c.reference.profile_file = "knots.csv";
-  c.reference.profile = table;
-  const auto p = FindPoseProblem(c);
-  ASSERT_TRUE(p);
-  EXPECT_EQ(p->source, PoseSource::kReference);
-  EXPECT_EQ(p->status.reason, StopReason::kAngleChart);
-  EXPECT_GT(p->status.time, 1.0);
-  EXPECT_LT(p->status.time, 1.34);
 }
 
 }  // namespace

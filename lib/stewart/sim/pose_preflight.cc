@@ -35,10 +35,12 @@ bool ReferenceRepeats(const ReferenceOptions& reference, long k, double dt) {
 }
 
 // A profile holds its first pose until its first knot: the first sample to
-// check after sample 0.
-long FirstMovingSample(const ReferenceOptions& reference, double dt) {
+// check after sample 0 (at most `samples`, the run's count).
+long FirstMovingSample(const ReferenceOptions& reference, double dt, long samples) {
   if (reference.path != ReferenceOptions::Path::kProfile) return 1;
-  return std::max(1L, static_cast<long>(std::floor(reference.profile->t.front() / dt)));
+  const double first = std::floor(reference.profile->t.front() / dt);
+  if (!(first < static_cast<double>(samples))) return samples;
+  return std::max(1L, static_cast<long>(first));
 }
 
 }  // namespace
@@ -82,7 +84,7 @@ std::optional<PoseProblem> FindPoseProblem(const ScenarioConfig& config) {
   const long samples = CountSamples(config);
   const double dt = config.sample_period;
   for (long k = 0; k < samples && !ReferenceRepeats(config.reference, k, dt);
-       k = k == 0 ? FirstMovingSample(config.reference, dt) : k + 1) {
+       k = k == 0 ? FirstMovingSample(config.reference, dt, samples) : k + 1) {
     const double t = static_cast<double>(k) * dt;
     const Vector6d q_ref = reference.At(t).q;
     if (Status s = CheckPose(truth_monitor, q_ref, t); !s.ok()) {
