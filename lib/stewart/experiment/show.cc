@@ -48,8 +48,9 @@ std::string FormatShow(const ExperimentSpec& spec, const std::string& output_pat
     os << "| " << i << " | " << run.name << " | " << run.config.seed << " | "
        << CountSamples(run.config) << " | " << swept << " |\n";
   }
+  if (!resolved) return os.str();
   std::set<std::string> shown;
-  for (const RunSpec& run : resolved ? spec.runs : std::vector<RunSpec>{}) {
+  for (const RunSpec& run : spec.runs) {
     const std::string base = spec.is_sweep ? run.base_run : run.name;
     if (!shown.insert(base).second) continue;
     os << "\n# resolved spec of run '" << base << "'"
