@@ -39,12 +39,17 @@ foreach(source ${STEWART_IO_TESTS})
     STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
     STEWART_PYTHON="/usr/bin/python3")
 endforeach()
-foreach(name spec_yaml_test yaml_number_test)
+foreach(name spec_yaml_test yaml_number_test pose_check_test)
   target_link_libraries(${name} PRIVATE stewart_spec)
 endforeach()
 if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash
   target_link_libraries(scenario_profiles_test PRIVATE stewart_experiment)
 endif()
+foreach(name ascii_header_test summary_line_test)  # the CSV headers, the summary line
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE stewart_experiment)
+  endif()
+endforeach()
 
 # End to end through the installed binary: install into the build tree first.
 set(STEWART_TEST_PREFIX ${CMAKE_BINARY_DIR}/test-install)
@@ -68,6 +73,12 @@ add_test(NAME Cli.Faults
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fault_test.py
                  ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR}/experiments)
 set_tests_properties(Cli.Faults PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
+# scripts/animate and scripts/plot_run on traces of the installed binary: the
+# animation's frames and drawn platform, a plot of every experiment (~20 s).
+add_test(NAME Cli.Scripts
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.Scripts PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 300)
 
 # The multiple-hypothesis EKF's targets on force steps that are not the
 # paper's (scripts/mh_scenarios.py --quick: six steps, about 5 s).

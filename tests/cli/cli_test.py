@@ -129,6 +129,15 @@ class BadInput(unittest.TestCase):
         ("name: x\nestimator:\n  sensors: {point_std: .inf}\n", "estimator.sensors.point_std", 3, []),
         ("name: x\nmonitor:\n  nis_limit: -1\n", "monitor.nis_limit", 3, []),
         ("name: x\nmonitor:\n  divergence_force: 0\n", "monitor.divergence_force", 3, []),
+        # Poses a run would stop at (sim/pose_preflight.h), with unit hints.
+        ("name: x\nplatform: {platform_radius: 0.01}\n", "platform.platform_radius", 2, []),
+        ("name: x\ninitial: {pose: [0, 0, 1, 0, 90, 0]}\n", "looks like degrees", 2, []),
+        ("name: x\ndesign: {home: [0, 0, 1000, 0, 0, 0]}\n", "design.home", 2, []),
+        ("name: x\nplatform: {base_radius: 600, platform_radius: 400}\n",
+         "platform.base_radius = 600 m looks like millimetres", 2, []),
+        ("name: x\nreference:\n  path: sinusoid\n  amplitude: [0, 0, 0, 0, 1.5, 0]\n",
+         "reference.amplitude", 4, []),
+        ("name: x\nsensors:\n  delay: 0.005\n", "(unit: samples)", 3, []),
     ]
 
     def test_catalogue(self):
@@ -757,6 +766,8 @@ class Analysable(unittest.TestCase):
                 self.assertEqual(ranks[name][0, 3], 18)  # every axis measured: full rank
             k = f["observability/analysis/K"]
             self.assertEqual(len(k.attrs["columns"].split(", ")), k.shape[1])
+            units = k.attrs["units"].split(", ")  # one per column, as `columns`
+            self.assertEqual(units, ["N/m"] * 3 + ["N/rad"] * 3 + ["N s/m"] * 3 + ["N s/rad"] * 3)
 
     def test_sweep_run_lines_show_the_swept_values(self):
         d = Folder(self)
@@ -782,22 +793,61 @@ class Analysable(unittest.TestCase):
             width = sum(1 if cols is None else cols for cols in DATASETS.values())
             self.assertEqual(len(header), width)
             self.assertEqual(header[0], "t [s]")
-            self.assertIn("q.θy [rad]", header)
+            self.assertIn("q.theta_y [rad]", header)  # ASCII, as MATLAB and spreadsheets read it
+            self.assertIn("qdot.omega_x [rad/s]", header)
+            self.assertIn("P_diag.xdot [(m/s)^2]", header)
+            self.assertEqual(f["sw/2/q"].attrs["columns"], "x, y, z, θx, θy, θz")  # HDF5 unchanged
             self.assertEqual(len(rows) - 1, g["t"].shape[0])
             col = header.index("q.z [m]")
             self.assertEqual([float(r[col]) for r in rows[1:]], g["q"][:, 2].tolist())  # bit for bit
             with open(os.path.join(csv_dir, "summary.csv")) as c:
                 summary = list(csv.reader(c))
-            self.assertEqual(summary[0][:4], ["run", "base_run", "sensors.point_std", "seed"])
+            self.assertEqual(summary[0][:4],
+                             ["run [-]", "base_run [-]", "sensors.point_std [m]", "seed [1]"])
             self.assertEqual([r[0] for r in summary[1:]], ["sw/0", "sw/1", "sw/2", "sw/3"])
-            self.assertEqual(float(summary[3][summary[0].index("peak_z")]),
+            self.assertEqual(float(summary[3][summary[0].index("peak_z [m]")]),
                              f["sw/2/metrics/peak_z"][()])
+            # /summary's units: one per column, the metrics' as in their datasets.
+            table = f["summary"]
+            units = dict(zip(table.dtype.names, table.attrs["units"].split(", ")))
+            self.assertEqual(len(units), len(table.dtype.names))
+            self.assertEqual(len(table.attrs["units"].split(", ")), len(table.dtype.names))
+            for m in METRICS:
+                self.assertEqual(units[m], f["sw/2/metrics"][m].attrs["units"], m)
+            self.assertEqual(units["sensors.point_std"], "m")
+            self.assertEqual(units["steps"], "1")
+            for cell in header + summary[0]:
+                self.assertTrue(cell.isascii(), cell)
+                self.assertRegex(cell, r"^\S+ \[[^\]]+\]$")  # every column with its unit
+        before = open(os.path.join(csv_dir, "summary.csv")).read()
+        p = run(["export", out, "--csv", csv_dir])  # the CSVs exist: refused, nothing written
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("--force", p.stderr)
+        self.assertEqual(p.stdout, "")
+        self.assertEqual(run(["export", out, "--csv", csv_dir, "--force"]).returncode, 0)
+        self.assertEqual(open(os.path.join(csv_dir, "summary.csv")).read(), before)
         p = run(["export", out, "--run", "nope", "--csv", csv_dir])
         self.assertEqual(p.returncode, 2)
         self.assertIn("sw/0", p.stderr)
         one = os.path.join(d.path, "one")
         self.assertEqual(run(["export", out, "--run", "sw/1", "--csv", one]).returncode, 0)
         self.assertEqual(sorted(os.listdir(one)), ["summary.csv", "sw_1.csv"])
+
+    def test_export_summary_of_runs_is_in_spec_order_with_units(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "o.h5")
+        spec = d.write("r.yaml", SHORT + "runs:\n  - {name: zeta}\n  - {name: alpha}\n"
+                                         "  - {name: mid, seed: 3}\n")
+        self.assertEqual(run([spec, "-o", out, "-q"]).returncode, 0)
+        csv_dir = os.path.join(d.path, "csv")
+        self.assertEqual(run(["export", out, "--csv", csv_dir]).returncode, 0)
+        import csv
+        with open(os.path.join(csv_dir, "summary.csv")) as c:
+            rows = list(csv.reader(c))
+        self.assertEqual([r[0] for r in rows[1:]], ["zeta", "alpha", "mid"])
+        self.assertEqual(rows[0][:3], ["run [-]", "status [-]", "peak_z [m]"])
+        self.assertIn("steps [1]", rows[0])
 
 
 class DryRunAndShards(unittest.TestCase):
@@ -880,6 +930,67 @@ class DryRunAndShards(unittest.TestCase):
         with h5py.File(out) as f:
             self.assertEqual(list(f), ["my-test"])
             self.assertEqual(f.attrs["spec_name"], "my-test")
+
+
+class SmallThings(unittest.TestCase):
+    """show --diff, analyze --quiet, a stale resume folder, the summary line by scenario."""
+
+    def test_show_diff_prints_only_the_keys_that_differ(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", "name: s\nduration: 0.2\nplatform: {mass: 2.0}\n"
+                                 "runs:\n  - {name: a}\n  - {name: b, design: {mass: 1.5}}\n")
+        p = run(["show", spec, "--diff", "--set", "seed=4"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("sample_period:", p.stdout)  # no resolved YAML
+        a = p.stdout.split("# keys of run 'a'")[1].split("# keys of run 'b'")[0]
+        b = p.stdout.split("# keys of run 'b'")[1]
+        self.assertEqual(a.strip().splitlines()[1:], ["seed: 4", "duration: 0.2", "platform.mass: 2.0"])
+        self.assertIn("design.mass: 1.5", b)  # against the run's platform.mass, not the default
+        full = run(["show", spec])
+        self.assertIn("sample_period: 0.001", full.stdout)  # without --diff: the resolved YAML
+        self.assertLess(len(p.stdout.splitlines()), len(full.stdout.splitlines()) / 5)
+
+    def test_analyze_quiet_prints_nothing_and_still_writes(self):
+        d = Folder(self)
+        out = os.path.join(d.path, "a.h5")
+        p = run(["analyze", os.path.join(EXPERIMENTS, "step.yaml"), "--quiet", "-o", out,
+                 "--set", "metrics.steady_from=9"])  # a warning, silenced
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual((p.stdout, p.stderr), ("", ""))
+        with h5py.File(out) as f:
+            self.assertIn("K", f["with-feedforward/analysis"])
+        loud = run(["analyze", os.path.join(EXPERIMENTS, "step.yaml")])
+        self.assertIn("Table 1", loud.stdout)
+
+    def test_a_stale_resume_folder_is_warned_of(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT + "metrics: {steady_from: 0.2}\n")
+        out = os.path.join(d.path, "o.h5")
+        os.mkdir(os.path.join(d.path, ".o.h5.resume"))
+        p = run([spec, "-o", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("warning: '%s' holds the points of an interrupted run" %
+                      os.path.join(d.path, ".o.h5.resume"), p.stderr)
+        self.assertEqual(run([spec, "-o", out, "--force", "-q"]).stderr, "")  # --quiet: silent
+        os.rmdir(os.path.join(d.path, ".o.h5.resume"))
+        self.assertEqual(run([spec, "-o", out, "--force"]).stderr, "")  # no folder: no warning
+
+    def test_summary_line_leads_with_the_scenario_metrics(self):
+        d = Folder(self)
+        spec = d.write("s.yaml", SHORT + "runs:\n  - {name: track, reference: {path: sinusoid, "
+                                         "amplitude: [0, 0, 0.01, 0, 0, 0]}}\n"
+                                         "  - {name: hold}\n"
+                                         "  - {name: mh, estimator: {kind: mh-ekf}}\n")
+        p = run([spec, "-o", os.path.join(d.path, "o.h5"), "-j", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = {line.split(":")[0]: line for line in p.stdout.splitlines() if ": ok" in line}
+        self.assertIn("tracking_position", lines["track"])
+        self.assertNotIn("steady_angle", lines["track"])
+        self.assertIn("steady_angle", lines["hold"])
+        self.assertNotIn("tracking", lines["hold"])
+        self.assertRegex(lines["mh"], r"  (mode_switches|false_alarms) \d+  \(")
+        self.assertNotRegex(lines["hold"], r"mode_switches|false_alarms")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,8 @@ std::vector<std::string> SpecWarnings(const ExperimentSpec& spec) {
   return warnings;
 }
 
-std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path) {
+std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path,
+                       bool resolved) {
   std::ostringstream os;
   os << "spec: " << spec.source << "\n"
      << "name: " << spec.name << "\n"
@@ -49,6 +50,7 @@ std::string FormatShow(const ExperimentSpec& spec, const std::string& output_pat
        << CountSamples(run.config) << " | " << swept << " |\n";
   }
   os << FormatTraceSizes(spec);
+  if (!resolved) return os.str();
   std::set<std::string> shown;
   for (const RunSpec& run : spec.runs) {
     const std::string base = spec.is_sweep ? run.base_run : run.name;
