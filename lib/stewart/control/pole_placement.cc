@@ -15,10 +15,10 @@ namespace {
 
 constexpr int kStates = 12;
 constexpr int kInputs = 6;
-constexpr int kBlock = 2;  // every controllability index, hence every canonical block, is 2
+constexpr int kBlock = 2;  // the plant's controllability indices, hence its canonical blocks
 
-// Deviation from the exact canonical structure (D̄ rows 0 / e_iᵀ, Ā first rows
-// e_(2i+1)ᵀ) above which the form is not trusted. Rounding gives
+// Deviation from the exact canonical structure (D̄ rows 0 / e_iᵀ, Ā's shift
+// rows e_(μi+k+1)ᵀ) above which the form is not trusted. Rounding gives
 // ≈ eps·cond(M) ≈ 1e-15 at the reference platform; 1e-6 only trips when M has
 // lost ten digits, i.e. when the pair is all but uncontrollable.
 constexpr double kStructureTolerance = 1e-6;
@@ -86,48 +86,66 @@ ControllabilityReport AnalyzeControllability(const Matrix12d& A, const Matrix12x
   return report;
 }
 
-CanonicalForm CalcCanonicalForm(const Matrix12d& A, const Matrix12x6d& D) {
-  CanonicalForm cf;
+namespace {
+
+// The canonical form of a pair with controllability indices all kIndex
+// (CalcCanonicalForm's contract).
+template <int kIndex>
+CanonicalFormOf<kIndex> BuildCanonicalForm(const typename CanonicalFormOf<kIndex>::Square& A,
+                                           const typename CanonicalFormOf<kIndex>::Input& D) {
+  using Form = CanonicalFormOf<kIndex>;
+  using Square = typename Form::Square;
+  using Input = typename Form::Input;
+  constexpr int n = Form::kStates;
+  Form cf;
   for (int i = 0; i < kInputs; ++i) {
-    cf.M.col(kBlock * i) = D.col(i);
-    cf.M.col(kBlock * i + 1) = A * D.col(i);
+    cf.M.col(kIndex * i) = D.col(i);
+    for (int k = 1; k < kIndex; ++k) cf.M.col(kIndex * i + k) = A * cf.M.col(kIndex * i + k - 1);
   }
-  const Eigen::FullPivLU<Matrix12d> lu_M(cf.M);
+  const Eigen::FullPivLU<Square> lu_M(cf.M);
   if (!lu_M.isInvertible()) {
     throw std::runtime_error(
-        "CalcCanonicalForm: M = [d1, A d1, ..., d6, A d6] is singular (rank " +
-        std::to_string(lu_M.rank()) + " of 12); the pair (A, D) is not controllable with all "
-        "controllability indices 2");
+        "CalcCanonicalForm: M = [d1, A d1, ..., A^" + std::to_string(kIndex - 1) +
+        " d6] is singular (rank " + std::to_string(lu_M.rank()) + " of " + std::to_string(n) +
+        "); the pair (A, D) is not controllable with all controllability indices " +
+        std::to_string(kIndex));
   }
   // The rows of M⁻¹ are needed themselves, not just a solve.
   cf.M_inv = lu_M.inverse();
   for (int i = 0; i < kInputs; ++i) {
-    const Eigen::RowVectorXd m_i2 = cf.M_inv.row(kBlock * i + 1);
-    cf.T.row(kBlock * i) = m_i2;
-    cf.T.row(kBlock * i + 1) = m_i2 * A;
+    Eigen::RowVectorXd row = cf.M_inv.row(kIndex * i + kIndex - 1);  // m_iμ
+    cf.T.row(kIndex * i) = row;
+    for (int k = 1; k < kIndex; ++k) {
+      row = row * A;
+      cf.T.row(kIndex * i + k) = row;
+    }
   }
-  const Eigen::FullPivLU<Matrix12d> lu_T(cf.T);
+  const Eigen::FullPivLU<Square> lu_T(cf.T);
   if (!lu_T.isInvertible()) {
     throw std::runtime_error("CalcCanonicalForm: T is singular (rank " +
-                             std::to_string(lu_T.rank()) + " of 12)");
+                             std::to_string(lu_T.rank()) + " of " + std::to_string(n) + ")");
   }
   // Ā = T A T⁻¹ as the solve of Āᵀ from Tᵀ Āᵀ = (T A)ᵀ, without forming T⁻¹.
-  const Matrix12d TA = cf.T * A;
-  cf.A_bar = Eigen::FullPivLU<Matrix12d>(cf.T.transpose()).solve(TA.transpose()).transpose();
+  const Square TA = cf.T * A;
+  cf.A_bar = Eigen::FullPivLU<Square>(cf.T.transpose()).solve(TA.transpose()).transpose();
   cf.D_bar = cf.T * D;
 
-  // The defining structure of the form; m_i2 d_j = 0 and
-  // m_i2 A d_j = δ_ij hold by M⁻¹ M = I, so a miss means M is numerically singular.
-  Matrix12x6d D_expected = Matrix12x6d::Zero();
-  Matrix12d A_first_rows_expected = Matrix12d::Zero();
+  // The defining structure of the form; m_iμ A^k d_j = 0 for k < μ − 1 and
+  // m_iμ A^(μ−1) d_j = δ_ij hold by M⁻¹ M = I, so a miss means M is
+  // numerically singular.
+  Input D_expected = Input::Zero();
+  Square A_shift_expected = Square::Zero();
   for (int i = 0; i < kInputs; ++i) {
-    D_expected(kBlock * i + 1, i) = 1.0;
-    A_first_rows_expected(kBlock * i, kBlock * i + 1) = 1.0;
+    D_expected(kIndex * i + kIndex - 1, i) = 1.0;
+    for (int k = 0; k + 1 < kIndex; ++k) A_shift_expected(kIndex * i + k, kIndex * i + k + 1) = 1.0;
   }
   double a_error = 0;
   for (int i = 0; i < kInputs; ++i) {
-    a_error = std::max(a_error, (cf.A_bar.row(kBlock * i) -
-                                 A_first_rows_expected.row(kBlock * i)).cwiseAbs().maxCoeff());
+    for (int k = 0; k + 1 < kIndex; ++k) {
+      const int row = kIndex * i + k;
+      a_error = std::max(a_error,
+                         (cf.A_bar.row(row) - A_shift_expected.row(row)).cwiseAbs().maxCoeff());
+    }
   }
   const double d_error = (cf.D_bar - D_expected).cwiseAbs().maxCoeff();
   if (!(d_error <= kStructureTolerance) || !(a_error <= kStructureTolerance)) {
@@ -137,6 +155,53 @@ CanonicalForm CalcCanonicalForm(const Matrix12d& A, const Matrix12x6d& D) {
     throw std::runtime_error(os.str());
   }
   return cf;
+}
+
+// K̄ making the last row of every block of Ā + D̄ K̄ the companion row of
+// Π_j (s − poles_j) in its own block, zeros elsewhere (coupling cancelled),
+// and K = K̄ T, for a pair already known to have all indices kIndex.
+template <int kIndex>
+PolePlacementOf<kIndex> PlaceOnCanonicalForm(const typename CanonicalFormOf<kIndex>::Square& A,
+                                             const typename CanonicalFormOf<kIndex>::Input& D,
+                                             const std::array<double, kIndex>& poles) {
+  constexpr int n = CanonicalFormOf<kIndex>::kStates;
+  PolePlacementOf<kIndex> design;
+  design.canonical = BuildCanonicalForm<kIndex>(A, D);
+  const CanonicalFormOf<kIndex>& cf = design.canonical;
+
+  // Coefficients c_0 … c_μ (c_μ = 1) of Π_j (s − λ_j), multiplied out one
+  // root at a time; the companion row is −(c_0, …, c_(μ−1)). For μ = 2 it is
+  // (−λ₁λ₂, λ₁+λ₂).
+  std::array<double, kIndex + 1> c{};
+  c[0] = 1.0;
+  for (int j = 0; j < kIndex; ++j) {
+    for (int k = j + 1; k >= 0; --k) c[k] = (k > 0 ? c[k - 1] : 0.0) - poles[j] * c[k];
+  }
+  Mat<double, 6, n> target = Mat<double, 6, n>::Zero();
+  Mat<double, 6, n> A_bar_last;
+  Matrix6d D_bar_last;
+  for (int i = 0; i < kInputs; ++i) {
+    for (int k = 0; k < kIndex; ++k) target(i, kIndex * i + k) = -c[k];
+    A_bar_last.row(i) = cf.A_bar.row(kIndex * i + kIndex - 1);
+    D_bar_last.row(i) = cf.D_bar.row(kIndex * i + kIndex - 1);
+  }
+  // D̄'s last rows are I up to rounding; solving with them rather than
+  // assuming I lands the closed loop on the target to the last digit.
+  design.K_bar = D_bar_last.fullPivLu().solve(target - A_bar_last);
+  design.K = design.K_bar * cf.T;
+  design.closed_loop_eigenvalues =
+      Eigen::EigenSolver<typename CanonicalFormOf<kIndex>::Square>(A + D * design.K).eigenvalues();
+  return design;
+}
+
+}  // namespace
+
+CanonicalForm CalcCanonicalForm(const Matrix12d& A, const Matrix12x6d& D) {
+  return BuildCanonicalForm<2>(A, D);
+}
+
+CanonicalFormOf<3> CalcCanonicalForm(const Matrix18d& A, const Matrix18x6d& D) {
+  return BuildCanonicalForm<3>(A, D);
 }
 
 void ValidatePoles(const std::array<double, 2>& poles) {
@@ -163,29 +228,12 @@ PolePlacement PlacePoles(const Matrix12d& A, const Matrix12x6d& D,
         IndicesString(report.indices));
   }
 
-  PolePlacement design;
-  design.canonical = CalcCanonicalForm(A, D);
-  const CanonicalForm& cf = design.canonical;
+  return PlaceOnCanonicalForm<2>(A, D, poles);
+}
 
-  // Target for the second row of every block: the companion row of
-  // s² − (λ₁+λ₂) s + λ₁λ₂ in its own block, zeros elsewhere (coupling cancelled).
-  const double lambda_sum = poles[0] + poles[1];
-  const double lambda_product = poles[0] * poles[1];
-  Mat<double, 6, 12> target = Mat<double, 6, 12>::Zero();
-  Mat<double, 6, 12> A_bar_second;
-  Matrix6d D_bar_second;
-  for (int i = 0; i < kInputs; ++i) {
-    target(i, kBlock * i) = -lambda_product;
-    target(i, kBlock * i + 1) = lambda_sum;
-    A_bar_second.row(i) = cf.A_bar.row(kBlock * i + 1);
-    D_bar_second.row(i) = cf.D_bar.row(kBlock * i + 1);
-  }
-  // D̄'s second rows are I up to rounding; solving with them rather than
-  // assuming I lands the closed loop on the target to the last digit.
-  design.K_bar = D_bar_second.fullPivLu().solve(target - A_bar_second);
-  design.K = design.K_bar * cf.T;
-  design.closed_loop_eigenvalues = Eigen::EigenSolver<Matrix12d>(A + D * design.K).eigenvalues();
-  return design;
+PolePlacementOf<3> PlacePoles(const Matrix18d& A, const Matrix18x6d& D,
+                              const std::array<double, 3>& poles) {
+  return PlaceOnCanonicalForm<3>(A, D, poles);
 }
 
 }  // namespace stewart
