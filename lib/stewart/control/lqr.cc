@@ -66,6 +66,16 @@ void LqrWeights::Validate() const {
   }
 }
 
+void LqrWeights::ValidateIntegralWeights() const {
+  for (int i = 0; i < 6; ++i) {
+    const double w = integral_weights[i];
+    if (!std::isfinite(w) || !(w > 0)) {
+      throw InvalidParameter("controller.lqr.integral_weights[" + std::to_string(i) + "]",
+                             "must be finite and > 0, got " + Str(w));
+    }
+  }
+}
+
 double CareResidual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
                     const MatrixXd& P) {
   const MatrixXd BtP = B.transpose() * P;
@@ -138,18 +148,21 @@ CareSolution SolveCareSignFunction(const MatrixXd& A, const MatrixXd& B, const M
   return Finish(A, B, Q, R, P, k);
 }
 
-LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& weights,
-                    const Mat<double, 6, 12>& K0) {
-  weights.Validate();
-  const MatrixXd Q = Eigen::Map<const Vector12d>(weights.state_weights.data()).asDiagonal();
-  const MatrixXd R = Eigen::Map<const Vector6d>(weights.input_weights.data()).asDiagonal();
+namespace {
+
+// K, P, the closed loop and the checks of DesignLqr for diagonal Q and R.
+template <int n>
+LqrDesignOf<n> DesignFromWeights(const Mat<double, n, n>& A, const Mat<double, n, 6>& D,
+                                 const MatrixXd& Q, const MatrixXd& R,
+                                 const Mat<double, 6, n>& K0) {
   const CareSolution s = SolveCareNewtonKleinman(A, D, Q, R, K0);
-  LqrDesign design;
+  LqrDesignOf<n> design;
   design.K = s.K;
   design.P = s.P;
   design.residual = s.residual;
   design.iterations = s.iterations;
-  design.closed_loop_eigenvalues = Eigen::EigenSolver<Matrix12d>(A + D * design.K).eigenvalues();
+  design.closed_loop_eigenvalues =
+      Eigen::EigenSolver<Mat<double, n, n>>(A + D * design.K).eigenvalues();
   // The accuracy guard is the residual relative to the size of the terms that
   // cancel in it, ‖Q‖ + ‖AᵀP + PA‖ + ‖P D R⁻¹ Dᵀ P‖ (the normalised residual
   // of Riccati solvers' backward-error analyses): rounding alone leaves a
@@ -171,6 +184,28 @@ LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& 
     throw std::runtime_error("the closed loop A + DK is not stable");
   }
   return design;
+}
+
+}  // namespace
+
+LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& weights,
+                    const Mat<double, 6, 12>& K0) {
+  weights.Validate();
+  const MatrixXd Q = Eigen::Map<const Vector12d>(weights.state_weights.data()).asDiagonal();
+  const MatrixXd R = Eigen::Map<const Vector6d>(weights.input_weights.data()).asDiagonal();
+  return DesignFromWeights<12>(A, D, Q, R, K0);
+}
+
+LqrDesignOf<18> DesignLqi(const Matrix18d& A, const Matrix18x6d& D, const LqrWeights& weights,
+                          const Mat<double, 6, 18>& K0) {
+  weights.Validate();
+  weights.ValidateIntegralWeights();
+  Vector18d q;
+  q << Eigen::Map<const Vector12d>(weights.state_weights.data()),
+      Eigen::Map<const Vector6d>(weights.integral_weights.data());
+  const MatrixXd Q = q.asDiagonal();
+  const MatrixXd R = Eigen::Map<const Vector6d>(weights.input_weights.data()).asDiagonal();
+  return DesignFromWeights<18>(A, D, Q, R, K0);
 }
 
 }  // namespace stewart

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "stewart/control/pole_placement.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/types.h"
 
@@ -25,6 +26,12 @@ namespace stewart {
 struct LqrWeights {
   std::array<double, 12> state_weights{100, 100, 100, 100, 100, 100, 10, 10, 10, 10, 10, 10};
   std::array<double, 6> input_weights{1, 1, 1, 1, 1, 1};
+  /// Q's entries of the integrator states ξ (LQI, controller.integral),
+  /// order x, y, z, θx, θy, θz, in 1/(m·s)² and 1/(rad·s)². With the
+  /// default state and input weights, 1000 puts the integrator modes' real
+  /// parts between −1.85 and −2.8 1/s, beside the LQR's own modes (100
+  /// leaves one at −0.42).
+  std::array<double, 6> integral_weights{1000, 1000, 1000, 1000, 1000, 1000};
 
   /// Throws InvalidParameter("controller.lqr.state_weights[i]", …) for a
   /// non-finite or negative weight, or a zero weight of a position or angle
@@ -32,6 +39,10 @@ struct LqrWeights {
   /// observable and the stabilising solution unique), and
   /// ("controller.lqr.input_weights[i]", …) for one that is not finite and > 0.
   void Validate() const;
+  /// Throws InvalidParameter("controller.lqr.integral_weights[i]", …) for an
+  /// integral weight that is not finite and > 0 (every integrator state is
+  /// weighted, so the augmented (A, Q^½) is observable).
+  void ValidateIntegralWeights() const;
 };
 
 /// A solution of the CARE with its gain K = −R⁻¹ Bᵀ P (dynamic sizes, so
@@ -72,14 +83,17 @@ CareSolution SolveCareNewtonKleinman(const Eigen::MatrixXd& A, const Eigen::Matr
 CareSolution SolveCareSignFunction(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
 
-/// The LQR design of the platform.
-struct LqrDesign {
-  Mat<double, 6, 12> K;  // N/m, N/rad, N·s/m, N·s/rad
-  Matrix12d P;           // the stabilising CARE solution
+/// An LQR design of the platform with kStates states (12: δχ; 18: δχ and
+/// the integrator states, the LQI).
+template <int kStates>
+struct LqrDesignOf {
+  Mat<double, 6, kStates> K;          // N/m, N/rad, N·s/m, N·s/rad (and N/(m·s), N/(rad·s))
+  Mat<double, kStates, kStates> P;    // the stabilising CARE solution
   double residual = 0;   // ‖Aᵀ P + P A − P D R⁻¹ Dᵀ P + Q‖_F
   int iterations = 0;    // Newton–Kleinman iterations
-  Eigen::Matrix<std::complex<double>, 12, 1> closed_loop_eigenvalues;  // eig(A + D K), 1/s
+  Eigen::Matrix<std::complex<double>, kStates, 1> closed_loop_eigenvalues;  // eig(A + D K), 1/s
 };
+using LqrDesign = LqrDesignOf<12>;
 
 /// Relative bound on the CARE residual. The tests hold the solver to
 /// ‖residual‖_F ≤ kCareResidualTolerance·‖Q‖_F on well-scaled weights;
@@ -95,5 +109,13 @@ inline constexpr double kCareResidualTolerance = 1e-9;
 /// or A + D K is not stable.
 LqrDesign DesignLqr(const Matrix12d& A, const Matrix12x6d& D, const LqrWeights& weights,
                     const Mat<double, 6, 12>& K0);
+
+/// The LQI: the same for the plant with integral action (A 18×18, D 18×6,
+/// control/integral_action.h) with Q = diag(state_weights,
+/// integral_weights), from the stabilising gain K0 (6×18, the pole placement
+/// with indices 3). Validates the weights, including the integral weights,
+/// and throws as DesignLqr.
+LqrDesignOf<18> DesignLqi(const Matrix18d& A, const Matrix18x6d& D, const LqrWeights& weights,
+                          const Mat<double, 6, 18>& K0);
 
 }  // namespace stewart
