@@ -1,5 +1,7 @@
 #include "stewart/control/controller.h"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
@@ -115,6 +117,50 @@ TEST(Controller, RejectsBadPoles) {
     EXPECT_NE(std::string(e.what()).find("got 0.5"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(ControllerOptions{}.Validate());
+}
+
+TEST(Controller, IntegralActionAddsTheIntegratorTerm) {
+  const PlatformModel model;
+  ControllerOptions options;
+  options.integral = true;
+  LinearController controller(model, options);
+  ASSERT_TRUE(controller.K_integral().has_value());
+  const IntegralDesign expected = DesignIntegralAction(LinearizeAtOperatingPoint(model),
+                                                       options.poles, options.integral_pole,
+                                                       nullptr);
+  EXPECT_TRUE(MatrixNear(controller.K(), expected.K, 0.0));
+  EXPECT_TRUE(MatrixNear(*controller.K_integral(), expected.K_integral, 0.0));
+  EXPECT_TRUE(MatrixNear(controller.integrator_state(), Vector6d::Zero(), 0.0));  // ξ(0) = 0
+  // ξ_{k+1} = ξ_k + Δt (q_ref − q̂), then u gains K_integral ξ.
+  Vector6d q_hat = model.home();
+  q_hat(2) += 0.01;
+  q_hat(4) -= 0.02;
+  const double dt = 0.001;
+  EXPECT_FALSE(controller.AdvanceIntegrator(model.home(), q_hat, controller.u0(),
+                                            std::numeric_limits<double>::infinity(), dt));
+  const Vector6d xi = dt * (model.home() - q_hat);
+  EXPECT_TRUE(MatrixNear(controller.integrator_state(), xi, 0.0));
+  const Vector18d x_hat = Estimate(q_hat, Vector6d::Zero(), kPaperForce, kPaperPoint);
+  Vector6d u_ff;
+  const Vector6d u = controller.Compute(x_hat, &u_ff);
+  EXPECT_TRUE(MatrixNear(u, controller.u0() + controller.K() * (x_hat.head<12>() -
+                                                                 controller.chi_ref()) +
+                                u_ff + *controller.K_integral() * xi,
+                         kSolveTol, Compare::kRelative));
+}
+
+TEST(Controller, WithoutIntegralActionNothingChanges) {
+  const PlatformModel model;
+  LinearController controller(model, ControllerOptions{});
+  EXPECT_FALSE(controller.K_integral().has_value());
+  EXPECT_FALSE(controller.integral().has_value());
+  Vector6d q_hat = model.home();
+  q_hat(0) += 0.03;
+  EXPECT_FALSE(controller.AdvanceIntegrator(model.home(), q_hat, controller.u0(), 1.0, 0.001));
+  EXPECT_TRUE(MatrixNear(controller.integrator_state(), Vector6d::Zero(), 0.0));
+  // The gain is the pole placement's, bit for bit.
+  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
+  EXPECT_TRUE(MatrixNear(controller.K(), PlacePoles(jac.A, jac.D, {-2.0, -3.0}).K, 0.0));
 }
 
 }  // namespace

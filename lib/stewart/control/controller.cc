@@ -12,6 +12,10 @@ namespace stewart {
 void ControllerOptions::Validate() const {
   ValidatePoles(poles);
   if (kind == Kind::kLqr) lqr.Validate();
+  if (integral) {
+    ValidateIntegralPole(poles, integral_pole);
+    if (kind == Kind::kLqr) lqr.ValidateIntegralWeights();
+  }
 }
 
 namespace {
@@ -31,7 +35,11 @@ LinearController::LinearController(const PlatformModel& model, const ControllerO
       operating_point_(CalcOperatingPoint(model_)) {
   const PlantJacobians jac = LinearizeAtOperatingPoint(model_);
   design_ = PlacePoles(jac.A, jac.D, options_.poles);
-  if (options_.kind == ControllerOptions::Kind::kLqr) {
+  const bool lqr = options_.kind == ControllerOptions::Kind::kLqr;
+  if (options_.integral) {
+    integral_ = DesignIntegralAction(jac, options_.poles, options_.integral_pole,
+                                     lqr ? &options_.lqr : nullptr);
+  } else if (lqr) {
     lqr_ = DesignLqr(jac.A, jac.D, options_.lqr, design_.K);
   }
 }
@@ -65,7 +73,19 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_
     feedforward = -lu.solve(wrench);
   }
   if (u_ff != nullptr) *u_ff = feedforward;
+  if (integral_) {
+    return operating_point_.u0 + K() * delta_chi + feedforward + integral_->K_integral * xi_;
+  }
   return operating_point_.u0 + K() * delta_chi + feedforward;
+}
+
+bool LinearController::AdvanceIntegrator(const Vector6d& q_ref, const Vector6d& q_hat,
+                                         const Vector6d& u_command, double u_limit, double dt) {
+  if (!integral_) return false;
+  bool held = false;
+  xi_ = NextIntegratorState(xi_, q_ref - q_hat, integral_->K_integral, u_command, u_limit, dt,
+                            options_.anti_windup, &held);
+  return held;
 }
 
 }  // namespace stewart

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 
+#include "stewart/control/integral_action.h"
 #include "stewart/model/linearization.h"
 #include "stewart/control/lqr.h"
 #include "stewart/control/pole_placement.h"
@@ -30,16 +31,29 @@ struct ControllerOptions {
   /// the reference motion needs on this controller's model
   /// (control/reference_feedforward.h); no effect while the reference holds.
   bool reference_feedforward = false;
+  /// Integral action: add ξ̇ = q_ref − q̂ (6 states, ξ(0) = 0) and K_integral ξ
+  /// to u (control/integral_action.h, doc/model.md "Integral action").
+  bool integral = false;
+  /// Third closed-loop pole of every axis with integral action (1/s): the
+  /// pole placement makes each axis' polynomial (s − λ₁)(s − λ₂)(s − λ₃).
+  double integral_pole = kDefaultIntegralPole;
+  /// Conditional integration while a leg saturates (NextIntegratorState);
+  /// false lets the integrator wind up, for studies of the scheme.
+  bool anti_windup = true;
 
   /// Throws InvalidParameter("controller.poles", …) unless both poles are
-  /// finite and strictly negative, and, for kLqr, for bad weights (see
-  /// LqrWeights::Validate).
+  /// finite and strictly negative, for kLqr for bad weights (see
+  /// LqrWeights::Validate, and ValidateIntegralWeights with integral), and
+  /// with integral for a bad integral pole (ValidateIntegralPole).
   void Validate() const;
 };
 
-/// u = u₀ + K (x̂₁₂ − χ_ref) + u_ff, held constant over each sample by the
-/// caller (zero-order hold). K places the poles of the plant linearised at
-/// home, at rest, under hover forces, with no load (paper eqs 22–28).
+/// u = u₀ + K (x̂₁₂ − χ_ref) + K_integral ξ + u_ff, held constant over each
+/// sample by the caller (zero-order hold). K places the poles of the plant
+/// linearised at home, at rest, under hover forces, with no load (paper eqs
+/// 22–28); with integral action [K, K_integral] places those of the plant
+/// augmented with ξ. The integrator state ξ (6; m·s, rad·s) is the
+/// controller's only state: AdvanceIntegrator moves it once per sample.
 class LinearController {
  public:
   /// Validates `options`, linearises the plant at the operating point and
@@ -49,7 +63,7 @@ class LinearController {
   LinearController(const PlatformModel& model, const ControllerOptions& options);
 
   /// Leg forces u (6, N) for the filter estimate x̂ = [q; q̇; f; r] (18):
-  /// u₀ + K (x̂₁₂ − χ_ref) + u_ff, with u_ff = −B(q̂)⁻¹ [f̂; r̂ × f̂] (B at the
+  /// u₀ + K (x̂₁₂ − χ_ref) + u_ff (+ K_integral ξ with integral action), with u_ff = −B(q̂)⁻¹ [f̂; r̂ × f̂] (B at the
   /// estimated pose, solved by LU) when feedforward is on, else 0. Writes
   /// u_ff to *u_ff when non-null. Throws std::runtime_error if feedforward is
   /// on and B(q̂) is singular (an estimate at a singular pose).
@@ -57,9 +71,31 @@ class LinearController {
   /// The same tracking `chi_ref` (12) instead of the operating point.
   Vector6d Compute(const Vector18d& x_hat, const Vector12d& chi_ref, Vector6d* u_ff) const;
 
-  /// State-feedback gain (6×12): the pole placement's, or the LQR's.
-  const Mat<double, 6, 12>& K() const { return lqr_ ? lqr_->K : design_.K; }
-  /// The LQR design (kind kLqr), else empty.
+  /// With integral action, moves ξ one sample on (NextIntegratorState):
+  /// `q_ref` and `q_hat` the reference and estimated poses (6; m, rad),
+  /// `u_command` the law's u before any clipping (6, N), `u_limit` the
+  /// force limit (N, +∞ for none), `dt` the sample period (s). Returns
+  /// whether ξ was held against wind-up. Without integral action does
+  /// nothing and returns false. Does not throw.
+  bool AdvanceIntegrator(const Vector6d& q_ref, const Vector6d& q_hat, const Vector6d& u_command,
+                         double u_limit, double dt);
+  /// ξ (6; m·s for x, y, z, rad·s for θ): zero without integral action.
+  const Vector6d& integrator_state() const { return xi_; }
+  /// Sets ξ (e.g. back to 0 for a new run). Does not throw.
+  void set_integrator_state(const Vector6d& xi) { xi_ = xi; }
+
+  /// State-feedback gain on δχ (6×12): the pole placement's, the LQR's, or
+  /// with integral action its left part.
+  const Mat<double, 6, 12>& K() const {
+    return integral_ ? integral_->K : lqr_ ? lqr_->K : design_.K;
+  }
+  /// The gain on ξ (6×6, N/(m·s), N/(rad·s)) with integral action, else empty.
+  std::optional<Matrix6d> K_integral() const {
+    return integral_ ? std::optional<Matrix6d>(integral_->K_integral) : std::nullopt;
+  }
+  /// The integral-action design (with integral action), else empty.
+  const std::optional<IntegralDesign>& integral() const { return integral_; }
+  /// The 12-state LQR design (kind kLqr without integral action), else empty.
   const std::optional<LqrDesign>& lqr() const { return lqr_; }
   /// Hover forces at home (6, N).
   const Vector6d& u0() const { return operating_point_.u0; }
@@ -77,6 +113,8 @@ class LinearController {
   OperatingPoint operating_point_;
   PolePlacement design_;
   std::optional<LqrDesign> lqr_;
+  std::optional<IntegralDesign> integral_;
+  Vector6d xi_ = Vector6d::Zero();
 };
 
 }  // namespace stewart

@@ -144,11 +144,13 @@ const Status& ClosedLoop::Control() {
   }
   if (Status stop = SampleMonitor::CheckControl(s_); !stop.ok()) return Stop(std::move(stop));
   const double u_limit = config_.actuator.force_limit;
+  const Vector6d u_command = s_.u;  // before the clipping: what the anti-windup judges
   s_.saturated = (s_.u.cwiseAbs().array() > u_limit).any();
   if (s_.saturated) {
     s_.u = s_.u.cwiseMax(-u_limit).cwiseMin(u_limit);
     ++saturated_samples_;
   }
+  controller_.AdvanceIntegrator(s_.q_ref, s_.x_hat.head<6>(), u_command, u_limit, dt_);
   s_.f = load_.force(s_.t);  // the paper's step: the vector exactly when k_on <= k < k_off
   ++samples_;
   status_.time = s_.t;

@@ -38,7 +38,7 @@ long CountSamples(const ScenarioConfig& config);
 ///   Estimate      k > 0: the prediction with u_{k−1}; the update with y_k;
 ///                 the monitors of the estimate;
 ///   Control       u_k (reference, controller, feedforward), its monitor,
-///                 the saturation, f(t_k).
+///                 the saturation, the integrator ξ_{k+1}, f(t_k).
 /// The first part whose status is not ok stops the run: done(), and status()
 /// says why. Not copyable (it owns the plant's integrator and the filter).
 class ClosedLoop {
@@ -93,7 +93,7 @@ class ClosedLoop {
   const ExternalLoad load_;
   CvodePlant plant_;
   SensorSimulator sensors_;
-  const LinearController controller_;
+  LinearController controller_;  // holds the integrator state ξ
   ActuatorLag actuator_;
   const ReferenceTrajectory reference_;
   SampleMonitor monitor_;
