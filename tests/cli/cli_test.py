@@ -118,6 +118,19 @@ class BadInput(unittest.TestCase):
         ("name: x\nsensors:\n  point_axes: [w]\n", "sensors.point_axes[0]", 3, []),    # unknown axis
         ("name: x\nsensors:\n  point_axes: [x, y, x]\n", "sensors.point_axes[2]", 3, []),  # repeated
         ("name: x\nestimator:\n  mh: {release_rate: -1}\n", "estimator.mh.release_rate", 3, []),
+        # Integral action (doc/model.md "Integral action").
+        ("name: x\ncontroller:\n  integral: true\n  integral_pole: 0.5\n",
+         "controller.integral_pole", 4, []),                                   # positive
+        ("name: x\ncontroller:\n  integral: true\n  integral_pole: 0\n",
+         "controller.integral_pole", 4, []),                                   # zero
+        ("name: x\ncontroller:\n  integral: true\n  poles: [-2, -3]\n  integral_pole: -3\n",
+         "controller.integral_pole", 5, []),                                   # repeated
+        ("name: x\ncontroller:\n  integral: maybe\n", "controller.integral", 3, []),
+        ("name: x\ncontroller:\n  kind: lqr\n  integral: true\n  lqr:\n"
+         "    integral_weights: [1, 1, 1, 0, 1, 1]\n",
+         "controller.lqr.integral_weights[3]", 6, []),                        # zero weight
+        ("name: x\ncontroller:\n  lqr:\n    integral_weights: [1, 1]\n",
+         "controller.lqr.integral_weights", 4, []),                           # wrong length
     ]
 
     def test_catalogue(self):

@@ -104,6 +104,23 @@ void AddControllerKeys(Keys& t) {
   t.push_back(Reals("controller.lqr.input_weights", 6, "1/N²",
                     "(lqr) diagonal of R, legs 1…6, each > 0",
                     [](Resolved& r) { return r.config.controller.lqr.input_weights.data(); }));
+  t.push_back(Reals("controller.lqr.integral_weights", 6, "1/(m·s)², 1/(rad·s)²",
+                    "(lqr with controller.integral) Q's entries of the integrator states, order "
+                    "x, y, z, θx, θy, θz, each > 0 (LQI)",
+                    [](Resolved& r) { return r.config.controller.lqr.integral_weights.data(); }));
+  t.push_back(Bool("controller.integral",
+                   "integral action: add ξ̇ = q_ref − q̂ and K_integral ξ to u, with "
+                   "conditional integration while a leg saturates (true or false)",
+                   [](Resolved& r) { return &r.config.controller.integral; }));
+  t.push_back(Real("controller.integral_pole", "1/s",
+                   "(controller.integral) third pole of every axis, negative, at least 1 % away "
+                   "from both controller.poles; default the middle of the paper's pair: no mode "
+                   "faster or slower than the paper's",
+                   [](Resolved& r) { return &r.config.controller.integral_pole; }));
+  t.push_back(Bool("controller.anti_windup",
+                   "(controller.integral) hold the integrator while its step would drive a "
+                   "saturated leg further (conditional integration); false lets it wind up",
+                   [](Resolved& r) { return &r.config.controller.anti_windup; }));
   t.push_back(Bool("controller.reference_feedforward",
                    "add the leg forces the reference motion needs, B(q_ref)⁻¹ w_ref − u₀ "
                    "(true or false)",

@@ -62,14 +62,18 @@ void CheckConfig(const Resolved& r, const Layer& leaves) {
                             : "platform.home";
     throw InvalidParameter(field, problem);
   }
-  if (r.config.controller.kind == ControllerOptions::Kind::kLqr) {
+  const bool lqr = r.config.controller.kind == ControllerOptions::Kind::kLqr;
+  if (lqr || r.config.controller.integral) {
     // The LQR design can fail only through its weights (checked above) or
-    // its accuracy: build it now, so that a failure is bad input.
+    // its accuracy, the integral action's pole placement only through a
+    // design model whose augmented pair lacks indices 3: build it now, so
+    // that a failure is bad input.
     try {
       const LinearController controller(PlatformModel(r.config.DesignPlatform()),
                                         r.config.controller);
     } catch (const std::runtime_error& e) {
-      throw InvalidParameter("controller.lqr.state_weights", e.what());
+      throw InvalidParameter(lqr ? "controller.lqr.state_weights" : "controller.integral",
+                             e.what());
     }
   }
 }
