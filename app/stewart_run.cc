@@ -172,14 +172,14 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
       const stewart::AnalysisReport& r = reports[i];
       const std::string g = "/" + spec.runs[i].name + "/analysis/";
       Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic> indices(1, 6), ranks(3, 6);
-      Eigen::MatrixXd eig(12, 2);
+      Eigen::MatrixXd eig(r.closed_loop_eigenvalues.size(), 2);  // 12, or 18 with integral action
       // Counts are int64: the rank a scalar, the indices and the ranks
       // added (rows H, HA, HA²) matrices with named columns.
       for (int k = 0; k < 6; ++k) indices(0, k) = r.controllability.indices[k];
       for (int c = 0; c < 6; ++c) {
         for (int k = 0; k < 3; ++k) ranks(k, c) = r.observability[c].rank_added[k];
       }
-      for (int k = 0; k < 12; ++k) {
+      for (Eigen::Index k = 0; k < eig.rows(); ++k) {
         eig(k, 0) = r.closed_loop_eigenvalues(k).real();
         eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
       }
@@ -191,7 +191,7 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
                        "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
                        "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
       file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
-      stewart::StoreLinearModel(file, g, r);  // A, D, K, P, unobservable directions
+      stewart::StoreLinearModel(file, g, r);  // A, D, K, P, K_integral, closed_loop_A, directions
     }
     file.Commit();
     std::cout << "wrote " << output << "\n";

@@ -346,6 +346,15 @@ class Traces(unittest.TestCase):
                         self.assertIn("version", g.attrs)
 
 
+def analyze_ok(test, text):
+    """`stewart-run analyze` of the spec `text` with -o; checks exit 0, returns (process, h5 path)."""
+    d = Folder(test)
+    out = os.path.join(d.path, "a.h5")
+    p = run(["analyze", d.write("spec.yaml", text), "-o", out])
+    test.assertEqual(p.returncode, 0, p.stderr)
+    return p, out
+
+
 class Cli(unittest.TestCase):
     def test_readme_key_table_is_the_codes(self):
         readme = open(os.path.join(os.path.dirname(EXPERIMENTS), "README.md")).read()
@@ -377,13 +386,9 @@ class Cli(unittest.TestCase):
 
     def test_analyze_stores_the_linear_model_that_scipy_confirms(self):
         import scipy.linalg
-        d = Folder(self)
-        spec = d.write("lqr.yaml", "name: lqr\ncontroller:\n  kind: lqr\n"
-                       "  lqr: {state_weights: [50, 60, 70, 80, 90, 100, 1, 2, 3, 4, 5, 6],"
-                       " input_weights: [1, 2, 3, 1, 2, 3]}\ndesign: {mass: 1.7}\n")
-        out = os.path.join(d.path, "a.h5")
-        p = run(["analyze", spec, "-o", out])
-        self.assertEqual(p.returncode, 0, p.stderr)
+        p, out = analyze_ok(self, "name: lqr\ncontroller:\n  kind: lqr\n"
+                            "  lqr: {state_weights: [50, 60, 70, 80, 90, 100, 1, 2, 3, 4, 5, 6],"
+                            " input_weights: [1, 2, 3, 1, 2, 3]}\ndesign: {mass: 1.7}\n")
         self.assertIn("the design model (design.*)", p.stdout)
         with h5py.File(out) as f:
             g = f["lqr/analysis"]
@@ -408,6 +413,57 @@ class Cli(unittest.TestCase):
         f = np.array([1, -0.5, 7.0])
         self.assertEqual(null_f.shape, (18, 1))
         self.assertAlmostEqual(abs(null_f[15:18, 0] @ f) / np.linalg.norm(f), 1.0, places=9)
+
+    def test_analyze_with_integral_action_stores_the_18_state_loop(self):
+        import scipy.linalg
+        p, out = analyze_ok(self, "name: i\ndesign: {mass: 1.7}\ncontroller: {integral: true}\n"
+                            "runs:\n  - {name: pp}\n"
+                            "  - {name: lqi, controller: {kind: lqr, lqr: {integral_weights: "
+                            "[500, 600, 700, 800, 900, 1000]}}}\n"
+                            "  - {name: plain, controller: {integral: false}}\n")
+        self.assertIn("K_integral (6x6", p.stdout)
+        self.assertIn("the 18-state loop with the integrator states", p.stdout)
+        self.assertIn("the 12-state loop A + DK (1/s, 12)", p.stdout)
+        with h5py.File(out) as f:
+            for run_name in ("pp", "lqi", "plain"):
+                g = f[run_name + "/analysis"]
+                for k in ("K", "closed_loop_A", "closed_loop_eigenvalues") + (
+                        () if run_name == "plain" else ("K_integral",)):
+                    self.assertTrue(g[k].attrs["units"], k)
+                    self.assertEqual(len(g[k].attrs["columns"].split(", ")), g[k].shape[1], k)
+            pp, lqi, plain = (f[n + "/analysis"] for n in ("pp", "lqi", "plain"))
+            self.assertNotIn("K_integral", plain)
+            self.assertEqual(plain["closed_loop_eigenvalues"].shape, (12, 2))
+            self.assertEqual(plain["closed_loop_A"].shape, (12, 12))
+            A, D = pp["A"][()], pp["D"][()]
+            # The augmented plant built here from A and D: xi' = q_ref - q.
+            A_aug = np.zeros((18, 18)); A_aug[:12, :12] = A; A_aug[12:, :6] = -np.eye(6)
+            D_aug = np.zeros((18, 6)); D_aug[:12] = D
+            for g in (pp, lqi):
+                K, Ki = g["K"][()], g["K_integral"][()]
+                self.assertEqual((K.shape, Ki.shape), ((6, 12), (6, 6)))
+                self.assertEqual(g["closed_loop_eigenvalues"].shape, (18, 2))
+                A_cl = A_aug + D_aug @ np.hstack([K, Ki])
+                np.testing.assert_allclose(g["closed_loop_A"][()], A_cl, rtol=0, atol=1e-12)
+                eig = np.sort_complex(np.linalg.eigvals(A_cl))
+                stored = g["closed_loop_eigenvalues"][()]
+                np.testing.assert_allclose(np.sort_complex(stored[:, 0] + 1j * stored[:, 1]), eig,
+                                           atol=1e-8)
+            # Pole placement: (-2, -3) and the default integral pole -2.5, six times each.
+            eig = np.linalg.eigvals(A_aug + D_aug @ np.hstack([pp["K"][()], pp["K_integral"][()]]))
+            for pole in (-2.0, -3.0, -2.5):
+                self.assertEqual(int(np.sum(np.abs(eig - pole) < 1e-8)), 6, pole)
+            # LQI: SciPy's Schur solve of the augmented CARE agrees with Newton-Kleinman
+            # to rounding of an 18-state problem (~1e-12 relative); 1e-8 leaves margin.
+            Q = np.diag([100.0] * 6 + [10.0] * 6 + [500, 600, 700, 800, 900, 1000.0])
+            R = np.eye(6)
+            P_scipy = scipy.linalg.solve_continuous_are(A_aug, D_aug, Q, R)
+            P = lqi["P"][()]
+            self.assertEqual(P.shape, (18, 18))
+            self.assertLess(np.abs(P - P_scipy).max(), 1e-8 * np.abs(P_scipy).max())
+            K_scipy = -np.linalg.solve(R, D_aug.T @ P_scipy)
+            K_lqi = np.hstack([lqi["K"][()], lqi["K_integral"][()]])
+            self.assertLess(np.abs(K_lqi - K_scipy).max(), 1e-8 * np.abs(K_scipy).max())
 
 
 SWEEP = ("name: sw\nduration: 0.3\nforce: {on: 0.1, off: 0.2}\n"

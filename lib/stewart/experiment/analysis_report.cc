@@ -24,6 +24,11 @@ void FormatMatrix(std::ostringstream& os, const Eigen::MatrixXd& m) {
   }
 }
 
+// The LQI design of an integral-action report with kind lqr, else null.
+const LqrDesignOf<18>* LqiOf(const AnalysisReport& r) {
+  return r.integral && r.integral->lqi ? &*r.integral->lqi : nullptr;
+}
+
 }  // namespace
 
 AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
@@ -36,9 +41,16 @@ AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
   report.controllability = AnalyzeControllability(report.linear_model.A, report.linear_model.D);
   report.design = controller.design();
   report.lqr = controller.lqr();
+  report.integral = controller.integral();
   report.K = controller.K();
-  report.closed_loop_eigenvalues = report.lqr ? report.lqr->closed_loop_eigenvalues
-                                              : report.design.closed_loop_eigenvalues;
+  if (report.integral) {
+    report.closed_loop_A = report.integral->closed_loop_A;
+    report.closed_loop_eigenvalues = report.integral->closed_loop_eigenvalues;
+  } else {
+    report.closed_loop_A = report.linear_model.A + report.linear_model.D * report.K;
+    report.closed_loop_eigenvalues = report.lqr ? report.lqr->closed_loop_eigenvalues
+                                                : report.design.closed_loop_eigenvalues;
+  }
   const Vector3d f = config.force.vector.isZero(0.0) ? Vector3d(1, -0.5, 7) : config.force.vector;
   report.observability = ReproduceTable1(model, f, config.force.point.At(0.0));
   for (const Vector3d& force : {Vector3d(Vector3d::Zero()), f}) {
@@ -74,15 +86,28 @@ std::string FormatAnalysis(const AnalysisReport& r) {
      << ", the one the controller and the filter are built on\n\n";
   os << "Controllability at home (u = u0): rank " << r.controllability.rank << " of 12, indices";
   for (int mu : r.controllability.indices) os << " " << mu;
+  const LqrDesignOf<18>* lqi = LqiOf(r);
+  const bool lqr = r.lqr || lqi != nullptr;
   os << "\n\nGain K (6x12; columns t, theta, tdot, omega; "
-     << (r.lqr ? "LQR" : "pole placement") << "):\n";
+     << (lqi ? "LQI" : lqr ? "LQR" : "pole placement") << "):\n";
   FormatMatrix(os, r.K);
-  if (r.lqr) {
-    std::snprintf(buf, sizeof buf, "%.3g", r.lqr->residual);
-    os << "\nLQR: P solves A'P + PA - PDR^-1D'P + Q = 0, residual " << buf << " (Frobenius), "
-       << r.lqr->iterations << " Newton-Kleinman iterations\n";
+  if (r.integral) {
+    os << "\nIntegral action: xi' = q_ref - q_hat; gain K_integral (6x6; columns xi of x, y, z, "
+          "theta x, y, z):\n";
+    FormatMatrix(os, r.integral->K_integral);
   }
-  os << "\nClosed-loop eigenvalues of A + DK (1/s):";
+  if (lqr) {
+    const double residual = lqi ? lqi->residual : r.lqr->residual;
+    const int iterations = lqi ? lqi->iterations : r.lqr->iterations;
+    std::snprintf(buf, sizeof buf, "%.3g", residual);
+    os << "\n" << (lqi ? "LQI" : "LQR")
+       << ": P solves A'P + PA - PDR^-1D'P + Q = 0, residual " << buf << " (Frobenius), "
+       << iterations << " Newton-Kleinman iterations\n";
+  }
+  os << "\nClosed-loop eigenvalues of "
+     << (r.integral ? "the 18-state loop with the integrator states, A + D [K, K_integral]"
+                    : "the 12-state loop A + DK")
+     << " (1/s, " << r.closed_loop_eigenvalues.size() << "):";
   for (Eigen::Index k = 0; k < r.closed_loop_eigenvalues.size(); ++k) {
     const auto& e = r.closed_loop_eigenvalues(k);
     std::snprintf(buf, sizeof buf, " %.6g%+.2gi", e.real(), e.imag());
@@ -126,11 +151,24 @@ void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisR
                    "elsewhere",
                    "u1, u2, u3, u4, u5, u6");
   file.WriteMatrix(group + "K", r.K, "N/m, N/rad, N s/m, N s/rad", kStateColumns);
-  if (r.lqr) {
-    file.WriteMatrix(group + "P", r.lqr->P,
+  // With integral action the closed loop's states are χ and ξ (m s, rad s).
+  const std::string loop_columns =
+      std::string(kStateColumns) + (r.integral ? ", ξx, ξy, ξz, ξθx, ξθy, ξθz" : "");
+  const LqrDesignOf<18>* lqi = LqiOf(r);
+  if (r.lqr || lqi) {
+    file.WriteMatrix(group + "P", lqi != nullptr ? Eigen::MatrixXd(lqi->P) : Eigen::MatrixXd(r.lqr->P),
                      "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",
-                     kStateColumns);
+                     loop_columns);
   }
+  if (r.integral) {
+    file.WriteMatrix(group + "K_integral", r.integral->K_integral, "N/(m s), N/(rad s)",
+                     "ξx, ξy, ξz, ξθx, ξθy, ξθz");
+  }
+  file.WriteMatrix(group + "closed_loop_A", r.closed_loop_A,
+                   "SI: entry (i, j) in (unit of dz_i/dt)/(unit of z_j); z = t (m), theta (rad), "
+                   "tdot (m/s), omega (rad/s)" +
+                       std::string(r.integral ? ", xi (m s, rad s)" : ""),
+                   loop_columns);
   std::vector<ObservabilityCase> cases = r.observability;
   cases.insert(cases.end(), r.spec_axes.begin(), r.spec_axes.end());
   for (const ObservabilityCase& c : r.spec_axes) {
