@@ -17,12 +17,14 @@ Usage: integral_target.py [STEWART_RUN]
 Prints a Markdown table and exits 1 if a target is missed.
 """
 import os
-import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mh_scenarios import run  # noqa: E402  (a spec text through stewart-run, -j 2)
 
 STEADY_FROM = 9.0  # s
 TARGET_POSITION = 1e-3  # m
@@ -42,16 +44,6 @@ runs:
   - {name: mh-ekf-integral, estimator: {kind: mh-ekf}, controller: {integral: true}}
   - {name: mh-ekf-lqi, estimator: {kind: mh-ekf}, controller: {integral: true, kind: lqr}}
 """
-
-
-def run(exe, text, out):
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-        f.write(text)
-        spec = f.name
-    try:
-        subprocess.run([exe, spec, "-o", out, "--force", "-q", "-j", "2"], check=True)
-    finally:
-        os.unlink(spec)
 
 
 def steady_errors(group, home):
