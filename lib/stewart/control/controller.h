@@ -57,13 +57,16 @@ struct ControllerOptions {
 class LinearController {
  public:
   /// Validates `options`, linearises the plant at the operating point and
-  /// places the poles. Throws InvalidParameter for bad options and
-  /// std::runtime_error if the linearised plant is not controllable with all
-  /// controllability indices 2 (see PlacePoles).
+  /// places the poles (with integral action also those of the augmented
+  /// plant, or its LQI: DesignIntegralAction). Throws InvalidParameter for
+  /// bad options and std::runtime_error if the linearised plant is not
+  /// controllable with all controllability indices 2, the augmented one with
+  /// indices 3 (see PlacePoles), or an LQR/LQI design fails its checks.
   LinearController(const PlatformModel& model, const ControllerOptions& options);
 
   /// Leg forces u (6, N) for the filter estimate x̂ = [q; q̇; f; r] (18):
-  /// u₀ + K (x̂₁₂ − χ_ref) + u_ff (+ K_integral ξ with integral action), with u_ff = −B(q̂)⁻¹ [f̂; r̂ × f̂] (B at the
+  /// u₀ + K (x̂₁₂ − χ_ref) + u_ff (+ K_integral ξ with integral action),
+  /// with u_ff = −B(q̂)⁻¹ [f̂; r̂ × f̂] (B at the
   /// estimated pose, solved by LU) when feedforward is on, else 0. Writes
   /// u_ff to *u_ff when non-null. Throws std::runtime_error if feedforward is
   /// on and B(q̂) is singular (an estimate at a singular pose).
