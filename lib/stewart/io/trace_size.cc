@@ -11,6 +11,7 @@
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
 #include "stewart/io/output_path.h"
+#include "stewart/sim/metric_units.h"
 #include "stewart/io/trace_columns.h"
 #include "stewart/sim/metrics.h"
 
@@ -83,7 +84,7 @@ std::uint64_t RunBoundBytes(const RunSizePlan& run) {
   // integrator counter.
   total += kGroupBytes;
   for (const auto& [name, value] : Metrics{}.Named()) {
-    total += kObjectBytes + name.size() + kTextCopies * MetricUnits(name).size();
+    total += kObjectBytes + name.size() + kTextCopies * MetricUnit(name).size();
   }
   for (const auto& [name, value] : IntegratorCounters{}.Named()) {
     total += kObjectBytes + name.size() + kTextCopies;
