@@ -164,7 +164,8 @@ void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisR
                      loop_columns);
   }
   if (r.integral) {
-    file.WriteMatrix(group + "K_integral", r.integral->K_integral, "N/(m s), N/(rad s)",
+    file.WriteMatrix(group + "K_integral", r.integral->K_integral,
+                     "N/(m s), N/(m s), N/(m s), N/(rad s), N/(rad s), N/(rad s)",
                      "ξx, ξy, ξz, ξθx, ξθy, ξθz");
   }
   file.WriteMatrix(group + "closed_loop_A", r.closed_loop_A,
