@@ -6,7 +6,8 @@
 #   sensors       0.1 mm leg encoders (after the 10 µm noise), 2 ms latency;
 #   actuators     a 5 ms first-order lag of every leg force.
 # The filter is told its sensors and actuators (estimator.sensors.* and
-# estimator.actuator.* default to the true values), not the model error.
+# estimator.actuator.* default to the true values), not the model error; the
+# mh-ekf estimates the wrench it leaves as a bias force (estimator.bias).
 # Four runs: ekf and mh-ekf, each without and with integral action.
 name: realistic
 duration: 12.0
@@ -30,5 +31,6 @@ metrics:
 runs:
   - {name: ekf, estimator: {kind: ekf}}
   - {name: ekf-integral, estimator: {kind: ekf}, controller: {integral: true}}
-  - {name: mh-ekf, estimator: {kind: mh-ekf}}
-  - {name: mh-ekf-integral, estimator: {kind: mh-ekf}, controller: {integral: true}}
+  - {name: mh-ekf, estimator: {kind: mh-ekf, bias: {process_std: 1.0e-5}}}
+  - {name: mh-ekf-integral, estimator: {kind: mh-ekf, bias: {process_std: 1.0e-5}},
+     controller: {integral: true}}

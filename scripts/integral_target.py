@@ -3,11 +3,10 @@
 "Integral action"): the design 3 % heavier than the plant (design.mass 1.545
 for 1.5 kg), 10 % more inertia, both joint radii 2 mm larger; a 12 s run of
 the paper's step (force on 2 s to 4 s); ekf and mh-ekf, with and without
-integral action (pole placement and LQI). Steady errors over t >= 9 s from
-the trace: position RMS |t - t_home| and angle RMS |theta|, targets 1e-3 m
-and 1e-3 rad with integral action. The NIS monitor is set off
-(monitor.nis_limit 1e12): under this model error the filters' NIS is far
-from chi-squared without the filter diverging.
+integral action (pole placement and LQI), the mh-ekf estimating the model
+error's wrench as a bias force (estimator.bias). Steady errors over t >= 9 s
+from the trace: position RMS |t - t_home| and angle RMS |theta|, targets
+1e-3 m and 1e-3 rad with integral action.
 
 Also prints, as a diagnosis, the mean filter bias q_hat - q over the same
 window (integral action regulates q_hat, so the true pose ends up off by
@@ -34,15 +33,16 @@ SPEC = """name: integral-target
 duration: 12
 design: {mass: 1.545, inertia: [0.308, 0.308, 0.616], base_radius: 0.602, platform_radius: 0.402}
 metrics: {steady_from: %g}
-monitor: {nis_limit: 1.0e12}
 force: {point: {position: %s}}
 runs:
   - {name: ekf, estimator: {kind: ekf}}
   - {name: ekf-integral, estimator: {kind: ekf}, controller: {integral: true}}
   - {name: ekf-lqi, estimator: {kind: ekf}, controller: {integral: true, kind: lqr}}
-  - {name: mh-ekf, estimator: {kind: mh-ekf}}
-  - {name: mh-ekf-integral, estimator: {kind: mh-ekf}, controller: {integral: true}}
-  - {name: mh-ekf-lqi, estimator: {kind: mh-ekf}, controller: {integral: true, kind: lqr}}
+  - {name: mh-ekf, estimator: {kind: mh-ekf, bias: {process_std: 1.0e-5}}}
+  - {name: mh-ekf-integral, estimator: {kind: mh-ekf, bias: {process_std: 1.0e-5}},
+     controller: {integral: true}}
+  - {name: mh-ekf-lqi, estimator: {kind: mh-ekf, bias: {process_std: 1.0e-5}},
+     controller: {integral: true, kind: lqr}}
 """
 
 

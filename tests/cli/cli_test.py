@@ -129,6 +129,8 @@ class BadInput(unittest.TestCase):
         ("name: x\nestimator:\n  sensors: {point_std: .inf}\n", "estimator.sensors.point_std", 3, []),
         ("name: x\nmonitor:\n  nis_limit: -1\n", "monitor.nis_limit", 3, []),
         ("name: x\nmonitor:\n  divergence_force: 0\n", "monitor.divergence_force", 3, []),
+        ("name: x\nestimator:\n  bias: {process_std: 1.0e-5}\n", "estimator.bias.process_std", 3,
+         []),                                                                  # ekf: no bias
         # Poses a run would stop at (sim/pose_preflight.h), with unit hints.
         ("name: x\nplatform: {platform_radius: 0.01}\n", "platform.platform_radius", 2, []),
         ("name: x\ninitial: {pose: [0, 0, 1, 0, 90, 0]}\n", "looks like degrees", 2, []),

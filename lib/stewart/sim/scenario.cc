@@ -149,6 +149,12 @@ void ScenarioConfig::Validate() const {
   plant.Validate();
   controller.Validate();
   estimator.Validate();
+  if (estimator.bias.process_std > 0 && estimator.kind != EstimatorOptions::Kind::kMhEkf) {
+    throw InvalidParameter("estimator.bias.process_std",
+                           "a bias force is estimated by estimator.kind: mh-ekf only (one filter "
+                           "cannot tell a bias from a push it has not seen start), got " +
+                               Str(estimator.bias.process_std));
+  }
   sensors.Validate();
   if (const double d = estimator.believed.delay; d >= duration / sample_period) {
     throw InvalidParameter("estimator.sensors.delay",
