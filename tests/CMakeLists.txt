@@ -87,6 +87,14 @@ add_test(NAME Cli.MhScenarios
                  ${STEWART_TEST_PREFIX}/bin/stewart-run --quick)
 set_tests_properties(Cli.MhScenarios PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 120)
 
+# The real-study targets on the same steps: believed 0.1 mm encoders and a
+# 5-sample delay, then a design-model error with a lagging actuator and
+# integral action (scripts/real_study.py --quick: twelve runs, about 6 s).
+add_test(NAME Cli.RealStudy
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/real_study.py
+                 ${STEWART_TEST_PREFIX}/bin/stewart-run --quick)
+set_tests_properties(Cli.RealStudy PROPERTIES FIXTURES_REQUIRED stewart_installed TIMEOUT 120)
+
 # Regression of the paper's reproduction against results/reference/ and the paper.
 add_test(NAME Regression.Paper
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression_test.py
