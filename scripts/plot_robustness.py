@@ -40,7 +40,8 @@ def main():
         if logx:
             x = np.where(x > 0, x, np.nan)  # 0 (ideal) cannot sit on a log axis
         ok = s["status_ok"] == 1
-        runs = [r.decode() if isinstance(r, bytes) else str(r) for r in s["run"]]
+        column = "base_run" if "base_run" in s.dtype.names else "run"  # the point's run
+        runs = [r.decode() if isinstance(r, bytes) else str(r) for r in s[column]]
         names = list(dict.fromkeys(runs))
         for i, (metric, ylabel) in enumerate(METRICS):
             ax = axes[i, j]
