@@ -5,6 +5,7 @@ Usage: cli_test.py STEWART_RUN EXPERIMENTS_DIR
 Runs under Debian's /usr/bin/python3 (h5py, numpy).
 """
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -574,6 +575,35 @@ class Sweeps(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertEqual(run(["merge", merged, s0, s1, "--force"]).returncode, 0)
         self.assertSameFiles(merged, full)
+
+    def test_merge_and_resume_refuse_files_without_todays_metrics(self):
+        # A shard or a kept point of an older stewart-run lacks a metric of
+        # today's layout: one line naming it, exit 2, nothing written.
+        d = Folder(self)
+        d.write("sw.yaml", SWEEP)
+        s0 = self.sweep(d, "s0.h5", "--shard", "0/2")
+        s1 = self.sweep(d, "s1.h5", "--shard", "1/2")
+        with h5py.File(s0, "a") as f:
+            del f["sw/0/metrics/mode_switches"]
+        merged = os.path.join(d.path, "merged.h5")
+        p = run(["merge", merged, s0, s1])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("older stewart-run", lines[0])
+        self.assertIn("'mode_switches'", lines[0])
+        self.assertFalse(os.path.exists(merged))
+        # The same file as the kept point 0 of a resume folder (a point's file
+        # is named by its position and holds its group and the spec's hash).
+        out = os.path.join(d.path, "r.h5")
+        folder = os.path.join(d.path, ".r.h5.resume")
+        os.mkdir(folder)
+        shutil.copy(s0, os.path.join(folder, "0.h5"))
+        p = run([os.path.join(d.path, "sw.yaml"), "-o", out, "--resume", "-q"])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("cannot resume", p.stderr)
+        self.assertIn("'mode_switches'", p.stderr)
+        self.assertFalse(os.path.exists(out))
 
     def test_merge_refuses_shards_run_from_different_profile_files(self):
         # The spec hash covers the CSV's content (doc/model.md, "Force profiles, ...").
