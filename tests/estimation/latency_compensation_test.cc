@@ -126,6 +126,37 @@ TEST(LatencyCompensation, TheEstimateIsTheFusedOneRepredictedThroughTheHeldInput
   }
 }
 
+// mh-ekf's no-force hypothesis holds f ≡ 0 exactly (zero variance): the
+// re-prediction adds no process noise there, so the force stays known.
+TEST(LatencyCompensation, StatesHeldExactlyGetNoProcessNoise) {
+  const PlatformModel model;
+  EstimatorOptions options;
+  options.kind = EstimatorOptions::Kind::kMhEkf;
+  const SensorOptions sensors;
+  // The platform at rest at home under its hover forces, measured with noise.
+  std::mt19937 gen(11);
+  std::normal_distribution<double> noise(0, 1e-5);
+  std::vector<Vector9d> y(12);
+  for (Vector9d& yk : y) {
+    yk.head<6>() = CalcLegLengths(model, model.home());
+    for (int i = 0; i < 6; ++i) yk(i) += noise(gen);
+    yk.tail<3>() = Vector3d(0.1, 0, 0);
+  }
+  const Vector6d u0 = CalcOperatingPoint(model).u0;
+  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options,
+                              3, 0.0, u0);
+  for (int k = 0; k < 12; ++k) {
+    if (k > 0) {
+      ASSERT_TRUE(delayed.Predict(u0, kDt).ok());
+    }
+    ASSERT_TRUE(delayed.Update(y[std::max(0, k - 3)]).status.ok());
+    ASSERT_LT(delayed.diagnostics().mode_probability(1), 0.5);  // no force
+    EXPECT_TRUE((delayed.covariance().block<3, 3>(state::kForce, state::kForce).array() == 0).all())
+        << k;
+    EXPECT_TRUE((delayed.estimate().segment<3>(state::kForce).array() == 0).all()) << k;
+  }
+}
+
 TEST(LatencyCompensation, NeitherDelayNorLagIsThePlainFilter) {
   const PlatformModel model;
   const EstimatorOptions options;
