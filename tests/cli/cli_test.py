@@ -316,6 +316,23 @@ class Traces(unittest.TestCase):
             self.assertTrue(np.all(f_true[:2000] == 0))
             self.assertTrue(np.all(f_true[2000:4000] == [1, -0.5, 7]))
 
+    def test_bias_hat_only_with_a_bias(self):
+        # The bias the feedforward cancels: written for runs that estimate one.
+        d = Folder(self)
+        out = os.path.join(d.path, "b.h5")
+        spec = d.write("b.yaml", "name: b\nduration: 2.0\nforce: {on: 5.0, off: 6.0}\ndesign: {mass: 1.545}\n"
+                       "estimator: {kind: mh-ekf}\nruns:\n  - {name: plain}\n"
+                       "  - {name: biased, estimator: {bias: {process_std: 1.0e-5}}}\n")
+        p = run([spec, "-o", out, "-q"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out) as f:
+            self.assertNotIn("bias_hat", f["plain"])
+            b = f["biased"]["bias_hat"]
+            self.assertEqual(b.shape, (2001, 3))
+            self.assertEqual(b.attrs["units"], "N")
+            # (m_design − m_true) g = 0.045 · 9.81 N up, within 2 % at the end
+            self.assertAlmostEqual(b[-1, 2], 0.045 * 9.81, delta=0.02 * 0.045 * 9.81)
+
     def test_mode_probability_and_unmeasured_axes(self):
         d = Folder(self)
         out = os.path.join(d.path, "mh.h5")

@@ -1,5 +1,7 @@
 #include "stewart/io/trace_columns.h"
 
+#include <limits>
+
 namespace stewart::io_detail {
 namespace {
 
@@ -43,6 +45,14 @@ constexpr ColumnSpec kColumns[kNumColumns] = {
      [](const Sample& s, double* r) { *r = s.nees; }},
     {"mode_probability", 2, false, "1", "no_force, force", true,
      [](const Sample& s, double* r) { Put(s.mode_probability, r); }},
+    {"bias_hat", 3, false, "N", "bx, by, bz", true,
+     [](const Sample& s, double* r) {
+       if (s.bias_estimated) {
+         Put(s.bias, r);
+       } else {
+         r[0] = r[1] = r[2] = std::numeric_limits<double>::quiet_NaN();
+       }
+     }},
 };
 static_assert(kColumns[kNumColumns - 1].name != nullptr, "kNumColumns counts kColumns");
 

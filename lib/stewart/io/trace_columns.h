@@ -18,7 +18,7 @@ struct ColumnSpec {
   const char* units;  // one unit, or one per column (", "-separated)
   const char* columns;  // one name per column, ", "-separated
   // Optional columns are written only when the run's first sample has them
-  // finite (mode_probability: mh-ekf only).
+  // finite (mode_probability: mh-ekf only; bias_hat: with estimator.bias).
   bool optional;
   // Writes the `width` values of `s` to row[0 … width): straight into the
   // chunk buffer (issue #16: no per-sample vector growth).
@@ -27,7 +27,7 @@ struct ColumnSpec {
 
 /// Every dataset of a run, in the order written (a dataset added later adds
 /// a row at the end).
-constexpr int kNumColumns = 14;
+constexpr int kNumColumns = 15;
 extern const ColumnSpec kColumns[kNumColumns];
 
 }  // namespace stewart::io_detail

@@ -123,6 +123,7 @@ const Status& ClosedLoop::Estimate() {
                 : MotionNees(s_.x_hat, s_.chi, s_.P);
   s_.mode_probability = estimator_->diagnostics().mode_probability;
   s_.bias = estimator_->bias_force();
+  s_.bias_estimated = config_.estimator.bias.process_std > 0;
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
     return Stop(std::move(stop));
   }

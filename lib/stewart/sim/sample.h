@@ -31,6 +31,7 @@ struct Sample {
   /// The estimator's bias force at the centre of mass (N, W; zero without
   /// estimator.bias), cancelled by the feedforward with the push f̂.
   Vector3d bias = Vector3d::Zero();
+  bool bias_estimated = false;  // the estimator estimates one (the trace's bias_hat)
   Vector6d u;              // leg forces applied over [t_k, t_k+1), N
   Vector6d u_ff;           // their feedforward part, N
   Vector3d f;              // true external force f(t_k) (zero while off), N; a step holds
