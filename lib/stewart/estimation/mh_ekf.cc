@@ -92,7 +92,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
         lag_(lag),
         leg_floor_(leg_floor),
         last_u_(CalcOperatingPoint(model).u0) {}
-  static constexpr int size_ = kFull;  // no bias
+  static constexpr int kSize = kFull;  // the common space without a bias
 
   bool Predict(const Vector6d& u, double dt) override {
     last_u_ = u;
@@ -116,7 +116,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   }
 
   HypothesisMoments Moments() const override {
-    HypothesisMoments m = EmptyMoments(size_);
+    HypothesisMoments m = EmptyMoments(kSize);
     m.x.head<kMotion>() = ekf_.state();
     m.P.topLeftCorner<kMotion, kMotion>() = ekf_.covariance();
     m.carried.head<kMotion>().setConstant(true);
@@ -126,8 +126,9 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   // The motion block of any source: H0 carries nothing the source could
   // lack (ReleaseSeed).
   HypothesisMoments Augment(const HypothesisMoments& source) const override {
-    return ReleaseSeed(model_, last_u_, lag_, source, size_);
+    return ReleaseSeed(model_, last_u_, lag_, source, kSize);
   }
+
   void Reset(const HypothesisMoments& m) override {
     ekf_.set_state(m.x.head<kMotion>());
     ekf_.set_covariance(m.P.topLeftCorner<kMotion, kMotion>());
