@@ -7,17 +7,20 @@
 
 namespace stewart {
 
-/// Sensor noise: the truth adds N(0, σ²) to each measured channel, the
-/// filter's R = diag(σ_l² ×6, σ_r² ×3) uses the same σ floored at
+/// The sensors: the truth adds N(0, σ²) to each measured channel; the
+/// filter's R = diag(σ_l² + res²/12 ×6, σ_r² ×3) uses the values it
+/// believes (estimator.sensors.*, by default these), each σ floored at
 /// kMinFilterSensorStd.
 struct SensorOptions {
   double leg_length_std = 1e-5;  // σ_l, m, each of the six leg lengths
   double point_std = 1e-3;       // σ_r, m, each coordinate of the force point
   /// Encoder quantum (m): the truth reports res·round((l + noise)/res); 0:
-  /// none. The filter is not told (its R stays σ_l²).
+  /// none. As the filter believes it (BelievedSensors), R's leg entries gain
+  /// res²/12 (CalcMeasurementNoiseCovariance).
   double leg_length_resolution = 0.0;
   /// Measurement delay in whole samples: y_k is the measurement of t_{k−d}
-  /// (the first d samples repeat y₀). The filter is not told.
+  /// (the first d samples repeat y₀). As the filter believes it, it is
+  /// compensated (estimation/latency_compensation.h).
   int delay = 0;
   /// Which coordinates (x, y, z) of the force point are measured; an
   /// unmeasured one is NaN in y and left out of the filter's update.
