@@ -52,6 +52,20 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   return J * tau + AJ * (tau * tau / 2) + AAJ * (tau * tau * tau / 6);
 }
 
+// The hypothesis update of a platform filter's update, compared on the leg
+// lengths: the point reading says nothing about whether a force acts, and
+// the no-force hypothesis has no point state (doc/model.md).
+HypothesisUpdate LegLikelihood(const PlatformEkf::UpdateResult& result) {
+  HypothesisUpdate out;
+  out.ok = result.status.ok();
+  if (out.ok) {
+    out.log_likelihood =
+        LogGaussian<kLegs>(result.innovation.head<kLegs>(),
+                           result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
+  }
+  return out;
+}
+
 // H0's seed from any source, in a common space of `size` states: the
 // motion block. From a source with a force, the release jump: had the force
 // stopped τ = lag ago, the motion would differ by −G f, so χ' = χ − G f (a
@@ -173,14 +187,7 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   HypothesisUpdate Update(const Vector9d& y) override {
     PlatformEkf::UpdateResult result;
     last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
-    HypothesisUpdate out;
-    out.ok = result.status.ok();
-    if (out.ok) {
-      out.log_likelihood = LogGaussian<kLegs>(
-          result.innovation.head<kLegs>(),
-          result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
-    }
-    return out;
+    return LegLikelihood(result);
   }
 
   HypothesisMoments Moments() const override {
@@ -279,16 +286,7 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
     const Vector3d point = FilterInput(y, point_axes_).segment<3>(measurement::kPoint);
     if (point.allFinite()) last_point_ = point;
-    HypothesisUpdate out;
-    out.ok = result.status.ok();
-    // Compared on the leg lengths: the point reading says nothing about
-    // whether a force acts, and H0 has no point state (doc/model.md).
-    if (out.ok) {
-      out.log_likelihood = LogGaussian<kLegs>(
-          result.innovation.head<kLegs>(),
-          result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
-    }
-    return out;
+    return LegLikelihood(result);
   }
 
   // With a bias, the bias force it holds fixed follows the 18 states, with
