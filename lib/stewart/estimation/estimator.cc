@@ -78,12 +78,7 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
     out.status = update.status;
     return out;
   }
-  if (leg_floor > 0) {
-    Matrix18d P = ekf->covariance();
-    if (FloorLegVariance(ekf->model().platform(), ekf->state().head<6>(), leg_floor, &P)) {
-      ekf->Restart(ekf->state(), P);
-    }
-  }
+  FloorFilterLegVariance(ekf->model().platform(), leg_floor, ekf);
   out.nis = update.nis;
   out.nis_dof = kLegs + ekf->model().measured_point_axes();
   out.leg_innovation = update.innovation.head<kLegs>().cwiseAbs().maxCoeff();

@@ -115,12 +115,7 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
   HypothesisUpdate Update(const Vector9d& y) override {
     const auto result = ekf_.Update(y.head<kLegs>());
-    if (result.status.ok() && leg_floor_ > 0) {
-      Matrix12d P = ekf_.covariance();
-      if (FloorLegVariance(model_, ekf_.state().head<6>(), leg_floor_, &P)) {
-        ekf_.Restart(ekf_.state(), P);
-      }
-    }
+    if (result.status.ok()) FloorFilterLegVariance(model_, leg_floor_, &ekf_);
     nis_ = result.nis;
     leg_innovation_ = result.innovation.cwiseAbs().maxCoeff();
     HypothesisUpdate out;

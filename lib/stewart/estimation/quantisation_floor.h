@@ -45,4 +45,16 @@ bool FloorLegVariance(const PlatformModel& model, const Vector6d& pose, double f
   return true;
 }
 
+/// FloorLegVariance on an ExtendedKalmanFilter's covariance at its pose
+/// estimate (its first six states), the covariance replaced (Restart) only
+/// when the floor changes it.
+template <class Filter>
+void FloorFilterLegVariance(const PlatformModel& model, double floor, Filter* filter) {
+  if (!(floor > 0)) return;
+  auto P = filter->covariance();
+  if (FloorLegVariance(model, filter->state().template head<6>(), floor, &P)) {
+    filter->Restart(filter->state(), P);
+  }
+}
+
 }  // namespace stewart
