@@ -4,10 +4,11 @@
     scripts/compare_traces.py A.h5 B.h5 [--ignore NAME]...
 
 Every dataset of A must exist in B with the same shape, type and bytes, and
-the other way round (attributes are not compared: they carry the version and
-the spec text). Datasets whose name matches an --ignore entry (the last path
-component, e.g. wall_time) are skipped. Exit 0 when identical, 1 otherwise,
-with one line per difference.
+the other way round; so must every attribute of every group and dataset,
+except `version` (the build that wrote the file). Datasets and attributes
+whose name matches an --ignore entry (the last path component, e.g.
+wall_time) are skipped. Exit 0 when identical, 1 otherwise, with one line per
+difference.
 """
 import argparse
 import sys
@@ -24,6 +25,23 @@ def datasets(f):
             found[name] = obj
 
     f.visititems(visit)
+    return found
+
+
+def attributes(f, ignore):
+    """{(object path, attribute name): value as bytes} of every attribute."""
+    found = {}
+
+    def add(name, obj):
+        for key in obj.attrs:
+            if key in ignore:
+                continue
+            value = obj.attrs[key]
+            found[(name, key)] = (value.encode() if isinstance(value, str)
+                                  else np.asarray(value).tobytes())
+
+    add("/", f)
+    f.visititems(add)
     return found
 
 
@@ -55,7 +73,17 @@ def main():
             if np.asarray(ax).tobytes() != np.asarray(ay).tobytes():
                 print(f"{name}: values differ")
                 diffs += 1
-        print(f"{len(set(da) | set(db))} datasets compared, {diffs} differ")
+        skip = set(args.ignore) | {"version"}
+        aa, ab = attributes(fa, skip), attributes(fb, skip)
+        for where, key in sorted(set(aa) | set(ab)):
+            if (where, key) not in aa or (where, key) not in ab:
+                print(f"{where} @{key}: only in {args.a if (where, key) in aa else args.b}")
+                diffs += 1
+            elif aa[(where, key)] != ab[(where, key)]:
+                print(f"{where} @{key}: values differ")
+                diffs += 1
+        print(f"{len(set(da) | set(db))} datasets and {len(set(aa) | set(ab))} attributes "
+              f"compared, {diffs} differ")
     return 1 if diffs else 0
 
 
