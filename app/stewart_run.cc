@@ -225,7 +225,7 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
 
 }  // namespace
 
-// The spec keys as a Markdown table (the README's table is checked against it).
+// The spec keys as a Markdown table (doc/spec.md's table is checked against it).
 int PrintKeys() {
   std::cout << "| key | default | unit | meaning |\n|---|---|---|---|\n";
   for (const stewart::SpecKeyDoc& k : stewart::DocumentSpecKeys()) {

@@ -5,8 +5,8 @@
 # that dpkg-buildflags would give, so CVODE's stepping, its error test and its
 # fixed-point iteration run as -O0 code (every value through the stack). In a
 # traced 8 s step that was 8.6 k instructions of the 136.7 k per sample and
-# about 11 % of the process's CPU time (scripts/bench_speed.py, README
-# "Benchmarks").
+# about 11 % of the process's CPU time (scripts/bench_speed.py,
+# doc/benchmarks.md).
 #
 # With STEWART_CVODE_FROM_SOURCE (the default), configuring stewart builds
 # CVODE and SUNDIALS' vector, matrix and solver modules as static libraries

@@ -26,7 +26,7 @@ METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_an
 # (quantity, paper's figure, (scenario, run, metric) or "improvement", low, high, reason)
 PAPER_FIGURES = [
     ("step, no feedforward: peak z (m)", "≈ 0.75", ("step", "without-feedforward", "peak_z"),
-     0.55, 0.80, "a linear-regime figure (0.739 m); the full force is nonlinear, see README"),
+     0.55, 0.80, "a linear-regime figure (0.739 m); the full force is nonlinear, see doc/results.md"),
     ("step, no feedforward: peak θy (rad)", "≈ −0.4",
      ("step", "without-feedforward", "peak_theta_y"),
      -0.50, -0.35, "a linear-regime figure (−0.396 rad); nonlinear at full force"),

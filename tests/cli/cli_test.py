@@ -396,9 +396,9 @@ def analyze_ok(test, text):
 
 
 class Cli(unittest.TestCase):
-    def test_readme_key_table_is_the_codes(self):
-        readme = open(os.path.join(os.path.dirname(EXPERIMENTS), "README.md")).read()
-        table = readme.split("<!-- keys:begin -->\n")[1].split("<!-- keys:end -->")[0]
+    def test_key_table_is_the_codes(self):
+        doc = open(os.path.join(os.path.dirname(EXPERIMENTS), "doc", "spec.md")).read()
+        table = doc.split("<!-- keys:begin -->\n")[1].split("<!-- keys:end -->")[0]
         p = run(["keys"])
         self.assertEqual(p.returncode, 0)
         self.assertEqual(table, p.stdout)  # regenerate with: stewart-run keys
@@ -698,7 +698,7 @@ class Sweeps(unittest.TestCase):
 
 
 def b_conditioning(base_deg, plat_deg, rb=0.6, rp=0.4, home=(0.0, 0.0, 1.0)):
-    """sigma_min/sigma_max of B(q0) = [s_i; p_i x s_i] (README, "The model"), in numpy."""
+    """sigma_min/sigma_max of B(q0) = [s_i; p_i x s_i] (doc/model.md, "Kinematics"), in numpy."""
     t = np.array(home)
     cols = []
     for a, b in zip(base_deg, plat_deg):

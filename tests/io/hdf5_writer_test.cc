@@ -63,7 +63,7 @@ TEST_F(Hdf5Test, EveryDatasetRoundTripsWithUnits) {
   EXPECT_EQ(reader.ReadUint64Attribute("hover", "output_every"), 1u);
 }
 
-// The order of the README's trace layout, which readers see (h5py, export).
+// The order of doc/trace-layout.md, which readers see (h5py, export).
 TEST_F(Hdf5Test, DatasetsAreListedInTheOrderWritten) {
   const std::string path = WriteOneRunFile("trace.h5", "unit-test", "hover", 10);
   TraceReader reader(path);

@@ -1,5 +1,5 @@
-// An experiment as read from a YAML spec (the experiment-file contract of the
-// README): one or more runs, each a fully resolved ScenarioConfig, optionally
+// An experiment as read from a YAML spec (the experiment-file contract of
+// doc/spec.md): one or more runs, each a fully resolved ScenarioConfig, optionally
 // expanded over a sweep grid. Plain structs; the reader behind them and
 // yaml-cpp live in experiment/spec/ (its files, one concern each, from
 // load.cc, the entry points, on).
@@ -71,7 +71,7 @@ ExperimentSpec ParseExperimentSpec(const std::string& yaml_text, const std::stri
 /// Levenshtein distance of `a` and `b` (for "did you mean" suggestions).
 std::size_t EditDistance(const std::string& a, const std::string& b);
 
-/// One documented key of the spec: for the README table and `--help`.
+/// One documented key of the spec: for doc/spec.md's table and `--help`.
 struct SpecKeyDoc {
   std::string key;            // dotted path
   std::string default_value;  // as YAML

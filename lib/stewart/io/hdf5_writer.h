@@ -1,4 +1,4 @@
-// The HDF5 trace file of an experiment (the trace layout of the README):
+// The HDF5 trace file of an experiment (doc/trace-layout.md):
 // TraceFile writes it (trace_file.h), RunWriter streams a run into it
 // (run_writer.h), TraceReader reads it back (trace_reader.h). HDF5 and zlib
 // stay behind pImpls: only the .cc files and the internal headers of
