@@ -12,13 +12,19 @@ stored sample), also the average NEES over the seeds against time with the
 95 % band of that average (chi-square(12 M) / M quantiles, M seeds), into
 FIGURE (default results/figures/mh_nees_time.png).
 
-Usage: mh_consistency.py SWEEP.h5 [QUIET.h5] [--figure FIGURE]
+With --doc, the table and the lines after it are also written into
+doc/results.md, between its `mh-consistency` markers (scripts/doc_tables.py).
+
+Usage: mh_consistency.py SWEEP.h5 [QUIET.h5] [--figure FIGURE] [--doc]
 """
 import os
 import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
 
 # 2.5 % and 97.5 % quantiles of chi-square with 12 degrees of freedom.
 BAND_12 = (4.4038, 23.3367)
@@ -47,7 +53,7 @@ def plot_nees_time(sweep, figure):
         runs = [g for name in f if name != "summary" for g in f[name].values()
                 if isinstance(g, h5py.Group) and "nees" in g]
         if not runs:
-            return None
+            return ""
         t = runs[0]["t"][()]
         nees = np.array([g["nees"][()] for g in runs])
     m = len(runs)
@@ -68,35 +74,41 @@ def plot_nees_time(sweep, figure):
     os.makedirs(os.path.dirname(figure) or ".", exist_ok=True)
     fig.savefig(figure, dpi=120)
     inside = np.mean((mean >= lo) & (mean <= hi))
-    print("\naverage NEES against time (%d seeds): %.0f %% of the samples inside the 95 %% "
-          "band [%.2f, %.2f]; median %.2f, largest %.1f at t = %.3f s -> %s" % (
-              m, 100 * inside, lo, hi, np.nanmedian(mean), np.nanmax(mean),
-              t[np.nanargmax(mean)], figure))
-    return mean
+    return ("average NEES against time (%d seeds): %.0f %% of the samples inside the 95 %% "
+            "band [%.2f, %.2f]; median %.2f, largest %.1f at t = %.3f s" % (
+                m, 100 * inside, lo, hi, np.nanmedian(mean), np.nanmax(mean),
+                t[np.nanargmax(mean)]))
 
 
-def main(sweep, quiet=None, figure="results/figures/mh_nees_time.png"):
+def main(sweep, quiet=None, figure="results/figures/mh_nees_time.png", doc=False):
     s = summary(sweep)
     nees = s["mean_nees"]
     delay = 1e3 * s["detection_delay"]
-    print("| seeds | mean NEES (motion, before onset): mean [min, max] | inside the 95%% band "
-          "%s | detection delay median / largest (ms) | false alarms |" % (BAND_12,))
-    print("|---|---|---|---|---|")
     inside = np.mean((nees > BAND_12[0]) & (nees < BAND_12[1]))
-    print("| %d | %.2f [%.2f, %.2f] | %.0f %% | %.0f / %.0f | %d |" % (
-        len(s), nees.mean(), nees.min(), nees.max(), 100 * inside, np.median(delay),
-        delay.max(), np.nansum(s["false_alarms"])))
-    plot_nees_time(sweep, figure)
+    lines = ["| seeds | mean NEES (motion, before onset): mean [min, max] | inside the 95%% band "
+             "%s | detection delay median / largest (ms) | false alarms |" % (BAND_12,),
+             "|---|---|---|---|---|",
+             "| %d | %.2f [%.2f, %.2f] | %.0f %% | %.0f / %.0f | %d |" % (
+                 len(s), nees.mean(), nees.min(), nees.max(), 100 * inside, np.median(delay),
+                 delay.max(), np.nansum(s["false_alarms"]))]
+    over_time = plot_nees_time(sweep, figure)
+    if over_time:
+        lines += ["", over_time + "."]
     if quiet:
         q = summary(quiet)
         kinds = [k.decode() if isinstance(k, bytes) else k for k in q["estimator.kind"]]
         mh = np.array([k == "mh-ekf" for k in kinds])
-        print()
-        print("60 s without force, %d seeds of mh-ekf: %d false alarms in total, "
-              "mean NEES %.2f [%.2f, %.2f] (ekf: %.2f)" % (
-                  mh.sum(), np.nansum(q["false_alarms"][mh]), q["mean_nees"][mh].mean(),
-                  q["mean_nees"][mh].min(), q["mean_nees"][mh].max(),
-                  q["mean_nees"][~mh].mean()))
+        lines += ["", "60 s without force, %d seeds of mh-ekf: %d false alarms in total, "
+                  "mean NEES %.2f [%.2f, %.2f] (ekf: %.2f)." % (
+                      mh.sum(), np.nansum(q["false_alarms"][mh]), q["mean_nees"][mh].mean(),
+                      q["mean_nees"][mh].min(), q["mean_nees"][mh].max(),
+                      q["mean_nees"][~mh].mean())]
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if over_time:
+        print("figure: %s" % figure)
+    if doc:
+        doc_tables.write("doc/results.md", "mh-consistency", text)
 
 
 if __name__ == "__main__":
@@ -106,4 +118,7 @@ if __name__ == "__main__":
         i = args.index("--figure")
         fig = args[i + 1]
         del args[i:i + 2]
-    main(*args[:2], figure=fig)
+    doc = "--doc" in args
+    if doc:
+        args.remove("--doc")
+    main(*args[:2], figure=fig, doc=doc)

@@ -6,8 +6,10 @@ noise and seeds. Per scenario ekf and mh-ekf with the point measured on every
 axis, and mh-ekf with only r_x measured; then the circle (steady angle error)
 and 60 s without force over 20 seeds (false alarms).
 
-Usage: mh_scenarios.py [STEWART_RUN] [--quick]
+Usage: mh_scenarios.py [STEWART_RUN] [--quick] [--doc]
   --quick: the force steps only (no circle, no 60 s runs).
+  --doc: also write what it prints into doc/results.md, between its
+         `mh-scenarios` markers (scripts/doc_tables.py).
 Prints a Markdown table and exits 1 if a target is missed.
 """
 import os
@@ -17,6 +19,9 @@ import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
 
 # name, force (N), point (m), on (s), off (s), duration (s), point_std (m), seed
 SCENARIOS = [
@@ -64,9 +69,14 @@ def main(argv):
     quick = "--quick" in argv
     ok = True
     tmp = tempfile.mkdtemp()
-    print("| scenario | |f| (N) | peak z ekf / mh (m) | peak angle ekf / mh (rad) | "
+    lines = []
+
+    def say(line):
+        print(line)
+        lines.append(line)
+    say("| scenario | \\|f\\| (N) | peak z ekf / mh (m) | peak angle ekf / mh (rad) | "
           "steady force error ekf / mh (N) | delay mh (ms) | false alarms | peak z, r_x only (m) | ok |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    say("|---|---|---|---|---|---|---|---|---|")
     for sc in SCENARIOS:
         out = os.path.join(tmp, sc[0] + ".h5")
         run(exe, step_spec(*sc), out)
@@ -77,7 +87,7 @@ def main(argv):
                   h["detection_delay"] <= 0.030, h["false_alarms"] == 0,
                   x["false_alarms"] == 0, x["peak_z"] <= 0.03]
         ok = ok and all(checks)
-        print("| %s | %.1f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.0f | %d | %.4f | %s |" % (
+        say("| %s | %.1f | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %.0f | %d | %.4f | %s |" % (
             sc[0], np.linalg.norm(sc[1]), e["peak_z"], h["peak_z"], e["peak_angle"],
             h["peak_angle"], e["steady_force_error"], h["steady_force_error"],
             1e3 * h["detection_delay"], h["false_alarms"] + x["false_alarms"], x["peak_z"],
@@ -89,7 +99,7 @@ def main(argv):
         m = metrics(out)
         ratio = m["mh-ekf-xyz"]["steady_angle_error"] / m["ekf-xyz"]["steady_angle_error"]
         ok = ok and ratio <= 1.2
-        print("\ncircle: steady angle error mh-ekf / ekf = %.3f (target <= 1.2)" % ratio)
+        say("\ncircle: steady angle error mh-ekf / ekf = %.3f (target <= 1.2)" % ratio)
         out = os.path.join(tmp, "quiet.h5")
         run(exe, "name: quiet\nduration: 60.0\nestimator: {kind: mh-ekf}\n"
                  "force: {vector: [0, 0, 0], on: 0.0, off: null}\noutput: {every: 100}\n"
@@ -97,7 +107,9 @@ def main(argv):
         s = metrics(out)
         fa = int(np.nansum(s["false_alarms"]))
         ok = ok and fa == 0
-        print("60 s without force, 20 seeds: %d false alarms (target 0)" % fa)
+        say("60 s without force, 20 seeds: %d false alarms (target 0)" % fa)
+    if "--doc" in argv:
+        doc_tables.write("doc/results.md", "mh-scenarios", "\n".join(lines) + "\n")
     return 0 if ok else 1
 
 

@@ -5,8 +5,9 @@ experiments/fewer-sensors.yaml.
 
 Usage: plot_mh.py RESULTS_DIR   (reads mh-step.h5, fewer-sensors.h5; writes
 figures/mh_positions.png, figures/mh_force_and_mode.png,
-figures/mh_fewer_sensors.png and prints a Markdown table of the headline
-numbers)
+figures/mh_fewer_sensors.png, prints Markdown tables of the headline
+numbers and writes them into doc/results.md and README.md between their `mh`
+markers, scripts/doc_tables.py)
 """
 import os
 import sys
@@ -16,6 +17,19 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
+
+# run of experiments/mh-step.yaml (and fewer-sensors.yaml) -> its row's label
+LABELS = {
+    "ekf-xyz": "ekf, point [x, y, z] (the paper)",
+    "mh-ekf-xyz": "mh-ekf, point [x, y, z]",
+    "ekf-x": "ekf, point [x]",
+    "mh-ekf-x": "mh-ekf, point [x]",
+    "ekf-none": "ekf, no point sensor",
+    "mh-ekf-none": "mh-ekf, no point sensor",
+}
 
 
 def load(path, run):
@@ -88,21 +102,27 @@ def main(out):
     fig.savefig(os.path.join(figs, "mh_fewer_sensors.png"), dpi=120)
     plt.close(fig)
 
-    print("| run | peak z onset (m) | peak z release (m) | peak angle (rad) | "
-          "steady force error (N) | detection delay (ms) | false alarms |")
-    print("|---|---|---|---|---|---|---|")
+    lines = ["| run | peak z onset (m) | peak z release (m) | peak angle (rad) | "
+             "steady force error (N) | detection delay (ms) | false alarms |",
+             "|---|---|---|---|---|---|---|"]
     for name, d in runs.items():
         m = d["metrics"]
         on, off = onset_release_peaks(d, 3.0)
         fa = "–" if np.isnan(m["false_alarms"]) else "%d" % m["false_alarms"]
-        print("| %s | %.4f | %.4f | %.4f | %.5f | %.0f | %s |" % (
-            name, on, off, m["peak_angle"], m["steady_force_error"],
+        lines.append("| %s | %.4f | %.4f | %.4f | %.5f | %.0f | %s |" % (
+            LABELS[name], on, off, m["peak_angle"], m["steady_force_error"],
             1e3 * m["detection_delay"], fa))
-    print()
-    print("| circle run | steady angle error (rad) |")
-    print("|---|---|")
-    for name in ("ekf-xyz", "mh-ekf-xyz", "ekf-x", "mh-ekf-x"):
-        print("| %s | %.6f |" % (name, load(fewer, name)["metrics"]["steady_angle_error"]))
+    step_table = "\n".join(lines) + "\n"
+    circle = {name: load(fewer, name)["metrics"]["steady_angle_error"]
+              for name in ("ekf-xyz", "mh-ekf-xyz", "ekf-x", "mh-ekf-x")}
+    lines = ["| circle (steady angle error, rad) | point [x, y, z] | point [x] |",
+             "|---|---|---|"]
+    for kind in ("ekf", "mh-ekf"):
+        lines.append("| %s | %.6f | %.6f |" % (kind, circle[kind + "-xyz"], circle[kind + "-x"]))
+    circle_table = "\n".join(lines) + "\n"
+    print(step_table + "\n" + circle_table, end="")
+    doc_tables.write("doc/results.md", "mh", step_table + "\n" + circle_table)
+    doc_tables.write("README.md", "mh", step_table)
 
 
 if __name__ == "__main__":

@@ -4,17 +4,22 @@
 Usage: scripts/plot_realistic.py RESULTS_DIR
 Reads RESULTS_DIR/realistic.h5 and writes RESULTS_DIR/figures/realistic.png
 (height, tilt and force estimate of each run) and RESULTS_DIR/realistic.md
-(its headline metrics, as the README shows them).
+(its headline metrics), and writes that table into doc/results.md between its
+`realistic` markers (scripts/doc_tables.py).
 """
 import argparse
 import math
 import os
+import sys
 
 import h5py
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
 
 COLUMNS = [  # metric, header, format
     ("peak_z_onset", "peak z onset (m)", "{:.4f}"),
@@ -73,6 +78,7 @@ def main():
     table = "\n".join(lines) + "\n"
     with open(os.path.join(a.results, "realistic.md"), "w") as out:
         out.write(table)
+    doc_tables.write("doc/results.md", "realistic", table)
     print(table, end="")
 
 

@@ -5,18 +5,23 @@ trajectories"), from the HDF5 traces.
 
 Usage: scripts/plot_scenarios.py RESULTS_DIR [--out DIR]
 Reads RESULTS_DIR/{pushes,tracking}.h5 (written by scripts/reproduce), writes
-DIR/pushes.png and DIR/tracking.png (DIR defaults to RESULTS_DIR/figures) and
-prints one line per file. Runs under Debian's /usr/bin/python3 (h5py,
+DIR/pushes.png and DIR/tracking.png (DIR defaults to RESULTS_DIR/figures),
+prints one line per file, and writes a table of the tracking runs' errors
+into doc/results.md between its `tracking` markers (scripts/doc_tables.py). Runs under Debian's /usr/bin/python3 (h5py,
 matplotlib, numpy).
 """
 import argparse
 import os
+import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
 
 DPI = 120
 COLOURS = ["tab:blue", "tab:orange", "tab:green"]
@@ -90,6 +95,24 @@ def tracking_figure(results):
     return fig
 
 
+def tracking_table(results):
+    """run | RMS tracking errors over the run and outside 2-6 s (the force step and
+    its transient), from the traces of tracking.h5."""
+    lines = ["| run | RMS position error (mm) | RMS angle error (mrad) | "
+             "the same outside 2–6 s (mm, mrad) |", "|---|---|---|---|"]
+    with h5py.File(os.path.join(results, "tracking.h5")) as f:
+        for run in f["/"]:  # spec order
+            g = f[run]
+            t, e = g["t"][()], g["q"][()] - g["q_ref"][()]
+            calm = (t < 2.0) | (t > 6.0)
+            rms = lambda x: np.sqrt(np.mean(np.sum(x ** 2, axis=1)))  # noqa: E731
+            lines.append("| %s | %.1f | %.1f | %.1f, %.1f |" % (
+                run, 1e3 * g["metrics/rms_tracking_position_error"][()],
+                1e3 * g["metrics/rms_tracking_angle_error"][()],
+                1e3 * rms(e[calm, :3]), 1e3 * rms(e[calm, 3:])))
+    return "\n".join(lines) + "\n"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results")
@@ -103,6 +126,7 @@ def main():
         fig.savefig(path, dpi=DPI)
         plt.close(fig)
         print(path)
+    doc_tables.write("doc/results.md", "tracking", tracking_table(args.results))
 
 
 if __name__ == "__main__":

@@ -2,13 +2,16 @@
 """How far runs stay from the physical-validity monitors (doc/model.md
 "Physical validity"), recomputed from their traces with numpy alone.
 
-Usage: validity_margins.py STEWART_RUN SPEC.yaml... [--set KEY=VALUE]...
-Runs each spec into a temporary folder and prints, per run: the least
+Usage: validity_margins.py STEWART_RUN SPEC.yaml... [--set KEY=VALUE]... [--doc]
+Runs each spec into a temporary folder and prints, as a Markdown table, per
+run: the least
 distance of the true and estimated θy from ±π/2 (rad), the least height of a
 platform joint or the origin above the base plane (m) and the least
 σ_min/σ_max of the true B(q). The geometry is read from each run's resolved
 spec (the trace's `spec` attribute), so any platform is measured; extra
-`--set` arguments apply to every spec. Runs under /usr/bin/python3 (h5py,
+`--set` arguments apply to every spec. With --doc the table is also written
+into doc/cli.md, between its `validity` markers (scripts/doc_tables.py).
+Runs under /usr/bin/python3 (h5py,
 numpy); tests/cli/validity_test.py imports its geometry.
 """
 import os
@@ -19,6 +22,9 @@ import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import doc_tables  # noqa: E402
 
 
 def rotation(theta):
@@ -57,11 +63,11 @@ def margins(q, x_hat, base, plat):
 
 
 def main(argv):
-    binary, rest = argv[1], argv[2:]
+    binary, rest = argv[1], [a for a in argv[2:] if a != "--doc"]
     specs = [a for i, a in enumerate(rest) if a != "--set" and (i == 0 or rest[i - 1] != "--set")]
     extra = [a for i, a in enumerate(rest) if a == "--set" or (i > 0 and rest[i - 1] == "--set")]
-    print("%-34s %10s %10s %10s %10s  %s" % ("run", "θy true", "θy est.", "height m",
-                                             "σmin/σmax", "status"))
+    lines = ["| run | least θy distance from ±π/2 (true / estimate) | least joint height | "
+             "least σ_min/σ_max of B(q) | status |", "|---|---|---|---|---|"]
     with tempfile.TemporaryDirectory() as d:
         for spec in specs:
             out = os.path.join(d, os.path.basename(spec) + ".h5")
@@ -70,14 +76,19 @@ def main(argv):
             if p.returncode not in (0, 3):
                 sys.exit(p.stderr)
             with h5py.File(out) as f:
-                for name, g in f.items():
+                for name, g in f["/"].items():  # spec order
                     if not isinstance(g, h5py.Group) or "q" not in g:
                         continue
                     base, plat = platform_of(g.attrs["spec"])
                     m = margins(g["q"][()], g["x_hat"][()], base, plat)
-                    print("%-34s %10.4f %10.4f %10.4f %10.4f  %s" % (
-                        os.path.basename(spec) + ":" + name, m["chart_true"], m["chart_estimate"],
-                        m["joint_height"], m["conditioning"], g.attrs["status"]))
+                    lines.append("| %s | %.3f / %.3f rad | %.4f m | %.3g | %s |" % (
+                        os.path.basename(spec) + ": " + name, m["chart_true"],
+                        m["chart_estimate"], m["joint_height"], m["conditioning"],
+                        g.attrs["status"]))
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if "--doc" in argv:
+        doc_tables.write("doc/cli.md", "validity", text)
 
 
 if __name__ == "__main__":
