@@ -31,9 +31,13 @@ whole process, the groups (CVODE, dynamics, filter, controller, trace,
 deflate, ...) and the top functions by inclusive instructions, and the same
 count of one floor sample (floor_bench's fixed-count BM_FloorSample).
 
+With --doc NAME, the table (with --callgrind: the groups' table and the
+whole / floor ratio) is also written into doc/benchmarks.md, between its
+NAME markers (scripts/doc_tables.py).
+
 Usage: scripts/bench_speed.py [--build build] [--repeat 5] [--bench-repetitions 5]
            [--sweep experiments/sweeps/force-process-noise.yaml] [--sweep-repeat 3]
-           [--skip-sweep] [--set KEY=VALUE]... [--callgrind [--top 25]]
+           [--skip-sweep] [--set KEY=VALUE]... [--callgrind [--top 25]] [--doc NAME]
 """
 import argparse
 import json
@@ -46,6 +50,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_cli import timed_run  # noqa: E402  (wall s, user+sys CPU s, peak RSS MiB)
+import doc_tables  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -103,11 +108,10 @@ class Table:
         self.rows.append((quantity, value, spread, unit, target,
                           "" if ok is None else ("ok" if ok else "MISSED")))
 
-    def print(self):
-        print("| quantity | median | spread (min – max) | unit | target | |")
-        print("|---|---|---|---|---|---|")
-        for row in self.rows:
-            print("| %s |" % " | ".join(row))
+    def markdown(self):
+        return ("| quantity | median | spread (min – max) | unit | target | |\n"
+                "|---|---|---|---|---|---|\n" +
+                "".join("| %s |\n" % " | ".join(row) for row in self.rows))
 
 
 def floor(a, table):
@@ -304,15 +308,19 @@ def callgrind(a, out_dir):
     per = lambda ir: ir / STEP_SAMPLES  # noqa: E731
     print("instructions (callgrind Ir) of one traced 8 s step run%s, %d samples, per sample\n"
           % ("".join(" --set " + kv for kv in a.set), STEP_SAMPLES))
-    print("| group | Ir/sample | share of the process |\n|---|---|---|")
-    print("| **whole process** | %.0f | 100 %% |" % per(total))
+    lines = ["| group | Ir/sample | share of the process |", "|---|---|---|",
+             "| **whole process** | %.0f | 100 %% |" % per(total)]
     for label, pattern in GROUPS:
         ir = sum(ir for ir, function, _ in rows if re.search(pattern, function))
-        print("| %s | %.0f | %.1f %% |" % (label, per(ir), 100.0 * ir / total))
-    print("| **floor: one sample** (floor_bench, %d iterations) | %.0f | |"
-          % (FLOOR_FIXED_ITERATIONS, floor_per_sample))
-    print("\nwhole process / floor in instructions: %.2f× (the time ratio also depends on the"
-          " instructions per cycle of each part)\n" % (per(total) / floor_per_sample))
+        lines.append("| %s | %.0f | %.1f %% |" % (label, per(ir), 100.0 * ir / total))
+    lines += ["| **floor: one sample** (floor_bench, %d iterations) | %.0f | |"
+              % (FLOOR_FIXED_ITERATIONS, floor_per_sample), "",
+              "whole process / floor in instructions: %.2f× (the time ratio also depends on"
+              " the instructions per cycle of each part)" % (per(total) / floor_per_sample)]
+    groups = "\n".join(lines) + "\n"
+    print(groups)
+    if a.doc:
+        doc_tables.write("doc/benchmarks.md", a.doc, groups)
     print("top %d functions inside RunClosedLoop by inclusive instructions, per sample:\n"
           % a.top)
     print("| Ir/sample | share | function | object |\n|---|---|---|---|")
@@ -341,6 +349,8 @@ def main():
     ap.add_argument("--top", type=int, default=25, help="--callgrind: functions listed")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="passed to every stewart-run of the 8 s step (e.g. plant.method=adams)")
+    ap.add_argument("--doc", metavar="NAME",
+                    help="also write the table into doc/benchmarks.md between NAME's markers")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="stewart-bench-speed-") as out_dir:
         if a.callgrind:
@@ -357,7 +367,9 @@ def main():
               " start, %.2f at the end: timings mean something only near 0)\n"
               % ("".join(" --set " + kv for kv in a.set), os.cpu_count(), load,
                  os.getloadavg()[0]))
-        table.print()
+        print(table.markdown(), end="")
+        if a.doc:
+            doc_tables.write("doc/benchmarks.md", a.doc, table.markdown())
 
 
 if __name__ == "__main__":
