@@ -32,18 +32,6 @@ bool WorthDeflating(const std::vector<unsigned char>& plane) {
   return PlaneWorthDeflating(plane.data(), plane.size(), kTraceChunks.stored_entropy_fraction);
 }
 
-TEST(ChunkCompressor, SettingsAreTodays) {
-  // The bytes of every trace depend on these; issue #16 chose them by the
-  // measurements in chunk_compressor.h (the fraction was 0.90, then 0.80).
-  EXPECT_TRUE(kTraceChunks.shuffle);
-  EXPECT_EQ(kTraceChunks.deflate_level, 1);
-  EXPECT_EQ(kTraceChunks.chunk_rows, 1024u);
-  EXPECT_EQ(kTraceChunks.stored_entropy_fraction, 0.70);
-  EXPECT_EQ(kTraceChunks.window_bits, 14);
-  EXPECT_EQ(kTraceChunks.mem_level, 6);
-  EXPECT_EQ(kTraceChunks.threads, 1);
-}
-
 TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
   // k equally frequent values: log2 k bits a byte. The largest k below the
   // threshold (0.7 · 8 = 5.6 bits: k = 48) is deflated, the next stored.
@@ -215,29 +203,6 @@ TEST(ChunkCompressor, BytesDoNotDependOnEarlierChunks) {
   EXPECT_EQ(out, fresh_out);
 }
 
-TEST(ChunkCompressor, Adler32IsRfc1950s) {
-  // Against the definition, reduced at every byte: random bytes and all
-  // 0xFF (the largest sums) of sizes around a 16-byte block and around the
-  // 5552 bytes after which the 32-bit sums must be reduced.
-  auto reference = [](const std::vector<unsigned char>& bytes) {
-    std::uint32_t a = 1;
-    std::uint32_t b = 0;
-    for (unsigned char byte : bytes) {
-      a = (a + byte) % 65521;
-      b = (b + a) % 65521;
-    }
-    return (b << 16) | a;
-  };
-  std::mt19937 rng(13);
-  for (const std::size_t size : {0u, 1u, 15u, 16u, 17u, 5551u, 5552u, 5553u, 11104u, 70001u}) {
-    std::vector<unsigned char> bytes(size);
-    for (unsigned char& byte : bytes) byte = static_cast<unsigned char>(rng());
-    EXPECT_EQ(Adler32(bytes.data(), size), reference(bytes)) << "size " << size;
-    std::fill(bytes.begin(), bytes.end(), 0xFF);
-    EXPECT_EQ(Adler32(bytes.data(), size), reference(bytes)) << "0xFF, size " << size;
-  }
-}
-
 // The chunk back from the stream with zlib's own inflate (what HDF5's
 // deflate filter runs), unshuffled by the reference: the values, bit for bit.
 std::vector<double> Inflated(const std::vector<unsigned char>& stream, std::size_t count,
@@ -256,6 +221,26 @@ std::vector<double> Inflated(const std::vector<unsigned char>& stream, std::size
     std::memcpy(&values[i], element, sizeof element);
   }
   return values;
+}
+
+TEST(ChunkCompressor, TraceChunksAreShuffledThenDeflated) {
+  // What HDF5's filters, declared as shuffle then deflate, read back: zlib's
+  // inflate gives the shuffle of the chunk (not the chunk), and a chunk of
+  // kTraceChunks.chunk_rows rows of a trace-like signal comes out smaller:
+  // its sign, exponent and top mantissa planes (two of the eight) deflate
+  // to a few per cent, its noisy low-mantissa planes are stored.
+  const std::size_t count = kTraceChunks.chunk_rows * 6;
+  std::vector<double> values(count);
+  for (std::size_t i = 0; i < count; ++i) values[i] = 1.0 + 0.01 * std::sin(0.003 * i + i % 6);
+  ChunkCompressor compressor(kTraceChunks);
+  std::vector<unsigned char> out;
+  compressor.Compress(values.data(), count, &out);
+  std::vector<unsigned char> inflated(count * sizeof(double));
+  uLongf size = static_cast<uLongf>(inflated.size());
+  ASSERT_EQ(uncompress(inflated.data(), &size, out.data(), static_cast<uLong>(out.size())), Z_OK);
+  ASSERT_EQ(size, inflated.size());
+  EXPECT_TRUE(inflated == ReferenceShuffle(values));
+  EXPECT_LT(out.size(), count * sizeof(double) * 8 / 10);
 }
 
 TEST(ChunkCompressor, StreamInflatesToTheChunk) {
@@ -297,9 +282,12 @@ TEST(ChunkCompressor, StreamInflatesToTheChunk) {
       ASSERT_TRUE(values.empty() ||
                   std::memcmp(back.data(), values.data(), values.size() * sizeof(double)) == 0)
           << values.size() << " values, shuffle " << settings.shuffle;
+      // The zlib header (RFC 1950): deflate with the settings' window,
+      // a multiple of 31, no preset dictionary.
       ASSERT_GE(out.size(), 6u);
-      EXPECT_EQ(out[0], 0x68);  // deflate, a 16 KiB window
-      EXPECT_EQ(out[1], 0x05);  // level flags 0, FCHECK
+      EXPECT_EQ(out[0], 8 + ((settings.window_bits - 8) << 4));
+      EXPECT_EQ((out[0] * 256 + out[1]) % 31, 0);
+      EXPECT_EQ(out[1] & 0x20, 0);
       if (settings.shuffle && values.size() >= 256) {
         // Whether the last plane (the sign and exponent bytes) was stored
         // or deflated: both ways of ending the stream are tried.

@@ -11,10 +11,6 @@
 
 #include <zlib.h>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace stewart::io_detail {
 namespace {
 
@@ -42,45 +38,12 @@ void Transpose8x8(std::uint64_t (&w)[8]) {
   for (int i : {0, 2, 4, 6}) SwapBlocks(w[i], w[i + 1], 8, 0x00FF00FF00FF00FFull);
 }
 
-#if defined(__SSE2__)
-// 16 elements (128 bytes, two a register) to 16 bytes of each plane with
-// SSE2 (the x86-64 baseline): interleaving bytes, then 16-, 32- and 64-bit
-// words, each round pairing the registers whose halves belong together.
-void Shuffle16(const unsigned char* in, std::size_t count, unsigned char* out) {
-  __m128i x[8];
-  __m128i y[8];
-  for (int k = 0; k < 8; ++k) {  // y[k]: word j = byte j of elements 2k, 2k+1
-    x[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 16 * k));
-    y[k] = _mm_unpacklo_epi8(x[k], _mm_shuffle_epi32(x[k], 0x4e));
-  }
-  for (int m = 0; m < 4; ++m) {  // x[2m], x[2m+1]: dword j = byte j, j + 4 of elements 4m … 4m+3
-    x[2 * m] = _mm_unpacklo_epi16(y[2 * m], y[2 * m + 1]);
-    x[2 * m + 1] = _mm_unpackhi_epi16(y[2 * m], y[2 * m + 1]);
-  }
-  for (int p = 0; p < 2; ++p) {  // y[4p + q]: qword j = byte 2q + j of elements 8p … 8p+7
-    y[4 * p] = _mm_unpacklo_epi32(x[4 * p], x[4 * p + 2]);
-    y[4 * p + 1] = _mm_unpackhi_epi32(x[4 * p], x[4 * p + 2]);
-    y[4 * p + 2] = _mm_unpacklo_epi32(x[4 * p + 1], x[4 * p + 3]);
-    y[4 * p + 3] = _mm_unpackhi_epi32(x[4 * p + 1], x[4 * p + 3]);
-  }
-  for (int q = 0; q < 4; ++q) {  // plane 2q, 2q+1: elements 0 … 7, then 8 … 15
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * q * count),
-                     _mm_unpacklo_epi64(y[q], y[q + 4]));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + (2 * q + 1) * count),
-                     _mm_unpackhi_epi64(y[q], y[q + 4]));
-  }
-}
-#endif
-
 }  // namespace
 
 void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffled) {
   constexpr std::size_t kSize = sizeof(double);
   const auto* in = reinterpret_cast<const unsigned char*>(values);
   std::size_t i = 0;
-#if defined(__SSE2__)
-  for (; i + 16 <= count; i += 16) Shuffle16(in + i * kSize, count, shuffled + i);
-#endif
   for (; i + 8 <= count; i += 8) {  // 8 elements: one 8×8 transpose
     std::uint64_t w[8];
     std::memcpy(w, in + i * kSize, sizeof w);
@@ -120,65 +83,6 @@ void PutZlibHeader(int window_bits, int level, unsigned char* out) {
 }
 
 }  // namespace
-
-std::uint32_t Adler32(const unsigned char* bytes, std::size_t size) {
-  constexpr std::uint32_t kBase = 65521;
-  // The most bytes before the sums must be reduced (zlib's NMAX), a
-  // multiple of 16.
-  constexpr std::size_t kMaxRun = 5552;
-  std::uint64_t a = 1;
-  std::uint64_t b = 0;
-  while (size > 0) {
-    std::size_t n = std::min(size, kMaxRun);
-    size -= n;
-    // Over blocks of 16 bytes: a gains their sum; b gains 16·a before each
-    // block and Σ (16 − k)·byte k of it.
-    const std::size_t blocks = n / 16;
-    std::uint64_t sum = 0;
-    std::uint64_t prefix = 0;  // Σ over blocks of the sum of the blocks before
-    std::uint64_t weighted = 0;
-#if defined(__SSE2__)
-    const __m128i zero = _mm_setzero_si128();
-    const __m128i weights_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9);
-    const __m128i weights_hi = _mm_setr_epi16(8, 7, 6, 5, 4, 3, 2, 1);
-    __m128i v_sum = zero;  // 32-bit lanes, under 2^32 within a run
-    __m128i v_prefix = zero;
-    __m128i v_weighted = zero;
-    for (std::size_t k = 0; k < blocks; ++k, bytes += 16) {
-      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes));
-      v_prefix = _mm_add_epi32(v_prefix, v_sum);
-      v_sum = _mm_add_epi32(v_sum, _mm_sad_epu8(v, zero));
-      v_weighted = _mm_add_epi32(v_weighted,
-                                 _mm_madd_epi16(_mm_unpacklo_epi8(v, zero), weights_lo));
-      v_weighted = _mm_add_epi32(v_weighted,
-                                 _mm_madd_epi16(_mm_unpackhi_epi8(v, zero), weights_hi));
-    }
-    alignas(16) std::uint32_t lanes[3][4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[0]), v_sum);
-    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[1]), v_prefix);
-    _mm_store_si128(reinterpret_cast<__m128i*>(lanes[2]), v_weighted);
-    for (int lane = 0; lane < 4; ++lane) {
-      sum += lanes[0][lane];
-      prefix += lanes[1][lane];
-      weighted += lanes[2][lane];
-    }
-#else
-    for (std::size_t k = 0; k < blocks; ++k, bytes += 16) {
-      prefix += sum;
-      for (std::uint32_t i = 0; i < 16; ++i) {
-        sum += bytes[i];
-        weighted += (16 - i) * bytes[i];
-      }
-    }
-#endif
-    b += 16 * (blocks * a + prefix) + weighted;
-    a += sum;
-    for (n -= 16 * blocks; n > 0; --n) b += a += *bytes++;
-    a %= kBase;
-    b %= kBase;
-  }
-  return static_cast<std::uint32_t>((b << 16) | a);
-}
 
 double PlaneEntropyBits(const unsigned char* bytes, std::size_t size) {
   const std::size_t stride = size >= 4096 ? 4 : 1;
@@ -344,8 +248,9 @@ void ChunkCompressor::Compress(const double* values, std::size_t count, std::siz
     *next++ = 0x03;
     *next++ = 0x00;
   }
-  // The trailer: the Adler-32 of all the planes, big-endian.
-  const std::uint32_t adler = Adler32(data, bytes);
+  // The trailer: the Adler-32 of all the planes (zlib's), big-endian.
+  const std::uint32_t adler =
+      static_cast<std::uint32_t>(adler32_z(adler32_z(0, Z_NULL, 0), data, bytes));
   for (std::size_t k = 0; k < kTrailer; ++k) {
     *next++ = static_cast<unsigned char>(adler >> (8 * (kTrailer - 1 - k)));
   }

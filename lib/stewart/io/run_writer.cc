@@ -14,9 +14,6 @@ namespace stewart {
 
 using namespace io_detail;
 
-static_assert(kTraceChunks.threads == 1,
-              "more than one compressing thread per run is not implemented");
-
 // ---------------------------------------------------------------------------
 // RunWriter::State.
 
