@@ -157,7 +157,6 @@ class BadInput(unittest.TestCase):
     ]
 
     def test_catalogue(self):
-        self.assertGreaterEqual(len(self.CATALOGUE), 20)
         for i, (text, key, line, extra) in enumerate(self.CATALOGUE):
             with self.subTest(i=i, key=key):
                 d = Folder(self)

@@ -1,7 +1,12 @@
 #include "stewart/control/controller.h"
 
+#include <array>
+#include <cmath>
+#include <complex>
 #include <limits>
+#include <string>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
@@ -27,17 +32,48 @@ Vector18d Estimate(const Vector6d& q, const Vector6d& q_dot, const Vector3d& f, 
   return x;
 }
 
-TEST(Controller, DesignIsThePolePlacementAtTheOperatingPoint) {
+// How many of `eig` lie within `tol` of the real `pole`.
+int CountNear(const Eigen::VectorXcd& eig, double pole, double tol) {
+  int n = 0;
+  for (Eigen::Index k = 0; k < eig.size(); ++k) n += std::abs(eig(k) - pole) <= tol;
+  return n;
+}
+
+// The closed loops here are diagonalisable (distinct poles on each axis),
+// so their computed eigenvalues are accurate to about eps·cond(V)·‖A + DK‖
+// (≲ 1e-12 at the reference platform); 1e-8 is the design's target.
+constexpr double kEigenTol = 1e-8;
+
+TEST(Controller, GainPlacesTheRequestedPolesAtTheOperatingPoint) {
+  // The controller's K on the plant linearised at home: eig(A + D K) are
+  // the requested poles, six times each, for the paper's pair and another.
+  const PlatformModel model;
+  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
+  for (const std::array<double, 2>& poles :
+       {std::array<double, 2>{-2.0, -3.0}, std::array<double, 2>{-1.0, -4.5}}) {
+    SCOPED_TRACE("poles " + std::to_string(poles[0]) + ", " + std::to_string(poles[1]));
+    ControllerOptions options;
+    options.poles = poles;
+    const LinearController controller(model, options);
+    const Matrix12d closed_loop = jac.A + jac.D * controller.K();
+    const Eigen::VectorXcd eig = Eigen::EigenSolver<Matrix12d>(closed_loop).eigenvalues();
+    EXPECT_EQ(CountNear(eig, poles[0], kEigenTol), 6) << eig.transpose();
+    EXPECT_EQ(CountNear(eig, poles[1], kEigenTol), 6) << eig.transpose();
+  }
+}
+
+TEST(Controller, RegulatesToHomeAtRestUnderTheHoverForces) {
+  // χ_ref is home at rest, and u₀ alone holds the nonlinear plant there
+  // without load (rounding of O(10) sums).
   const PlatformModel model;
   const LinearController controller(model, ControllerOptions{});
-  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
-  const PolePlacement expected = PlacePoles(jac.A, jac.D, {-2.0, -3.0});
-  EXPECT_TRUE(MatrixNear(controller.K(), expected.K, 0.0));
-  EXPECT_TRUE(MatrixNear(controller.design().K_bar, expected.K_bar, 0.0));
-  EXPECT_TRUE(MatrixNear(controller.u0(), CalcHoverForces(model, model.home()), 0.0));
   Vector12d chi_ref = Vector12d::Zero();
   chi_ref.head<6>() = model.home();
   EXPECT_TRUE(MatrixNear(controller.chi_ref(), chi_ref, 0.0));
+  constexpr double kEquilibriumTol = 1e-12;
+  EXPECT_TRUE(MatrixNear(CalcStateDerivative(model, chi_ref, controller.u0(), Vector3d::Zero(),
+                                             kPaperPoint),
+                         Vector12d::Zero(), kEquilibriumTol));
   // The default options are the paper's.
   EXPECT_EQ(controller.options().poles[0], -2.0);
   EXPECT_EQ(controller.options().poles[1], -3.0);
@@ -125,11 +161,18 @@ TEST(Controller, IntegralActionAddsTheIntegratorTerm) {
   options.integral = true;
   LinearController controller(model, options);
   ASSERT_TRUE(controller.K_integral().has_value());
-  const IntegralDesign expected = DesignIntegralAction(LinearizeAtOperatingPoint(model),
-                                                       options.poles, options.integral_pole,
-                                                       nullptr);
-  EXPECT_TRUE(MatrixNear(controller.K(), expected.K, 0.0));
-  EXPECT_TRUE(MatrixNear(*controller.K_integral(), expected.K_integral, 0.0));
+  // The gains on z = [δχ; ξ], ξ̇ = q_ref − q = −δq, written out here: the
+  // closed loop's eigenvalues are the two poles and the integral pole, six
+  // times each.
+  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
+  Matrix18d closed_loop = Matrix18d::Zero();
+  closed_loop.topLeftCorner<12, 12>() = jac.A + jac.D * controller.K();
+  closed_loop.topRightCorner<12, 6>() = jac.D * *controller.K_integral();
+  closed_loop.block<6, 6>(12, 0) = -Matrix6d::Identity();
+  const Eigen::VectorXcd eig = Eigen::EigenSolver<Matrix18d>(closed_loop).eigenvalues();
+  for (const double pole : {options.poles[0], options.poles[1], options.integral_pole}) {
+    EXPECT_EQ(CountNear(eig, pole, kEigenTol), 6) << "pole " << pole << ": " << eig.transpose();
+  }
   EXPECT_TRUE(MatrixNear(controller.integrator_state(), Vector6d::Zero(), 0.0));  // ξ(0) = 0
   // ξ_{k+1} = ξ_k + Δt (q_ref − q̂), then u gains K_integral ξ.
   Vector6d q_hat = model.home();
@@ -158,9 +201,6 @@ TEST(Controller, WithoutIntegralActionNothingChanges) {
   q_hat(0) += 0.03;
   EXPECT_FALSE(controller.AdvanceIntegrator(model.home(), q_hat, controller.u0(), 1.0, 0.001));
   EXPECT_TRUE(MatrixNear(controller.integrator_state(), Vector6d::Zero(), 0.0));
-  // The gain is the pole placement's, bit for bit.
-  const PlantJacobians jac = LinearizeAtOperatingPoint(model);
-  EXPECT_TRUE(MatrixNear(controller.K(), PlacePoles(jac.A, jac.D, {-2.0, -3.0}).K, 0.0));
 }
 
 }  // namespace

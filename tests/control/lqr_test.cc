@@ -90,12 +90,25 @@ struct PlatformLqr {
   }
 };
 
-TEST(Lqr, PlatformResidualIsWithinTheBound) {
+TEST(Lqr, PlatformPSolvesTheRiccatiEquation) {
+  // The CARE written out here from the A, D, Q, R the design was given (R
+  // diagonal: R⁻¹ entry by entry), not through the library's residual:
+  // Aᵀ P + P A − P D R⁻¹ Dᵀ P + Q = 0 to the bound the solver promises on
+  // well-scaled weights, P symmetric and positive definite (the stabilising
+  // solution with Q > 0); the residual the design reports within it too.
   const PlatformLqr p;
-  const double residual = CareResidual(p.jac.A, p.jac.D, p.Q(), p.R(), p.design.P);
-  EXPECT_LE(residual, kCareResidualTolerance * p.Q().norm());
-  EXPECT_DOUBLE_EQ(residual, p.design.residual);
-  EXPECT_LE((p.design.P - p.design.P.transpose()).norm(), 0.0);
+  const MatrixXd& P = p.design.P;
+  Eigen::VectorXd r_inverse(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    r_inverse(static_cast<Eigen::Index>(i)) = 1.0 / p.weights.input_weights[i];
+  }
+  const MatrixXd DtP = p.jac.D.transpose() * P;
+  const MatrixXd care = p.jac.A.transpose() * P + P * p.jac.A -
+                        DtP.transpose() * r_inverse.asDiagonal() * DtP + p.Q();
+  EXPECT_LE(care.norm(), kCareResidualTolerance * p.Q().norm());
+  EXPECT_LE(p.design.residual, kCareResidualTolerance * p.Q().norm());
+  EXPECT_LE((P - P.transpose()).norm(), 0.0);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(P).eigenvalues().minCoeff(), 0.0);
 }
 
 TEST(Lqr, PlatformGainAgreesWithTheSignFunctionSolve) {

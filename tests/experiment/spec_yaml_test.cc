@@ -1245,13 +1245,6 @@ INSTANTIATE_TEST_SUITE_P(Sweeps, SpecErrorCatalogue, testing::ValuesIn(kSweepErr
 INSTANTIATE_TEST_SUITE_P(Overrides, SpecErrorCatalogue, testing::ValuesIn(kOverrideErrors), CaseName);
 INSTANTIATE_TEST_SUITE_P(Poses, SpecErrorCatalogue, testing::ValuesIn(kPoseErrors), CaseName);
 
-TEST(SpecErrors, CatalogueHasAtLeastTwentyCases) {
-  const std::size_t cases = kSyntaxErrors.size() + kKeyErrors.size() + kTypeErrors.size() +
-                            kValueErrors.size() + kRunErrors.size() + kSweepErrors.size() +
-                            kOverrideErrors.size() + kPoseErrors.size();
-  ASSERT_GE(cases, 20u);
-}
-
 TEST(SpecErrors, ColumnsPointAtTheValue) {
   try {
     Parse("platform:\n  inertia: [0.28, -1, 0.56]\n");

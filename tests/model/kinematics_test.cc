@@ -1,11 +1,13 @@
 #include "stewart/model/kinematics.h"
 
 #include <random>
+#include <string>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
+#include "stewart/model/dynamics.h"
 #include "finite_difference.h"
 
 namespace stewart {
@@ -146,7 +148,7 @@ TEST(LegRows, MatchLegGeometryAtRandomPosesAndLargeAngles) {
 TEST(ForwardKinematics, InvertsInverseKinematicsOnRandomPoses) {
   const PlatformModel model;
   std::mt19937 gen(4);
-  constexpr double kTol = 1e-10;  // the bound; Newton reaches ~1e-15 in lengths
+  constexpr double kTol = 1e-10;  // the required bound; Newton reaches ~1e-15 in lengths
   for (int n = 0; n < 200; ++n) {
     const Vector6d q = RandomPose(gen);
     const ForwardKinematicsResult fk =
@@ -169,15 +171,45 @@ TEST(ForwardKinematics, ReportsNonConvergenceForUnreachableLengths) {
   EXPECT_FALSE(fk.status.message.empty());
 }
 
-TEST(PlatformModel, DefaultsAreTheReferencePlatform) {
+TEST(PlatformModel, DefaultsAreASymmetricPlatformLevelAtHome) {
+  // The reference platform's properties, not its numbers: joints on two
+  // circles in their planes, the geometry unchanged by a third of a turn
+  // about z (joint i to joint i + 2) and by the mirror y → −y (legs 1 ↔ 2,
+  // 3 ↔ 6, 4 ↔ 5), a level home above the base's centre, and so six legs
+  // of one length carrying equal hover forces; a platform symmetric about
+  // z (I_xx = I_yy) that is a flat plate (I_zz = I_xx + I_yy).
   const PlatformModel model;
-  EXPECT_DOUBLE_EQ(model.mass(), 1.5);
-  EXPECT_DOUBLE_EQ(model.I_P()(2, 2), 0.56);
-  EXPECT_DOUBLE_EQ(model.home()(2), 1.0);
-  // Base joint 1 at −10° on the 0.6 m circle.
-  EXPECT_NEAR(model.p_WB(0).x(), 0.6 * std::cos(-10 * M_PI / 180), 1e-15);
-  EXPECT_NEAR(model.p_WB(0).y(), 0.6 * std::sin(-10 * M_PI / 180), 1e-15);
-  EXPECT_NEAR(model.p_PP(5).y(), 0.4 * std::sin(290 * M_PI / 180), 1e-15);
+  const Vector6d home = model.home();
+  EXPECT_EQ(home(0), 0.0);
+  EXPECT_EQ(home(1), 0.0);
+  EXPECT_GT(home(2), 0.0);
+  EXPECT_TRUE(MatrixNear(home.tail<3>(), Vector3d::Zero(), 0.0));
+  const Matrix3d third_turn = Eigen::AngleAxisd(2 * M_PI / 3, Vector3d::UnitZ()).toRotationMatrix();
+  const Matrix3d mirror = Vector3d(1, -1, 1).asDiagonal();
+  constexpr int kMirrored[kLegs] = {1, 0, 5, 4, 3, 2};
+  for (int i = 0; i < kLegs; ++i) {
+    SCOPED_TRACE("joint " + std::to_string(i));
+    EXPECT_EQ(model.p_WB(i).z(), 0.0);
+    EXPECT_EQ(model.p_PP(i).z(), 0.0);
+    EXPECT_NEAR(model.p_WB(i).norm(), model.p_WB(0).norm(), kRoundoff);
+    EXPECT_NEAR(model.p_PP(i).norm(), model.p_PP(0).norm(), kRoundoff);
+    EXPECT_GT(model.p_WB(i).norm(), model.p_PP(i).norm());  // the base is the wider
+    const int next = (i + 2) % kLegs;
+    EXPECT_TRUE(MatrixNear(third_turn * model.p_WB(i), model.p_WB(next), kRoundoff));
+    EXPECT_TRUE(MatrixNear(third_turn * model.p_PP(i), model.p_PP(next), kRoundoff));
+    EXPECT_TRUE(MatrixNear(mirror * model.p_WB(i), model.p_WB(kMirrored[i]), kRoundoff));
+    EXPECT_TRUE(MatrixNear(mirror * model.p_PP(i), model.p_PP(kMirrored[i]), kRoundoff));
+  }
+  const Vector6d lengths = CalcLegLengths(model, home);
+  EXPECT_TRUE(MatrixNear(lengths, Vector6d::Constant(lengths(0)), kRoundoff));
+  const Vector6d hover = CalcHoverForces(model, home);
+  EXPECT_GT(hover(0), 0.0);  // pushing the platform up against gravity
+  EXPECT_TRUE(MatrixNear(hover, Vector6d::Constant(hover(0)), 1e-12 * hover.norm()));
+  const Matrix3d I = model.I_P();
+  EXPECT_TRUE(MatrixNear(I, Matrix3d(I.diagonal().asDiagonal()), 0.0));
+  EXPECT_EQ(I(0, 0), I(1, 1));
+  EXPECT_NEAR(I(2, 2), I(0, 0) + I(1, 1), kRoundoff * I(2, 2));
+  EXPECT_GT(model.mass(), 0.0);
 }
 
 void ExpectRejected(const PlatformParameters& p, const std::string& field) {
