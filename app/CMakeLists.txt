@@ -15,12 +15,13 @@ target_link_libraries(stewart-run PRIVATE stewart_experiment CLI11::CLI11)
 target_compile_definitions(stewart-run PRIVATE "STEWART_CVODE_BUILD=\"${STEWART_CVODE_BUILD}\"")
 install(TARGETS stewart-run RUNTIME DESTINATION bin)
 
-# The C++ runtime linked into the executable too (issue 16), when the
-# third-party libraries are (cmake/third_party.cmake): the dynamic loader no
-# longer relocates libstdc++ and resolves its symbols at every start, 1.9 M
-# of the 5.2 M instructions of `stewart-run --version` and of the 26.3 M of
-# a 1 ms run (callgrind). GCC's runtime library exception allows it. Not
-# under the sanitizers, whose runtimes replace parts of the C++ runtime.
+# The C++ runtime linked into the executable too, when the third-party
+# libraries are (cmake/third_party.cmake): then the dynamic loader does not
+# relocate libstdc++ and resolve its symbols at every start, which would be
+# a third of the start-up of `stewart-run --version` (doc/benchmarks.md,
+# "Measurements behind design choices"). GCC's runtime library exception
+# allows it. Not under the sanitizers, whose runtimes replace parts of the
+# C++ runtime.
 if(STEWART_STATIC_THIRD_PARTY AND NOT STEWART_SANITIZE)
   target_link_options(stewart-run PRIVATE -static-libstdc++ -static-libgcc)
 endif()

@@ -6,8 +6,8 @@ foreach(source ${STEWART_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE stewart_sim benchmark::benchmark)
 endforeach()
 target_link_libraries(closed_loop_bench PRIVATE stewart_io)  # the traced scenario
-target_compile_options(floor_bench PRIVATE -O2)  # issue #16: the floor is measured at -O2
-# Not a Google Benchmark: the accuracy study of plant.method (issue #16).
+target_compile_options(floor_bench PRIVATE -O2)  # the floor is defined at -O2
+# Not a Google Benchmark: the accuracy study of plant.method.
 add_executable(plant_accuracy plant_accuracy.cc)
 target_link_libraries(plant_accuracy PRIVATE stewart_sim)
 target_link_libraries(sample_parts_bench PRIVATE stewart_io)  # the trace part

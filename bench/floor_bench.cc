@@ -1,4 +1,4 @@
-// The dense floor of one closed-loop sample (issue #16): what one sample must
+// The dense floor of one closed-loop sample: what one sample must
 // cost at least if done by hand with Eigen fixed-size matrices, compiled at
 // -O2 (bench/CMakeLists.txt):
 //   1. one RK4 step of the plant χ̇ = CalcStateDerivative(model, χ, u, f, r)
@@ -36,8 +36,7 @@ const Vector3d kPoint(0.1, 0, 0);   // m, from the platform origin
 
 // χ̇ by the library's CalcStateDerivative(double) overload, the same double
 // dynamics the plant integrates (sim/cvode/cvode_plant.cc): the floor is four
-// evaluations of the plant's χ̇, whatever makes that χ̇ cheap. (Until issue #16's
-// fast path this was the template, instantiated here at -O2.)
+// evaluations of the plant's χ̇, whatever makes that χ̇ cheap.
 Vector12d Derivative(const PlatformModel& model, const Vector12d& chi, const Vector6d& u) {
   return CalcStateDerivative(model, chi, u, kForce, kPoint);
 }

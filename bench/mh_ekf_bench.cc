@@ -1,6 +1,6 @@
 // CPU time of the paper's 8 s step (feedforward on, no trace) with the EKF
 // and with the multiple-hypothesis EKF, and their ratio measured in one run
-// (issue target: mh-ekf ≤ 1.6× the ekf). Run: build/bench/mh_ekf_bench.
+// (the target: mh-ekf ≤ 1.6× the ekf). Run: build/bench/mh_ekf_bench.
 #include <ctime>
 
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Accuracy of the plant's integration methods (issue #16): which of
+// Accuracy of the plant's integration methods: which of
 // plant.method bdf and adams (rtol 1e-8, atol 1e-10, the defaults) the
 // program should use, by accuracy first and cost second.
 //

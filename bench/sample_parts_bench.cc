@@ -1,4 +1,4 @@
-// The cost per sample of each part of the closed loop (issue #16), measured
+// The cost per sample of each part of the closed loop, measured
 // over the samples of a real run rather than at one operating point: the
 // paper's 8 s step with feedforward (sim/scenario.h PaperScenario) is run
 // once and recorded, and each part is then replayed over all its samples

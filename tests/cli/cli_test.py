@@ -79,7 +79,7 @@ class BadInput(unittest.TestCase):
         ("name: x\ncontroller:\n  poles: [-2, 3]\n", "controller.poles", 3, []),  # RHP pole
         ("name: x\ncontroller:\n  poles: [-2, -3, -4]\n", "controller.poles", 3, []),
         ("name: x\nplatform:\n  home: [0, 0, 0, 0, 0, 0]\n", "platform.home", 3, []),  # degenerate legs
-        # joint angles in radians: B(q0) nearly singular (issue 17)
+        # joint angles in radians: B(q0) nearly singular
         ("name: x\nplatform:\n  platform_angles_deg: [-0.87, 0.87, 1.22, 2.97, 3.32, 5.06]\n",
          "platform.platform_angles_deg", 3, []),
         ("name: x\nplant:\n  method: euler\n", "plant.method", 3, []),
@@ -90,7 +90,7 @@ class BadInput(unittest.TestCase):
         ("name: x\nruns:\n  - {name: a}\n", "runs.b", 0, ["--set", "runs.b.seed=2"]),  # unknown run
         ("name: x\n", "sensors.point_sd", 0, ["--set", "sensors.point_sd=0.1"]),       # unknown --set key
         ("name: x\n", "duration", 0, ["--set", "duration=[1"]),                         # bad --set value
-        # issue 14: design model, sensors, actuator lag, LQR
+        # Design model, sensors, actuator lag, LQR.
         ("name: x\ndesign:\n  mas: 1.6\n", "design.mas", 3, []),            # unknown design key
         ("name: x\ndesign:\n  mass: -1\n", "design.mass", 3, []),
         ("name: x\ndesign:\n  inertia: [1, 2]\n", "design.inertia", 3, []),  # wrong length
@@ -553,7 +553,7 @@ class Sweeps(unittest.TestCase):
             for m in METRICS:
                 self.assertIn(m, s.dtype.names)
             self.assertEqual([r.decode() for r in s["run"]], ["sw/0", "sw/1", "sw/2", "sw/3"])
-            # Numeric swept values are numbers, integers int64 (issue 17).
+            # Numeric swept values are numbers, integers int64.
             self.assertEqual(s["sensors.point_std"].tolist(), [0.001, 0.001, 0.01, 0.01])
             self.assertEqual(s.dtype["sensors.point_std"], np.float64)
             self.assertEqual(s["seed"].tolist(), [1, 2, 1, 2])

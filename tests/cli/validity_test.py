@@ -26,7 +26,7 @@ BINARY = None
 OFF = ["--set", "monitor.angle_chart_margin=0", "--set", "monitor.min_joint_height=-.inf",
        "--set", "monitor.min_conditioning=0"]
 
-# The tumbling platform of issue 11: lighter (1.2 kg), a 1.1 m home, soft
+# A tumbling platform: lighter (1.2 kg), a 1.1 m home, soft
 # poles, no feedforward, 3.6 N sideways and down at an off-centre point for
 # 1.5 s. Without the monitors it flips over, θx winds past 14 rad and it
 # ends thousands of metres below its base, with status "ok".

@@ -102,7 +102,7 @@ TEST(Scenario, LinearRegimeReproducesThePapersNoFeedforwardPeaks) {
 TEST(Scenario, FullForceWithoutFeedforwardPeaksInTheNonlinearBand) {
   // At the full force the platform moves 0.7 m and turns 0.4 rad: leg
   // geometry and gravity's moment change along the way, so the peaks depart
-  // from the linear figures. Band from the issue: 0.55–0.80 m, −0.50 to −0.35 rad.
+  // from the linear figures. The required band: 0.55–0.80 m, −0.50 to −0.35 rad.
   const ScenarioRun& run = Scenario("step-without-feedforward");
   ExpectHealthy(run, WholeSamples(PaperScenario("step-without-feedforward")));
   std::printf("full force, no feedforward: peak z %.4f m, peak theta_y %.4f rad\n",
@@ -119,7 +119,7 @@ TEST(Scenario, FeedforwardShrinksThePeaksAndTheForceEstimateSettles) {
   ExpectHealthy(on, WholeSamples(PaperScenario("step-with-feedforward")));
   std::printf("feedforward: peak z %.4f m, peak theta_y %.4f rad, settle %.3f s\n",
               on.metrics.peak_z, on.metrics.peak_theta_y, on.metrics.force_settle_time);
-  // The paper reports ≈ 8×; at least 6× per the issue.
+  // The paper reports ≈ 8×; at least 6× is required.
   EXPECT_GE(off.metrics.peak_z / on.metrics.peak_z, 6.0);
   EXPECT_GE(off.metrics.peak_theta_y / on.metrics.peak_theta_y, 6.0);
   // The paper's ≈ 0.15 s; the tuning puts it near 0.17 s. Band 0.10–0.30 s.
@@ -133,7 +133,7 @@ TEST(Scenario, CircleFollowingErrorIsSmall) {
   const ScenarioRun& run = Scenario("circle");
   ExpectHealthy(run, WholeSamples(PaperScenario("circle")));  // 10 s / 1 ms + 1
   std::printf("circle: steady angle error %.5f rad\n", run.metrics.steady_angle_error);
-  // The paper: "varies around 0.005 rad"; the issue's bound is < 0.005.
+  // The paper: "varies around 0.005 rad"; the required bound is < 0.005.
   EXPECT_LT(run.metrics.steady_angle_error, 0.005);
 }
 
@@ -141,7 +141,7 @@ TEST(Scenario, NoisyCircleFollowingErrorIsSmall) {
   const ScenarioRun& run = Scenario("circle-noisy");
   ExpectHealthy(run, WholeSamples(PaperScenario("circle-noisy")));
   std::printf("noisy circle: steady angle error %.5f rad\n", run.metrics.steady_angle_error);
-  // 50 mm of point noise: worse than the clean circle, bound 0.02 rad (issue).
+  // 50 mm of point noise: worse than the clean circle, required bound 0.02 rad.
   EXPECT_LT(run.metrics.steady_angle_error, 0.02);
 }
 

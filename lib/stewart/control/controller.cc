@@ -57,10 +57,10 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_
     const Vector3d r = x_hat.segment<3>(state::kPoint);
     Vector6d wrench;
     wrench << f + bias_force, r.cross(f);
-    // LU with partial pivoting (issue #16: factorisation and solve 1.9 k
-    // instructions a sample against full pivoting's 3.0 k), singular when a
-    // pivot is below FullPivLU's own threshold for invertibility: 6 ε times
-    // the largest pivot.
+    // LU with partial pivoting, which costs about two thirds of full
+    // pivoting's factorisation and solve (doc/benchmarks.md, "Measurements
+    // behind design choices"); singular when a pivot is below FullPivLU's
+    // own threshold for invertibility: 6 ε times the largest pivot.
     const Eigen::PartialPivLU<Matrix6d> lu(
         CalcInputMatrix(model_, x_hat.segment<6>(state::kPose)));
     const Vector6d pivots = lu.matrixLU().diagonal().cwiseAbs();

@@ -1,6 +1,7 @@
 // Products with M = ∂χ̇/∂x Δt (CalcClosedFormJ_chidot_x, model/augmented_model.h)
 // that skip its structural zeros, for the series Φ = I + (I + M₁₁/2 +
-// M₁₁²/6) M₁ of both filters' predictions (issue #16).
+// M₁₁²/6) M₁ of both filters' predictions: the dense products would
+// multiply mostly zeros.
 //
 // In 3×3 blocks, rows χ̇ = [ṫ; θ̇; ẗ; ω̇] and columns x = [t; θ; ṫ; ω; f; r]:
 //

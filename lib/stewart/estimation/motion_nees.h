@@ -21,8 +21,8 @@ inline double MotionNees(const Vector18d& x_hat, const Vector12d& chi, const Mat
 /// The same NEES from the lower Cholesky factor L of the motion block
 /// (EstimatorUpdate::motion_factor; the leading 12×12 block of the whole
 /// P's factor is, bit for bit, the motion block's), so that the value is
-/// MotionNees's bit for bit, without a second factorisation (issue #16:
-/// 2.6 k instructions a sample).
+/// MotionNees's bit for bit, without a second factorisation of the motion
+/// block every sample.
 inline double MotionNeesFromFactor(const Vector18d& x_hat, const Vector12d& chi,
                                    const Matrix12d& L) {
   const Vector12d e = x_hat.head<12>() - chi;

@@ -39,8 +39,8 @@ namespace stewart {
 /// The largest common state space of a bank (the platform's 18 states).
 /// Moments are sized at run time up to it, in storage of that fixed size:
 /// the bank passes several of them by value every sample, and heap-allocated
-/// 18×18 matrices cost mh-ekf ~3 k instructions a sample in calloc, copies
-/// and frees (issue #16).
+/// 18×18 matrices would cost mh-ekf an allocation, a copy and a free each
+/// time.
 inline constexpr int kMaxHypothesisStates = 21;  // [q; q̇; f; r] and a bias force
 
 /// Gaussian moments in the common state space of a bank of hypotheses (n ≤

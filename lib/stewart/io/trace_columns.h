@@ -21,7 +21,7 @@ struct ColumnSpec {
   // finite (mode_probability: mh-ekf only; bias_hat: with estimator.bias).
   bool optional;
   // Writes the `width` values of `s` to row[0 … width): straight into the
-  // chunk buffer (issue #16: no per-sample vector growth).
+  // chunk buffer, so that no sample grows or allocates a vector.
   void (*fill)(const Sample& s, double* row);
 };
 

@@ -62,9 +62,10 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
   const Matrix3d I_W_inv = R_WP * model.I_P_inv() * R_WP.transpose();
 
   // The sums over the legs as products of 3×6 and 6×3 matrices (the
-  // identities are in the comment above); a_i = u_i / l_i. Issue #16,
-  // callgrind: 5190 → 4380 instructions a call with the sines of θ once and
-  // CalcLegRows (4720 with those and the per-leg 3×3 products of [p_i]×).
+  // identities are in the comment above); a_i = u_i / l_i. With the sines
+  // of θ computed once and CalcLegRows, this is cheaper than per-leg 3×3
+  // products of [p_i]× (doc/benchmarks.md, "Measurements behind design
+  // choices").
   const Matrix6d B = CalcInputMatrix(legs);  // column i: [s_i; m_i]
   const auto s = B.topRows<3>();
   const auto m = B.bottomRows<3>();

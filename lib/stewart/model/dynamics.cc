@@ -9,12 +9,11 @@ namespace stewart {
 // with ω_P = Rᵀ ω and h_P = I ω_P, ω × (I' ω) = R (ω_P × h_P), so
 // ω̇ = R I⁻¹ (Rᵀ (M + r × f) − ω_P × h_P): three matrix-vector products by R
 // instead of the two 3×3×3 products I' = R I Rᵀ, I'⁻¹ = R I⁻¹ Rᵀ, and I, I⁻¹
-// applied as diagonals (platform_model.h). Issue #16, callgrind of the traced
-// 8 s step (15.2 calls a sample): 1640 → 840 instructions a call, sincos
-// included (about 100 each); the template in double, CalcLegGeometry inside,
-// was 1640. -fno-math-errno on the model library changed nothing (150 703 →
-// 150 702 a sample): GCC already merges each cos, sin pair into one sincos,
-// and the leg lengths' square roots are SSE2 sqrtpd, which never set errno.
+// applied as diagonals (platform_model.h). It costs about half the template
+// in double (doc/benchmarks.md, "Measurements behind design choices").
+// -fno-math-errno would not help: GCC already merges each cos, sin pair into
+// one sincos, and the leg lengths' square roots are SSE2 sqrtpd, which never
+// set errno.
 Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, const Vector6d& u,
                               const Vector3d& f, const Vector3d& r) {
   using namespace state;

@@ -21,8 +21,9 @@ LegRows CalcLegRows(const PlatformModel& model, const Vector6d& q) {
 
 LegRows CalcLegRows(const PlatformModel& model, const Matrix3d& R_WP, const Vector3d& t) {
   // Local copies of R and t (the stores into `legs` could alias them, and
-  // each product reloaded them) and t added to a column at a time, not leg by
-  // leg (Eigen's rowwise() +=): 212 → 162 instructions a call (callgrind).
+  // each product would reload them) and t added to a column at a time, not
+  // leg by leg (Eigen's rowwise() +=), which takes fewer instructions
+  // (doc/benchmarks.md, "Measurements behind design choices").
   const Matrix3d R = R_WP;
   const Vector3d t_W = t;
   const Matrix6x3d& p_P = model.p_PP_rows();

@@ -163,7 +163,7 @@ Matrix6d CalcLegLengthJacobian(const PlatformModel& model, const Vector6d& q);
 
 /// CalcLegLengths and (into *J) CalcLegLengthJacobian from one evaluation of
 /// the rotation and the legs: the same values, bit for bit (the filters'
-/// measurement model; issue #16).
+/// measurement model, which needs both every update).
 Vector6d CalcLegLengthsAndJacobian(const PlatformModel& model, const Vector6d& q, Matrix6d* J);
 
 /// Options of the forward-kinematics Newton solver.

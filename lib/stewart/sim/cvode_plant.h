@@ -36,21 +36,20 @@ struct PlantOptions {
   /// kInitialStepFraction of the piece, taken without estimating anything;
   /// CVODE's step-growth limits (×10⁴ after the first step, ×10 after the
   /// next ones) then carry the step up to what its error test allows. kAuto:
-  /// CVODE's own estimate (cvHin, two extra χ̇ evaluations a piece; the
-  /// default until issue 16), after which the second step jumps ~10³× at
-  /// order 1 in the quiet phases of the step, and under the force the first
-  /// order-2 step fails the error test. Over the paper's scenarios kSmall is
-  /// both cheaper and more accurate (bench/plant_accuracy.cc; doc/model.md
-  /// "Sampling, plant and noise"): Adams on the step with feedforward takes
-  /// 6.8 χ̇ evaluations a sample instead of 11.2 and no error-test failures
-  /// instead of 0.72, its one-sample max |Δq| against RK4 drops from 1.1e-9
-  /// to 2.7e-11. plant.initial_step: auto restores the old solution.
+  /// CVODE's own estimate (cvHin, two extra χ̇ evaluations a piece), after
+  /// which the second step jumps ~10³× at order 1 in the quiet phases of
+  /// the step, and under the force the first order-2 step fails the error
+  /// test. Over the paper's scenarios kSmall is both cheaper (fewer χ̇
+  /// evaluations, no error-test failures) and more accurate against RK4
+  /// (bench/plant_accuracy.cc; doc/model.md "Sampling, plant and noise";
+  /// the figures in doc/benchmarks.md, "Measurements behind design
+  /// choices"). plant.initial_step: auto selects CVODE's estimate.
   enum class InitialStep { kAuto, kSmall };
   InitialStep initial_step = InitialStep::kSmall;
-  /// kSmall's first step, a fraction of the piece (1e-10 s on a 1 ms sample).
-  /// Measured on the step with feedforward (Adams, χ̇ evaluations a sample):
-  /// 1e-8 → 7.5, 1e-7 → 6.8, 1e-6 → 6.9 with 0.08 error-test failures (the
-  /// ×10⁴ growth then overshoots what order 1 allows), 1e-5 → 8.7 with 0.74.
+  /// kSmall's first step, a fraction of the piece (1e-10 s on a 1 ms sample):
+  /// the fewest χ̇ evaluations a sample on the step with feedforward; a
+  /// smaller one takes more steps to grow, a larger one makes the ×10⁴
+  /// growth overshoot what order 1 allows (doc/benchmarks.md).
   static constexpr double kInitialStepFraction = 1e-7;
   double rtol = 1e-8;       // relative tolerance, dimensionless
   double atol = 1e-10;      // absolute tolerance, in the units of each state component

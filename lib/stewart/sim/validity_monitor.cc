@@ -63,9 +63,9 @@ double InputMatrixConditioning(const PlatformModel& model, const Vector6d& q) {
 }
 
 // Why a completed Cholesky of H = G − s·I, s = (c² + δ)·t, t = trace G,
-// δ = 1e-12, proves that the eigenvalue test below passes (issue #16: it
-// replaces a 6×6 eigensolver, ~9 k instructions, by ~0.4 k on every sample
-// far from a singularity). Let 0 ≤ λ₁ ≤ … ≤ λ₆ be the eigenvalues of the
+// δ = 1e-12, proves that the eigenvalue test below passes (it stands in for
+// a 6×6 eigensolver on every sample far from a singularity, at a small
+// fraction of its cost). Let 0 ≤ λ₁ ≤ … ≤ λ₆ be the eigenvalues of the
 // computed G (both tests use the same G), so t = Σλ ≥ λ₆.
 //  1. Exact arithmetic: H positive definite ⇔ λ₁ > s = (c² + δ)·t, and then
 //     λ₆ ≤ t − 5λ₁ < t, so λ₁/λ₆ > c² + δ.

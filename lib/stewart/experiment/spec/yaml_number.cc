@@ -16,9 +16,9 @@ namespace {
 // characters: longer text is still not a number.
 constexpr std::size_t kMaxNumberText = 1000;
 
-// The grammars of YAML 1.2's core schema, matched by hand (issue #16: the
-// std::regex objects cost 6.5 M instructions to compile and match at every
-// start, a quarter of a short run's start-up, callgrind):
+// The grammars of YAML 1.2's core schema, matched by hand: std::regex
+// objects would be compiled at every start, a quarter of a short run's
+// start-up (doc/benchmarks.md, "Measurements behind design choices"):
 //   float  [-+]? ( \.[0-9]+ | [0-9]+ ( \.[0-9]* )? ) ( [eE] [-+]? [0-9]+ )?
 //   inf    [-+]? \. ( inf | Inf | INF )
 //   nan    \. ( nan | NaN | NAN )

@@ -1,13 +1,13 @@
 // CVODE's vector arithmetic on the 12 entries of χ with fixed-size Eigen
 // expressions. The SUNDIALS of Debian 12 is built without optimisation: its
-// serial vector operations spill every value to the stack and cost ~20
-// instructions per entry; callgrind put ~40% of a BDF sample's instructions
-// in them once the Jacobian and the linear algebra (newton_solver.h) were
-// fast. The overrides compute the same thing entry by entry (the norms may
-// sum in another order, a change at the ulp level). CVODE clones all its
-// work vectors, ops table included, from the state vector given to
-// CVodeInit, so every vector of the plant's integrator has kPlantSize
-// entries and these ops.
+// serial vector operations spill every value to the stack, and with the
+// Jacobian and the linear algebra fast (newton_solver.h) they would be a
+// large share of a BDF sample (doc/benchmarks.md, "Measurements behind
+// design choices"). The overrides compute the same thing entry by entry
+// (the norms may sum in another order, a change at the ulp level). CVODE
+// clones all its work vectors, ops table included, from the state vector
+// given to CVodeInit, so every vector of the plant's integrator has
+// kPlantSize entries and these ops.
 #pragma once
 
 #include <Eigen/Core>

@@ -47,9 +47,9 @@ class NewtonLu {
   }
 
   // b ← A⁻¹ b for the A of the last successful Factor. Unrolled (~130
-  // multiply-adds, a few kB of code): it runs ~10 times a sample, and the
-  // loops of a dozen entries otherwise cost twice the instructions in
-  // bookkeeping.
+  // multiply-adds, a few kB of code): it runs ~10 times a sample, and loops
+  // of a dozen entries would spend as much on their bookkeeping as on the
+  // arithmetic.
   void Solve(double* b) const {
     for (int k = 0; k < kN; ++k) std::swap(b[k], b[pivot_[k]]);
 #pragma GCC unroll 12

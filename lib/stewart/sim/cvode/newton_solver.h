@@ -1,10 +1,11 @@
 // The Newton systems (I − γJ) x = b of BDF, solved directly on the 12×12
 // matrix. SUNDIALS' dense SUNMatrix and SUNLinSol_Dense, built without
-// optimisation and written for any n, took ~120k of the ~270k instructions
-// of a 1 ms sample (callgrind) for the J copy, I − γJ, LU and solves. These
-// are SUNDIALS' documented custom implementations (an empty object from
-// SUNMatNewEmpty / SUNLinSolNewEmpty given content and ops) running the same
-// algorithm at a fixed size (newton_lu.h), ~8× fewer instructions.
+// optimisation and written for any n, would spend nearly half of a 1 ms
+// sample on the J copy, I − γJ, LU and solves. These are SUNDIALS'
+// documented custom implementations (an empty object from SUNMatNewEmpty /
+// SUNLinSolNewEmpty given content and ops) running the same algorithm at a
+// fixed size (newton_lu.h), for a fraction of that (doc/benchmarks.md,
+// "Measurements behind design choices").
 #pragma once
 
 #include <sundials/sundials_linearsolver.h>
