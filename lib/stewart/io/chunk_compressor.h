@@ -56,10 +56,11 @@ struct ChunkSettings {
   /// time.
   double stored_entropy_fraction = 0.70;
   /// zlib's window (2^window_bits bytes, 8 … 15) and hash size (memLevel,
-  /// 2^(mem_level + 7) heads): a 16 KiB window, larger than a plane of a
-  /// chunk, so that zlib never slides it (rewriting every hash head and
-  /// chain link), and 8192 heads, not zlib's 32 KiB and 32768: the rows
-  /// repeat within a few hundred bytes, so the file does not grow. The
+  /// 2^(mem_level + 7) heads): a 16 KiB window, whose buffer (twice the
+  /// window) holds a whole plane of a chunk (1024 rows × up to 18 columns),
+  /// so that zlib never slides it (rewriting every hash head and chain
+  /// link), and 8192 heads, not zlib's 32 KiB and 32768: the rows repeat
+  /// within a few hundred bytes, so the file does not grow. The
   /// stream stays a standard zlib stream, which any inflate (HDF5's deflate
   /// filter) reads.
   int window_bits = 14;
