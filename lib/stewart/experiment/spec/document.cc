@@ -92,9 +92,9 @@ class DocumentCounter : public YAML::EventHandler {
 
 /// The root node of the one YAML document in `text` (null for an empty text).
 ///
-/// Fuzz fix: YAML::LoadAll loops forever, adding a null document per turn
-/// until memory runs out, on a token that cannot start a node (a stray ',':
-/// yaml-cpp issue #1040, fixed upstream after 0.8.0): the parser reports a
+/// YAML::LoadAll of yaml-cpp 0.7 loops forever, adding a null document per
+/// turn until memory runs out, on a token that cannot start a node (a stray
+/// ',': upstream bug 1040, fixed after 0.8.0): the parser reports a
 /// document without consuming the token. So the documents are counted here,
 /// a document starting where the previous one did is reported as malformed,
 /// and the first is loaded with YAML::Load (which parses one document).

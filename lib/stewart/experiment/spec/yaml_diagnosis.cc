@@ -47,7 +47,7 @@ class OpenCollections : public YAML::EventHandler {
     int index = 0;           // sequences: the index of the next entry
   };
   std::vector<Collection> open;
-  bool repeated_document = false;  // yaml-cpp issue #1040: a document that consumes nothing
+  bool repeated_document = false;  // yaml-cpp bug 1040: a document that consumes nothing
 
   void OnDocumentStart(const YAML::Mark& mark) override {
     repeated_document = started_ && mark.pos == last_start_;
