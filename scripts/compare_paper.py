@@ -3,9 +3,11 @@
 quantity | paper | this run | band | within band?
 
 Usage: scripts/compare_paper.py RESULTS_DIR
-Reads RESULTS_DIR/{step,circle,circle-noisy,observability}.h5 (written by
+Reads RESULTS_DIR/<scenario>.h5 for each scenario of
+experiments/paper-scenarios.txt and RESULTS_DIR/observability.h5 (written by
 scripts/reproduce). The bands and their reasons are in paper_results.py.
-Exits 1 when a row is outside its band.
+Ends with one verdict line, "N of M within the paper's bands"; exits 1 when
+a row is outside its band.
 """
 import os
 import sys
@@ -28,9 +30,9 @@ def main():
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
     for r in rows:
         print(line(r))
-    failures = sum(r[4] == "NO" for r in rows)
-    if failures:
-        print("\n%d row(s) outside their band" % failures)
+    within = sum(r[4] == "yes" for r in rows)
+    print("\n%d of %d within the paper's bands" % (within, len(rows)))
+    if within != len(rows):
         sys.exit(1)
 
 

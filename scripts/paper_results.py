@@ -11,12 +11,16 @@ import h5py
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# spec file (experiments/<name>.yaml) -> its run groups
-SCENARIOS = {
-    "step": ["without-feedforward", "with-feedforward"],
-    "circle": ["circle"],
-    "circle-noisy": ["circle-noisy"],
-}
+
+def read_scenario_list(path=os.path.join(ROOT, "experiments", "paper-scenarios.txt")):
+    """The paper's scenarios, experiments/<name>.yaml each, from their one list."""
+    with open(path) as f:
+        names = [line.split("#", 1)[0].strip() for line in f]
+    return [n for n in names if n]
+
+
+# spec names (experiments/<name>.yaml), in the list's order
+SCENARIOS = read_scenario_list()
 METRICS = ["peak_z", "peak_theta_y", "peak_angle", "rms_position_error", "rms_angle_error",
            "force_settle_time", "rms_force_error", "rms_angular_velocity_error", "mean_nees",
            "steady_angle_error"]
@@ -69,8 +73,9 @@ def run_scenarios(binary, out_dir, extra_args=(), quiet=True):
 def read_metrics(out_dir):
     """{scenario: {run: {metric: value}}} from the traces in out_dir."""
     result = {}
-    for name, runs in SCENARIOS.items():
+    for name in SCENARIOS:
         with h5py.File(os.path.join(out_dir, name + ".h5")) as f:
+            runs = [r for r in f if isinstance(f[r], h5py.Group) and "metrics" in f[r]]
             result[name] = {run: {m: float(f[run]["metrics"][m][()]) for m in METRICS}
                             for run in runs}
     return result

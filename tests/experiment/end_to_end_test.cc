@@ -1,9 +1,13 @@
-// Every experiment of experiments/ run through the installed stewart-run:
-// its file holds the metrics the library computes for the same spec.
+// Every paper scenario (experiments/paper-scenarios.txt) run through the
+// installed stewart-run: its file holds the metrics the library computes for
+// the same spec.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +26,29 @@ void ExpectSameMetric(const std::string& where, double from_file, double from_li
     EXPECT_TRUE(std::isnan(from_file)) << where;
   } else {
     EXPECT_EQ(from_file, from_library) << where;
+  }
+}
+
+// The names of experiments/paper-scenarios.txt, one a line ('#' starts a
+// comment); none when the file cannot be read.
+std::vector<std::string> PaperScenarios() {
+  std::ifstream in(std::string(STEWART_EXPERIMENTS_DIR) + "/paper-scenarios.txt");
+  std::vector<std::string> names;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line.substr(0, line.find('#')));
+    std::string name;
+    if (words >> name) names.push_back(name);
+  }
+  return names;
+}
+
+TEST(PaperScenarioList, NamesTheScenarios) {
+  const std::vector<std::string> names = PaperScenarios();
+  ASSERT_FALSE(names.empty()) << STEWART_EXPERIMENTS_DIR "/paper-scenarios.txt";
+  for (const std::string& name : names) {
+    EXPECT_TRUE(std::ifstream(std::string(STEWART_EXPERIMENTS_DIR) + "/" + name + ".yaml"))
+        << name;
   }
 }
 
@@ -53,7 +80,7 @@ TEST_P(EndToEnd, FileMetricsEqualTheLibrarys) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Experiments, EndToEnd,
-                         ::testing::Values("step", "circle", "circle-noisy"),
+                         ::testing::ValuesIn(PaperScenarios()),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n) c = (c == '-') ? '_' : c;
