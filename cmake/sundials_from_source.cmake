@@ -1,40 +1,62 @@
-# CVODE built at -O2 from Debian's own SUNDIALS source package (issue 16).
+# CVODE built at -O2 from Debian's own SUNDIALS source package.
 #
 # Debian 12's libsundials-dev 6.4.1+dfsg1-3 is compiled without optimisation:
 # its debian/rules passes -DCMAKE_C_FLAGS=-fcommon, which replaces the -g -O2
 # that dpkg-buildflags would give, so CVODE's stepping, its error test and its
-# fixed-point iteration run as -O0 code (every value through the stack). In a
-# traced 8 s step that was 8.6 k instructions of the 136.7 k per sample and
-# about 11 % of the process's CPU time (scripts/bench_speed.py, README
-# "Benchmarks").
+# fixed-point iteration run as -O0 code (every value through the stack); the
+# cost is measured in doc/benchmarks.md (scripts/bench_speed.py).
 #
 # With STEWART_CVODE_FROM_SOURCE (the default), configuring stewart builds
 # CVODE and SUNDIALS' vector, matrix and solver modules as static libraries
-# from the same version's source,
-# sundials_6.4.1+dfsg1.orig.tar.xz from Debian's archive, checked against its
-# SHA-256 (that of the package's .dsc), and installs them in the build tree
-# (_deps/sundials/install); find_package(SUNDIALS) then finds that copy. The
-# arithmetic is the same IEEE double code at any optimisation level (x86-64
-# without -march: no FMA contraction, no reassociation), so the results are
-# bit-identical to those with Debian's binary (checked on the paper's runs:
-# identical HDF5 files).
+# from the same version's source, sundials_6.4.1+dfsg1.orig.tar.xz, checked
+# against its SHA-256 (that of the package's .dsc), and installs them in the
+# build tree (_deps/sundials/install); find_package(SUNDIALS) then finds that
+# copy. The arithmetic is the same IEEE double code at any optimisation level
+# (x86-64 without -march: no FMA contraction, no reassociation), so the
+# results are bit-identical to those with Debian's binary (checked on the
+# paper's runs: identical HDF5 files).
 #
-# The source is downloaded once per build directory (15 MB); give a local copy
-# with -DSTEWART_SUNDIALS_TARBALL=/path/to/sundials_6.4.1+dfsg1.orig.tar.xz on
-# a machine without Debian's archive. If neither works, or the sub-build
-# fails, configuring warns and falls back to Debian's libsundials-dev: same
-# results, slower plant.
+# The source comes through Debian's ordinary client, `apt-get source
+# --download-only sundials`, run once per build directory into
+# _deps/sundials/source (15 MB); it needs deb-src entries in apt's sources,
+# which scripts/setup adds when they are missing. Or give a local copy with
+# -DSTEWART_SUNDIALS_TARBALL=/path/to/sundials_6.4.1+dfsg1.orig.tar.xz. If
+# neither works, or the sub-build fails, configuring warns and falls back to
+# Debian's libsundials-dev: same results, slower plant.
 
 option(STEWART_CVODE_FROM_SOURCE
        "Build CVODE at -O2 from Debian's SUNDIALS 6.4.1 source (Debian's binary is -O0)" ON)
 set(STEWART_SUNDIALS_TARBALL "" CACHE FILEPATH
-    "A local sundials_6.4.1+dfsg1.orig.tar.xz for STEWART_CVODE_FROM_SOURCE (else downloaded)")
+    "A local sundials_6.4.1+dfsg1.orig.tar.xz for STEWART_CVODE_FROM_SOURCE (else apt-get source)")
 
+# Debian's source package of SUNDIALS into dir, by `apt-get source
+# --download-only` (no dpkg-source, no root); warns with apt's reason when it
+# fails (most often: no deb-src entries, which scripts/setup adds).
+function(stewart_apt_get_sundials_source dir file)
+  find_program(STEWART_APT_GET apt-get)
+  if(NOT STEWART_APT_GET)
+    message(WARNING "stewart: no apt-get for SUNDIALS' source package "
+                    "(-DSTEWART_SUNDIALS_TARBALL=... gives a local copy)")
+    return()
+  endif()
+  file(MAKE_DIRECTORY ${dir})
+  set(log ${dir}/apt-get-source.log)
+  message(STATUS "stewart: apt-get source --download-only sundials (into ${dir})")
+  execute_process(COMMAND ${STEWART_APT_GET} source --download-only sundials
+                  WORKING_DIRECTORY ${dir} TIMEOUT 600
+                  OUTPUT_FILE ${log} ERROR_FILE ${log} RESULT_VARIABLE failed)
+  if(failed)
+    file(STRINGS ${log} why REGEX "^E: ")
+    message(WARNING "stewart: apt-get source sundials failed: ${why} (log: ${log}; "
+                    "scripts/setup adds the deb-src entries it needs)")
+  elseif(NOT EXISTS ${dir}/${file})
+    message(WARNING "stewart: apt-get source sundials gave no ${file} (log: ${log})")
+  endif()
+endfunction()
 
 function(stewart_build_sundials_from_source prefix_out)
   set(version 6.4.1+dfsg1)
   set(sha256 c61157f1d4be06c704bea40cb131eb63ba2dada161989071604d0a0959cdf04a)
-  set(url http://deb.debian.org/debian/pool/main/s/sundials/sundials_${version}.orig.tar.xz)
   set(deps ${CMAKE_BINARY_DIR}/_deps/sundials)
   set(prefix ${deps}/install)
   set(opt_flags "-O2 -DNDEBUG")
@@ -51,37 +73,20 @@ function(stewart_build_sundials_from_source prefix_out)
 
   if(STEWART_SUNDIALS_TARBALL)
     set(tarball ${STEWART_SUNDIALS_TARBALL})
-    file(SHA256 ${tarball} actual)
-    if(NOT actual STREQUAL sha256)
-      message(WARNING "stewart: ${tarball} is not sundials_${version}.orig.tar.xz "
-                      "(SHA-256 ${actual}, expected ${sha256})")
-      return()
-    endif()
   else()
-    set(tarball ${deps}/sundials_${version}.orig.tar.xz)
+    set(tarball ${deps}/source/sundials_${version}.orig.tar.xz)
     if(NOT EXISTS ${tarball})
-      message(STATUS "stewart: downloading ${url}")
-      # A host that cannot reach the archive gives up after 30 s of silence
-      # (and falls back), rather than holding the configure for minutes. The
-      # hash is checked here, not by EXPECTED_HASH, whose mismatch (an error
-      # page, say) is a configure error instead of a fallback.
-      file(DOWNLOAD ${url} ${tarball}.part TIMEOUT 300 INACTIVITY_TIMEOUT 30 STATUS status)
-      list(GET status 0 code)
-      if(code EQUAL 0)
-        file(SHA256 ${tarball}.part actual)
-        if(NOT actual STREQUAL sha256)
-          set(code 1)
-          set(status "1;SHA-256 ${actual}, expected ${sha256}")
-        endif()
-      endif()
-      if(NOT code EQUAL 0)
-        list(GET status 1 why)
-        file(REMOVE ${tarball}.part)
-        message(WARNING "stewart: could not download ${url} (${why})")
+      stewart_apt_get_sundials_source(${deps}/source sundials_${version}.orig.tar.xz)
+      if(NOT EXISTS ${tarball})
         return()
       endif()
-      file(RENAME ${tarball}.part ${tarball})
     endif()
+  endif()
+  file(SHA256 ${tarball} actual)
+  if(NOT actual STREQUAL sha256)
+    message(WARNING "stewart: ${tarball} is not sundials_${version}.orig.tar.xz "
+                    "(SHA-256 ${actual}, expected ${sha256})")
+    return()
   endif()
 
   message(STATUS "stewart: building CVODE ${version} at ${opt_flags} in ${deps}")
