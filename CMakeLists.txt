@@ -9,6 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+option(STEWART_BUILD_APP "Build stewart-run and the tests through it" ON)
 option(STEWART_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEWART_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(STEWART_WERROR "Treat warnings as errors" OFF)
@@ -53,7 +54,9 @@ include(cmake/sundials_from_source.cmake)  # find_package(SUNDIALS): CVODE at -O
 include(cmake/third_party.cmake)  # stewart::cvode, ::hdf5, ::zlib, ::yaml_cpp
 
 add_subdirectory(lib)
-add_subdirectory(app)
+if(STEWART_BUILD_APP)
+  add_subdirectory(app)
+endif()
 
 if(STEWART_BUILD_TESTS)
   find_package(GTest REQUIRED)
