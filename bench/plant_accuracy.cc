@@ -317,7 +317,8 @@ void Study(const std::string& name) {
 int main(int argc, char** argv) {
   std::vector<std::string> names(argv + 1, argv + argc);
   if (names.empty()) names = stewart::PaperScenarioNames();
-  std::cout << "# Plant integration accuracy (bench/plant_accuracy.cc)\n";
+  std::cout << "# Plant integration accuracy (bench/plant_accuracy.cc)\n"
+            << "CVODE: " << STEWART_CVODE_BUILD << "\n";
   for (const std::string& name : names) stewart::Study(name);
   return 0;
 }

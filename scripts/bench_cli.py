@@ -22,6 +22,13 @@ import h5py
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+def cvode_line(binary):
+    """The CVODE binary runs with, from its --version: "CVODE: SUNDIALS ... built at -O2 ..."."""
+    out = subprocess.run([binary, "--version"], capture_output=True, text=True, check=True).stdout
+    return next((line for line in out.splitlines() if line.startswith("CVODE:")),
+                "CVODE: unknown (%s --version does not say)" % binary)
+
+
 def timed_run(binary, args):
     """Runs binary with args; returns (wall s, user+sys CPU s, peak RSS MiB)."""
     t0 = time.perf_counter()
@@ -117,6 +124,7 @@ def main():
                     help="repetitions of the single-run and sweep timings (the minimum is kept)")
     a = ap.parse_args()
     out_dir = tempfile.mkdtemp(prefix="stewart-bench-")
+    print(cvode_line(a.binary) + "\n")
     print("| experiment | samples | wall s | CPU s | samples/s (CPU) | file MiB | peak RSS MiB |")
     print("|---|---|---|---|---|---|---|")
     for name in ["step", "circle", "circle-noisy"]:

@@ -19,6 +19,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_cli import cvode_line  # noqa: E402
+
 VARIANTS = [
     ("ekf", []),
     ("mh-ekf", ["--set", "estimator.kind=mh-ekf"]),
@@ -44,6 +47,7 @@ def main(argv):
     out = os.path.join(tempfile.mkdtemp(), "bench.h5")
     base = [exe, spec, "-o", out, "--force", "--quiet", "--jobs", "1",
             "--set", "runs.without-feedforward.duration=0.001"]
+    print(cvode_line(exe) + "\n")
     times = {name: [] for name, _ in VARIANTS}
     for _ in range(reps):  # interleaved: a slow minute of the host hits every variant
         for name, extra in VARIANTS:

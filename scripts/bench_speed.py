@@ -45,7 +45,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_cli import timed_run  # noqa: E402  (wall s, user+sys CPU s, peak RSS MiB)
+from bench_cli import cvode_line, timed_run  # noqa: E402  (timed_run: wall s, CPU s, RSS MiB)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -342,6 +342,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="passed to every stewart-run of the 8 s step (e.g. plant.method=adams)")
     a = ap.parse_args()
+    print(cvode_line(os.path.join(a.build, "app", "stewart-run")) + "\n")
     with tempfile.TemporaryDirectory(prefix="stewart-bench-speed-") as out_dir:
         if a.callgrind:
             callgrind(a, out_dir)
