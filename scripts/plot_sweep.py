@@ -4,7 +4,9 @@
 Usage: scripts/plot_sweep.py SWEEP.h5 KEY METRIC [METRIC ...] -o OUT.png [--logx]
 KEY is the swept dotted key (a /summary column); a list value (e.g. a pole
 pair) is plotted by its first element. One panel per metric, labelled with
-its unit from the `units` attribute of /summary.
+its unit from the `units` attribute of /summary. Failed points (status_ok
+0, e.g. a run that diverged on purpose at a sweep's far end) are drawn as
+red crosses at the top of each panel, as in scripts/plot_robustness.py.
 """
 import argparse
 
@@ -49,8 +51,23 @@ def main():
     ok = summary["status_ok"] == 1
     fig, axes = plt.subplots(len(a.metrics), 1, figsize=(6.5, 2.3 * len(a.metrics)), sharex=True,
                              squeeze=False)
+    # A sweep of several runs (e.g. the filter told and not told about its
+    # sensors) draws one line per run, as scripts/plot_robustness.py does.
+    column = "base_run" if "base_run" in summary.dtype.names else None
+    runs = ([r.decode() if isinstance(r, bytes) else str(r) for r in summary[column]]
+            if column else [""] * len(x))
+    names = list(dict.fromkeys(runs))
     for ax, metric in zip(axes[:, 0], a.metrics):
-        ax.plot(x[ok], summary[metric][ok], "o-")
+        y = summary[metric]
+        for run in names:
+            mine = np.array([r == run for r in runs]) & ok
+            ax.plot(x[mine], y[mine], "o-", label=run if len(names) > 1 else None)
+        if (~ok).any():  # a failed point is a result: a red cross at the panel's top
+            drawn = ok & np.isfinite(y)
+            top = y[drawn].max() if drawn.any() else 1.0
+            ax.plot(x[~ok], np.full((~ok).sum(), top), "rx", ms=9, label="run failed")
+        if len(names) > 1 or (~ok).any():
+            ax.legend(fontsize=8)
         ax.set_ylabel("%s (%s)" % (metric, units[metric]))
         ax.grid(alpha=0.4)
         if a.logx:
@@ -59,7 +76,7 @@ def main():
                                         units.get(a.key, "")))
     fig.suptitle("sweep %s: %d points%s" % (name if isinstance(name, str) else name.decode(),
                                            len(x), "" if ok.all() else
-                                           " (%d failed, not drawn)" % (~ok).sum()))
+                                           " (%d failed, marked ×)" % (~ok).sum()))
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(a.out)
