@@ -49,7 +49,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_cli import timed_run  # noqa: E402  (wall s, user+sys CPU s, peak RSS MiB)
+from bench_cli import cvode_line, timed_run  # noqa: E402  (timed_run: wall s, CPU s, RSS MiB)
 import doc_tables  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -352,6 +352,7 @@ def main():
     ap.add_argument("--doc", metavar="NAME",
                     help="also write the table into doc/benchmarks.md between NAME's markers")
     a = ap.parse_args()
+    print(cvode_line(os.path.join(a.build, "app", "stewart-run")) + "\n")
     with tempfile.TemporaryDirectory(prefix="stewart-bench-speed-") as out_dir:
         if a.callgrind:
             callgrind(a, out_dir)
