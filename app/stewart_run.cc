@@ -26,7 +26,7 @@
 #include "stewart/experiment/show.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/version.h"
 
 namespace {

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "stewart/model/dynamics.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/metrics.h"

@@ -1,7 +1,7 @@
 # One static library per folder of lib/stewart/, depending one way
 # (README "Architecture"; tests/layout/check_layout.py enforces it):
 #
-#   model  <-  control, estimation  <-  sim  <-  io  <-  experiment  <-  app
+#   common  <-  model  <-  control, estimation  <-  sim  <-  io  <-  experiment  <-  app
 #
 # Each third-party library stays private to one folder: SUNDIALS to sim/cvode/,
 # HDF5 and zlib to io/, yaml-cpp to experiment/spec/ (CLI11 to app/); the
@@ -14,10 +14,15 @@ function(stewart_folder_library name folder)
   target_compile_features(${name} PUBLIC cxx_std_17)
 endfunction()
 
+# common: what every folder uses, none of it physics: the status type, the
+# number formatter, the small fixed-size linear-algebra kernels; Eigen only.
+stewart_folder_library(stewart_common common)
+target_link_libraries(stewart_common PUBLIC Eigen3::Eigen)
+
 # model: frames, kinematics, dynamics, the augmented model and its
-# linearisation; Eigen only.
+# linearisation.
 stewart_folder_library(stewart_model model)
-target_link_libraries(stewart_model PUBLIC Eigen3::Eigen)
+target_link_libraries(stewart_model PUBLIC stewart_common)
 
 # control: pole placement, LQR, the controller, the reference feedforward.
 stewart_folder_library(stewart_control control)

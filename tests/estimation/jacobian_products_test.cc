@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/estimation/small_products.h"
+#include "stewart/common/small_products.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
 #include "stewart/model/kinematics.h"

@@ -1,7 +1,7 @@
-// The fixed-size Cholesky factorisation of model/small_cholesky.h at the
+// The fixed-size Cholesky factorisation of common/small_cholesky.h at the
 // filter's sizes (9, 12, 18), the NEES built on it, and the products of
-// estimation/small_products.h, against Eigen's LLT, LDLT and dense products
-// (independent implementations). tests/model/small_cholesky_test.cc checks
+// common/small_products.h, against Eigen's LLT, LDLT and dense products
+// (independent implementations). tests/common/small_cholesky_test.cc checks
 // the factor's positive-definiteness verdict against known eigenvalues.
 #include <cmath>
 #include <limits>
@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "stewart/estimation/motion_nees.h"
-#include "stewart/estimation/small_products.h"
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_products.h"
+#include "stewart/common/small_cholesky.h"
 
 namespace stewart {
 namespace {

@@ -1319,7 +1319,7 @@ TEST(SpecLoad, ReadsAFileAndNamesItInErrors) {
 }
 
 // The CSV reader names the previous time as the number it read (the shortest
-// text of that double, model/number_format.h), not in fixed six decimals.
+// text of that double, common/number_format.h), not in fixed six decimals.
 TEST(SpecLoad, ProfileTimeNotIncreasingNamesThePreviousTime) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("spec_yaml_csv_" + std::to_string(::getpid()));

@@ -4,7 +4,7 @@
 
 #include "stewart/estimation/mh_ekf.h"
 #include "stewart/estimation/quantisation_floor.h"
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_cholesky.h"
 
 namespace stewart {
 namespace {
@@ -83,7 +83,7 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
   out.nis_dof = kLegs + ekf->model().measured_point_axes();
   out.leg_innovation = update.innovation.head<kLegs>().cwiseAbs().maxCoeff();
   Matrix18d L = ekf->covariance();
-  if (!FactorCholeskyInPlace(&L)) {  // model/small_cholesky.h
+  if (!FactorCholeskyInPlace(&L)) {  // common/small_cholesky.h
     out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
   } else {
     out.motion_factor = L.topLeftCorner<state::kPlantSize, state::kPlantSize>();

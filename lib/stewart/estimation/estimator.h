@@ -11,7 +11,7 @@
 #include <string>
 
 #include "stewart/estimation/platform_filter.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 
 namespace stewart {
 
@@ -31,7 +31,7 @@ struct EstimatorUpdate {
   /// "Divergence and consistency"). NaN when the update failed.
   double leg_innovation = std::numeric_limits<double>::quiet_NaN();
   /// The lower Cholesky factor L of the motion block of covariance() after
-  /// this update (its leading 12×12, LLᵀ = P_χχ; model/small_cholesky.h),
+  /// this update (its leading 12×12, LLᵀ = P_χχ; common/small_cholesky.h),
   /// from the positive-definiteness check, for the closed loop's NEES
   /// (motion_nees.h): the ekf's is the leading block of its whole P's factor,
   /// mh-ekf's that of the most probable hypothesis (the force's whole P, or

@@ -13,7 +13,7 @@
 // The function sets those zeros exactly (it starts from Zero() and fills the
 // other blocks; tests/estimation/jacobian_products_test.cc checks it at
 // random states), so the products below are ProductByColumns's
-// (small_products.h) with the terms whose factor is a structural zero left
+// (common/small_products.h) with the terms whose factor is a structural zero left
 // out: the same sums of the same products in the same order (k ascending),
 // equal to the dense ones up to the sign of an exact zero, with about half
 // the multiply-adds.

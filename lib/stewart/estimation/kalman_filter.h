@@ -35,9 +35,9 @@
 
 #include <Eigen/Dense>
 
-#include "stewart/estimation/small_products.h"
-#include "stewart/model/small_cholesky.h"
-#include "stewart/model/status.h"
+#include "stewart/common/small_products.h"
+#include "stewart/common/small_cholesky.h"
+#include "stewart/common/status.h"
 
 namespace stewart {
 namespace internal {
@@ -284,7 +284,7 @@ class ExtendedKalmanFilter {
   //   ΦPΦᵀ = [Y Φ₁ᵀ, Y₂; Y₂ᵀ, P₂₂],  Y = Φ₁P, Y₂ = Y's last c columns
   // (P symmetric): the products of Φ₁ alone, about 45% fewer operations for
   // 6 constant states of 18. Y Φ₁ᵀ is symmetric: its lower blocks are
-  // computed and mirrored, so the result is exactly symmetric (small_products.h
+  // computed and mirrored, so the result is exactly symmetric (common/small_products.h
   // for the products). Otherwise (reduced false), the dense product.
   StateMatrix PropagateCovariance(const StateMatrix& Phi, bool reduced) const {
     if constexpr (kConstantStates > 0) {
@@ -306,7 +306,7 @@ class ExtendedKalmanFilter {
       }
     }
     // Dense: (ΦP)Φᵀ by columns and its lower triangle mirrored, exactly
-    // symmetric (small_products.h; Eigen's Φ * P * Φᵀ takes its blocked GEMM
+    // symmetric (common/small_products.h; Eigen's Φ * P * Φᵀ takes its blocked GEMM
     // from 12×12 on: ~1.6× the instructions for the 12-state motion filter).
     const StateMatrix PhiP = internal::ProductByColumns(Phi, P_);
     StateMatrix result = StateMatrix::Zero();
@@ -340,7 +340,7 @@ class ExtendedKalmanFilter {
   // has A(:, Z) = I(:, Z) for the other states Z, so that A P =
   // A(:, M) P(M, :) + [P's rows Z in rows Z] and likewise for (A P) Aᵀ. For
   // the platform (9 of 18 states) that is ~40% fewer multiply-adds, in
-  // products of inner size m, written column by column (small_products.h).
+  // products of inner size m, written column by column (common/small_products.h).
   // Otherwise, the dense products as written in Update's doc.
   static constexpr bool kHasMeasuredStates = internal::HasMeasuredStates<Model>::value;
 
@@ -441,7 +441,7 @@ class ExtendedKalmanFilter {
       }
     }
     if (asymmetry > kSymmetryTol * scale) throw invalid(" is not symmetric");
-    // The loop Cholesky (model/small_cholesky.h; Eigen::LLT's verdict)
+    // The loop Cholesky (common/small_cholesky.h; Eigen::LLT's verdict)
     // decides definiteness, and its success also proves semi-definiteness;
     // only a matrix it rejects goes to the pivoting LDLT, which admits
     // singular ones. Issue #16: mh-ekf resets its hypotheses with mixed

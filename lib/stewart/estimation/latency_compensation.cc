@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_cholesky.h"
 
 namespace stewart {
 

@@ -7,7 +7,7 @@
 
 #include "stewart/estimation/jacobian_products.h"
 #include "stewart/estimation/quantisation_floor.h"
-#include "stewart/estimation/small_products.h"
+#include "stewart/common/small_products.h"
 #include "stewart/model/linearization.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
@@ -44,7 +44,7 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   // The series applied to the three columns of ∂χ̇/∂f, A (A J) rather than
   // (A A) J (issue #16: LagSensitivity 16.1 k → 9.5 k instructions a sample of mh-ekf).
   const Motion3 J = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f
-  // Column by column (small_products.h): A * J at 12×12×3 is past Eigen's
+  // Column by column (common/small_products.h): A * J at 12×12×3 is past Eigen's
   // coefficient-based threshold and went through its blocked GEMM.
   const Motion3 AJ = internal::ProductByColumns(A, J);
   const Motion3 AAJ = internal::ProductByColumns(A, AJ);

@@ -13,7 +13,7 @@
 
 #include "stewart/estimation/estimator.h"
 #include "stewart/estimation/multiple_model.h"
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_cholesky.h"
 
 namespace stewart {
 
@@ -58,7 +58,7 @@ MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& esti
 /// factor; −∞ when S is not positive definite or anything is non-finite.
 template <int m>
 double LogGaussian(const Eigen::Matrix<double, m, 1>& nu, const Eigen::Matrix<double, m, m>& S) {
-  // The loop Cholesky of model/small_cholesky.h (Eigen::LLT's verdict, half
+  // The loop Cholesky of common/small_cholesky.h (Eigen::LLT's verdict, half
   // its instructions at m = 6; issue #16).
   Eigen::Matrix<double, m, m> L = S;
   if (!FactorCholeskyInPlace(&L) || !nu.allFinite()) {

@@ -6,7 +6,7 @@
 
 #include <limits>
 
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_cholesky.h"
 #include "stewart/model/types.h"
 
 namespace stewart {

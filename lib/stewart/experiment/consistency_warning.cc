@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart {
 namespace {

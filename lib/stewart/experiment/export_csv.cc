@@ -7,7 +7,7 @@
 
 #include "stewart/experiment/ascii_header.h"
 #include "stewart/io/hdf5_writer.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart {
 namespace {

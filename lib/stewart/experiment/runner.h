@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "stewart/experiment/spec.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/sim/metrics.h"
 
 namespace stewart {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/metrics.h"

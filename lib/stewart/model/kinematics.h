@@ -14,7 +14,7 @@
 #include <Eigen/Dense>
 
 #include "stewart/model/platform_model.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/model/types.h"
 
 namespace stewart {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {

@@ -12,7 +12,7 @@
 #include "stewart/control/controller.h"
 #include "stewart/estimation/estimator.h"
 #include "stewart/model/platform_model.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/external_load.h"

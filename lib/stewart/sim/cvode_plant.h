@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "stewart/model/platform_model.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/external_load.h"

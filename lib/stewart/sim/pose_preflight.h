@@ -10,7 +10,7 @@
 
 #include <optional>
 
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/scenario.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "stewart/model/kinematics.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/sim/validity_monitor.h"
 
 namespace stewart {

@@ -20,7 +20,7 @@
 #include <limits>
 
 #include "stewart/model/platform_model.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/sim/external_load.h"
 #include "stewart/sim/sample.h"
 #include "stewart/sim/scenario.h"

@@ -7,8 +7,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "stewart/model/kinematics.h"
-#include "stewart/model/number_format.h"
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/number_format.h"
+#include "stewart/common/small_cholesky.h"
 
 namespace stewart {
 namespace {

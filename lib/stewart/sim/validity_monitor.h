@@ -9,7 +9,7 @@
 #pragma once
 
 #include "stewart/model/platform_model.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/scenario.h"
 

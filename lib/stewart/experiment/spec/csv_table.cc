@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart {
 namespace {

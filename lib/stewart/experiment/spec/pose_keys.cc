@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "stewart/model/kinematics.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/pose_preflight.h"
 

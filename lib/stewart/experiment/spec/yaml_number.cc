@@ -5,7 +5,7 @@
 #include <limits>
 #include <string_view>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart::spec_detail {
 namespace {

@@ -18,7 +18,7 @@
 
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/sim/cvode/fixed_size_vector.h"
 #include "stewart/sim/cvode/newton_solver.h"
 #include "stewart/sim/cvode/sundials_handles.h"

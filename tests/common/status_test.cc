@@ -1,6 +1,6 @@
 // The stop reasons' names (stored in traces as status_quantity, printed on
 // stderr: they must not change) and the one-line message.
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 
 #include <sstream>
 #include <string>

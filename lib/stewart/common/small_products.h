@@ -1,12 +1,8 @@
 // Matrix products at the filter's fixed sizes (9–18), written so that the
 // compiler keeps them in registers: Eigen's blocked GEMM kernel packs its
 // operands and its coefficient-based lazyProduct does not unroll past ~9
-// terms, both costing well above their multiply-adds here. Measured
-// (callgrind, -O3, SSE2; instructions per call): 12×18 · 18×18 by columns
-// 7.5 k against 10.6 k (lazyProduct or GEMM); 18×9 · 9×9 2.4 k against
-// 3.3 k; the lower triangle of 18×9 · (18×9)ᵀ by 6×6 blocks 4.3 k against
-// 6.6 k (lazyProduct, full) and 9.3 k (GEMM); of 12×18 · (12×18)ᵀ 4.1 k
-// against 7.0 k.
+// terms, both costing well above their multiply-adds here (doc/benchmarks.md
+// "The small linear-algebra kernels").
 #pragma once
 
 #include <Eigen/Core>
@@ -61,7 +57,7 @@ void AddLowerProduct(const Eigen::Matrix<double, r, c>& U, const Eigen::Matrix<d
 /// Copies the strict lower triangle of *M onto its upper one: *M becomes
 /// exactly symmetric. By Eigen's selfAdjointView: the hand-written loop
 /// m[j + n i] = m[i + n j] is miscompiled by GCC 12.2 at -O1 for n = 4 and
-/// 8 (the copy dropped; tests/estimation/small_matrix_test.cc caught it).
+/// 8 (the copy dropped; tests/estimation/small_matrix_test.cc checks it).
 template <int n>
 void MirrorLower(Eigen::Matrix<double, n, n>* M) {
   const Eigen::Matrix<double, n, n> symmetric = M->template selfadjointView<Eigen::Lower>();

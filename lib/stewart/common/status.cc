@@ -1,6 +1,6 @@
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart {
 

@@ -1,6 +1,6 @@
-// The loop Cholesky of model/small_cholesky.h against Eigen::LLT (its
+// The loop Cholesky of common/small_cholesky.h against Eigen::LLT (its
 // factor) and against matrices of known eigenvalues (its decision).
-#include "stewart/model/small_cholesky.h"
+#include "stewart/common/small_cholesky.h"
 
 #include <cmath>
 #include <limits>

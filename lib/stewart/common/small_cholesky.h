@@ -2,11 +2,10 @@
 // written out as loops, and the quadratic form eᵀA⁻¹e from its factor: the
 // filter's S = HP⁻Hᵀ + R (9×9), the estimator's positive-definiteness check
 // of P (18×18), the motion NEES (12×12) and the validity monitor's
-// conditioning certificate (6×6). In model/, the lowest folder, so that
-// estimation/ and sim/ both use it. Eigen's LLT works on
-// dynamic-size blocks, computes the L1 norm and solves through its general
-// triangular kernels: about twice the instructions at these sizes
-// (callgrind).
+// conditioning certificate (6×6). In common/, below every folder that uses
+// it. Eigen's LLT works on dynamic-size blocks, computes the L1 norm and
+// solves through its general triangular kernels: at these sizes it costs
+// about twice as much (doc/benchmarks.md "The small linear-algebra kernels").
 #pragma once
 
 #include <cmath>
@@ -45,15 +44,11 @@ bool FactorCholeskyColumns(Eigen::Matrix<double, n, n>& L) {
 /// Left-looking, column by column: column k of L is
 /// (A(k:n, k) − Σ_{j<k} L(k:n, j) L(k, j)) / L(k, k), j ascending, each
 /// term an operation on the column's rows k … n − 1 as a segment whose
-/// length is known at compile time (one instantiation a column). Issue #16
-/// (callgrind, instructions a factorisation): whole fixed-size columns,
-/// rows above k computed and discarded, 6.2 k at n = 18 and 2.1 k at 12;
-/// run-time-length segments 6.9 k and 2.8 k; Eigen's LLT 9.8 k at 18; these
-/// tails 3.2 k at 18 (the ekf's check of P⁺, 25.3 M over 8001 samples of
-/// the 8 s step; at 12 they are inlined). Each element of L takes the
-/// same operations in the same order in all three, so the factor is the
-/// same bit for bit. Returns false, *A then partially overwritten, when a
-/// pivot is not > 0 (A not positive definite, or NaN): the verdict of
+/// length is known at compile time (one instantiation a column). Rows
+/// above k are never touched, which makes it cheaper than Eigen's LLT at
+/// these sizes (doc/benchmarks.md "The small linear-algebra kernels").
+/// Returns false, *A then partially overwritten, when a pivot is not > 0
+/// (A not positive definite, or NaN): the verdict of
 /// Eigen::LLT's info() for finite A.
 template <int n>
 bool FactorCholeskyInPlace(Eigen::Matrix<double, n, n>* A) {

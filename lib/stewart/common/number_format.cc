@@ -1,4 +1,4 @@
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 #include <algorithm>
 #include <charconv>
