@@ -1,7 +1,7 @@
 // stewart-run: runs YAML experiment specs of the Stewart platform and writes
-// HDF5 traces. Thin: parse, validate, delegate, map outcomes to exit codes
-// (0 success; 2 bad input; 3 numerical failure; 1 anything else;
-// 130/143 interrupted by SIGINT/SIGTERM).
+// HDF5 traces. Thin: parse, validate, delegate; the exit codes are
+// common/user_error.h's (0 success; 2 bad input; 3 numerical failure; 1
+// anything else; 130/143 interrupted by SIGINT/SIGTERM).
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +18,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "stewart/common/status.h"
+#include "stewart/common/user_error.h"
 #include "stewart/experiment/analysis_report.h"
 #include "stewart/experiment/consistency_warning.h"
 #include "stewart/experiment/export_csv.h"
@@ -26,12 +28,13 @@
 #include "stewart/experiment/show.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
-#include "stewart/common/status.h"
 #include "stewart/version.h"
 
 namespace {
 
-enum ExitCode { kOk = 0, kOther = 1, kBadInput = 2, kNumerical = 3 };
+using stewart::kExitBadInput;
+using stewart::kExitNumerical;
+using stewart::kExitOk;
 
 std::atomic<bool> g_cancel{false};
 std::atomic<int> g_signal{0};
@@ -81,14 +84,14 @@ struct RunArguments {
   bool resume = false;
 };
 
-// `--jobs`: a positive integer. Throws std::invalid_argument otherwise.
+// `--jobs`: a positive integer. Throws UserError otherwise.
 int ParseJobs(const std::string& text) {
   if (text.empty()) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int jobs = 0;
   const bool digits = !text.empty() && text.size() <= 6 &&
                       std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (digits) jobs = std::stoi(text);
-  if (jobs < 1) throw std::invalid_argument("--jobs must be a positive integer, got '" + text + "'");
+  if (jobs < 1) throw stewart::UserError("--jobs must be a positive integer, got '" + text + "'");
   return jobs;
 }
 
@@ -113,15 +116,9 @@ void WarnOfStaleResumeFolder(const std::string& output, bool resume) {
 // with the failed runs' traces kept up to the failure and marked "failed",
 // and the exit code is 3 if any run failed; the closing line says how many.
 int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunArguments args) {
+  const int jobs = ParseJobs(args.jobs);
   std::optional<stewart::Shard> shard;
-  int jobs = 1;
-  try {
-    jobs = ParseJobs(args.jobs);
-    if (!args.shard.empty()) shard = stewart::ParseShard(args.shard);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return kBadInput;
-  }
+  if (!args.shard.empty()) shard = stewart::ParseShard(args.shard);
   const stewart::ExperimentSpec spec = stewart::LoadExperimentSpec(spec_path, sets);
   if (args.output.empty()) {
     args.output = DefaultOutput(spec);
@@ -166,7 +163,7 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
     }
     std::cout << "\n";
   }
-  return failed > 0 ? kNumerical : kOk;
+  return failed > 0 ? kExitNumerical : kExitOk;
 }
 
 int Merge(const std::string& output, const std::vector<std::string>& shards, bool force) {
@@ -174,7 +171,7 @@ int Merge(const std::string& output, const std::vector<std::string>& shards, boo
   if (outcome.interrupted) return 128 + g_signal.load();
   std::cout << "wrote " << output << " (" << Count(outcome.points, "point") << " from "
             << Count(shards.size(), "shard") << ")\n";
-  return kOk;
+  return kExitOk;
 }
 
 // `quiet`: nothing on stdout and no warnings, only errors (and the file).
@@ -220,7 +217,7 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
     file.Commit();
     if (!quiet) std::cout << "wrote " << output << "\n";
   }
-  return kOk;
+  return kExitOk;
 }
 
 }  // namespace
@@ -232,7 +229,7 @@ int PrintKeys() {
     std::cout << "| `" << k.key << "` | `" << k.default_value << "` | " << k.unit << " | "
               << k.meaning << " |\n";
   }
-  return kOk;
+  return kExitOk;
 }
 
 namespace {
@@ -249,43 +246,37 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: on stdout
     std::cerr << "stewart-run: " << e.what() << " (see --help)\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   if (const std::vector<std::string> extra = app.remaining(); !extra.empty()) {
     std::cerr << "stewart-run: unexpected argument" << (extra.size() == 1 ? "" : "s") << ":";
     for (const std::string& a : extra) std::cerr << " " << a;
     std::cerr << " (see --help)\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   return std::nullopt;
 }
 
-// Runs `body`, turning an exception into one line on stderr and its exit
-// code (`spec_path` names the spec in the messages that need it).
+// Runs `body`, turning an exception into one line on stderr and the exit
+// code of stewart::ExitCodeFor. An InvalidParameter names a field of the
+// spec, not the spec: its line is prefixed by `spec_path`.
 template <typename F>
 int WithExitCodes(const std::string& spec_path, F&& body) {
   try {
     return body();
-  } catch (const stewart::SpecError& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const stewart::OutputError& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    // The trace file is closed and its temporary removed by now. After a
-    // failed write (a full disk) HDF5 1.10.8 crashes in its own exit-time
-    // clean-up (H5F__close_cb); skip it so the exit code stays 2.
-    std::cout.flush();
-    std::cerr.flush();
-    std::_Exit(kBadInput);
-  } catch (const stewart::MergeError& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const stewart::InvalidParameter& e) {
-    std::cerr << "stewart-run: " << spec_path << ": " << e.what() << "\n";
-    return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return kOther;
+    const bool names_a_field = dynamic_cast<const stewart::InvalidParameter*>(&e) != nullptr;
+    std::cerr << "stewart-run: " << (names_a_field ? spec_path + ": " : "") << e.what() << "\n";
+    const int code = stewart::ExitCodeFor(e);
+    if (dynamic_cast<const stewart::OutputError*>(&e) != nullptr) {
+      // The trace file is closed and its temporary removed by now. After a
+      // failed write (a full disk) HDF5 1.10.8 crashes in its own exit-time
+      // clean-up (H5F__close_cb); skip it so that the exit code stays.
+      std::cout.flush();
+      std::cerr.flush();
+      std::_Exit(code);
+    }
+    return code;
   }
 }
 
@@ -322,7 +313,7 @@ int ShowMain(int argc, char** argv) {
     PrintWarnings(spec);
     std::cout << stewart::FormatShow(spec, output.empty() ? DefaultOutput(spec) : output, !diff);
     if (diff) std::cout << stewart::FormatKeyDiffs(spec);
-    return static_cast<int>(kOk);
+    return static_cast<int>(kExitOk);
   });
 }
 
@@ -338,14 +329,9 @@ int ExportMain(int argc, char** argv) {
   app.add_flag("--force", force, "replace existing CSV files (default: refuse, writing none)");
   if (const std::optional<int> done = Parse(app, argc, argv)) return *done;
   return WithExitCodes("", [&] {
-    try {
-      const std::vector<std::string> files = stewart::ExportCsv(trace, run, dir, force);
-      std::cout << "wrote " << Count(files.size(), "CSV file") << " to " << dir << "\n";
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "stewart-run: " << e.what() << "\n";
-      return static_cast<int>(kBadInput);
-    }
-    return static_cast<int>(kOk);
+    const std::vector<std::string> files = stewart::ExportCsv(trace, run, dir, force);
+    std::cout << "wrote " << Count(files.size(), "CSV file") << " to " << dir << "\n";
+    return static_cast<int>(kExitOk);
   });
 }
 
@@ -372,7 +358,7 @@ int main(int argc, char** argv) {
     if (const std::string command = MistypedCommand(argv[1]); !command.empty()) {
       std::cerr << "stewart-run: '" << argv[1] << "' is neither a spec file nor a command; did you "
                 << "mean '" << command << "'? (see --help)\n";
-      return kBadInput;
+      return kExitBadInput;
     }
   }
   const bool analyze = argc > 1 && std::string(argv[1]) == "analyze";

@@ -1,5 +1,5 @@
 # One static library per folder of lib/stewart/, depending one way
-# (README "Architecture"; tests/layout/check_layout.py enforces it):
+# (doc/architecture.md; tests/layout/check_layout.py enforces it):
 #
 #   common  <-  model  <-  control, estimation  <-  sim  <-  io  <-  experiment  <-  app
 #
@@ -15,7 +15,8 @@ function(stewart_folder_library name folder)
 endfunction()
 
 # common: what every folder uses, none of it physics: the status type, the
-# number formatter, the small fixed-size linear-algebra kernels; Eigen only.
+# number formatter, the user-error base and the exit codes, the small
+# fixed-size linear-algebra kernels; Eigen only.
 stewart_folder_library(stewart_common common)
 target_link_libraries(stewart_common PUBLIC Eigen3::Eigen)
 

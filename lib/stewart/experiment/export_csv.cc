@@ -5,9 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "stewart/common/number_format.h"
 #include "stewart/experiment/ascii_header.h"
 #include "stewart/io/hdf5_writer.h"
-#include "stewart/common/number_format.h"
 
 namespace stewart {
 namespace {
@@ -169,8 +169,8 @@ std::vector<std::string> ExportCsv(const std::string& trace_path, const std::str
     if (std::find(runs.begin(), runs.end(), run) == runs.end()) {
       std::string known;
       for (const std::string& r : runs) known += (known.empty() ? "'" : ", '") + r + "'";
-      throw std::invalid_argument("--run: no run '" + run + "' in '" + trace_path + "' (runs: " +
-                                  known + ")");
+      throw UserError("--run: no run '" + run + "' in '" + trace_path + "' (runs: " + known +
+                      ")");
     }
     runs = {run};
   }

@@ -19,8 +19,8 @@ namespace stewart {
 /// every scalar of its `metrics` group. Returns the paths written. Unless
 /// `overwrite`, refuses (OutputError, before writing anything) when one of
 /// the files exists. Throws OutputError (io/hdf5_writer.h) when the trace
-/// cannot be read or a file cannot be written, std::invalid_argument for an
-/// unknown run.
+/// cannot be read or a file cannot be written, UserError for an unknown
+/// run.
 std::vector<std::string> ExportCsv(const std::string& trace_path, const std::string& run,
                                    const std::string& dir, bool overwrite = false);
 

@@ -5,19 +5,20 @@
 
 #include <atomic>
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "stewart/common/user_error.h"
 
 namespace stewart {
 
 /// Shard files that do not fit together: not shard files, from different
 /// experiments (root `spec_name`, `spec_hash` or `version` differ), or points
 /// missing or held by more than one shard. One line naming the files or the
-/// points (the first few of them).
-class MergeError : public std::runtime_error {
+/// points (the first few of them). A UserError (common/user_error.h).
+class MergeError : public UserError {
  public:
-  using std::runtime_error::runtime_error;
+  using UserError::UserError;
 };
 
 /// What MergeShards did.

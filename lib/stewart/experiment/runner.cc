@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "stewart/common/user_error.h"
 #include "stewart/experiment/output_size.h"
 #include "stewart/experiment/runner_pool.h"
 #include "stewart/experiment/runner_progress.h"
@@ -23,8 +24,8 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
   using runner::Scheduler;
   const Shard shard = options.shard.value_or(Shard{});
   if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
-    throw std::invalid_argument("shard " + std::to_string(shard.index) + "/" +
-                                std::to_string(shard.count) + ": expected I/N with 0 <= I < N");
+    throw UserError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                    ": expected I/N with 0 <= I < N");
   }
   std::vector<const RunSpec*> runs;
   std::vector<std::size_t> positions;

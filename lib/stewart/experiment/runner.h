@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/experiment/spec.h"
 #include "stewart/common/status.h"
+#include "stewart/experiment/spec.h"
 #include "stewart/sim/metrics.h"
 
 namespace stewart {
@@ -28,8 +28,8 @@ struct Shard {
   int count = 1;
 };
 
-/// Parses "I/N" (decimal integers, 0 ≤ I < N). Throws std::invalid_argument
-/// with a one-line message naming the text otherwise.
+/// Parses "I/N" (decimal integers, 0 ≤ I < N). Throws UserError
+/// (common/user_error.h) with a one-line message naming the text otherwise.
 Shard ParseShard(const std::string& text);
 
 /// True if run `position` of `spec.runs` belongs to `shard`.
@@ -137,7 +137,7 @@ struct ExperimentOutcome {
 /// system (experiment/output_size.h).
 ///
 /// Throws OutputError (io/hdf5_writer.h) before any simulation when the
-/// output cannot be written or may not fit, std::invalid_argument for a bad
+/// output cannot be written or may not fit, UserError for a bad
 /// shard; an exception from a run (e.g. a write failure) stops the others,
 /// removes the file and is rethrown.
 ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions& options,

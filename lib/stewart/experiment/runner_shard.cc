@@ -2,8 +2,9 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <stdexcept>
 #include <string>
+
+#include "stewart/common/user_error.h"
 
 namespace stewart {
 namespace {
@@ -44,8 +45,7 @@ Shard ParseShard(const std::string& text) {
   if (slash == std::string::npos || !ParseCount(text.substr(0, slash), &shard.index) ||
       !ParseCount(text.substr(slash + 1), &shard.count) || shard.count < 1 ||
       shard.index >= shard.count) {
-    throw std::invalid_argument("--shard: expected I/N with 0 <= I < N (e.g. 0/4), got '" + text +
-                                "'");
+    throw UserError("--shard: expected I/N with 0 <= I < N (e.g. 0/4), got '" + text + "'");
   }
   return shard;
 }

@@ -6,18 +6,19 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "stewart/common/user_error.h"
 #include "stewart/sim/scenario.h"
 
 namespace stewart {
 
 /// Bad input in a spec file or a --set override: one line naming the file,
-/// the line and column (1-based; 0 when unknown) and the dotted key.
-class SpecError : public std::runtime_error {
+/// the line and column (1-based; 0 when unknown) and the dotted key. A
+/// UserError (common/user_error.h).
+class SpecError : public UserError {
  public:
   SpecError(std::string file, int line, int column, std::string key, const std::string& message);
   const std::string& file() const { return file_; }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stewart/common/user_error.h"
 #include "stewart/model/types.h"
 
 namespace stewart {
@@ -29,17 +30,6 @@ struct PlatformParameters {
   /// plate, is accepted), negative gravity, coincident joints, or a home pose
   /// where B(q) is singular or badly conditioned.
   void Validate() const;
-};
-
-/// Bad user input: carries the field name, what was expected and what was given.
-class InvalidParameter : public std::invalid_argument {
- public:
-  InvalidParameter(std::string field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
 };
 
 /// Immutable model: joint positions, mass, inertia, gravity and the home pose.

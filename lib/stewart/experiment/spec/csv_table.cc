@@ -43,7 +43,7 @@ std::vector<Field> SplitLine(const std::string& line) {
 
 CsvError::CsvError(std::string file, int line, int column, std::string column_name,
                    const std::string& message)
-    : std::runtime_error(Location(file, line, column) +
+    : UserError(Location(file, line, column) +
                          (column_name.empty() ? "" : "column " + column_name + ": ") + message),
       file_(std::move(file)),
       line_(line),

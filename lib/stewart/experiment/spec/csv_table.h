@@ -4,15 +4,17 @@
 // exactly, the first column strictly increasing.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "stewart/common/user_error.h"
 
 namespace stewart {
 
 /// Bad CSV input: the file, the line and column (1-based; 0 when unknown)
 /// and the column's name from the header (empty when it is not one column's).
-class CsvError : public std::runtime_error {
+/// A UserError (common/user_error.h).
+class CsvError : public UserError {
  public:
   CsvError(std::string file, int line, int column, std::string column_name,
            const std::string& message);

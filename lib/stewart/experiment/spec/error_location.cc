@@ -32,7 +32,7 @@ std::string FormatSpecError(const std::string& file, int line, int column, const
 
 SpecError::SpecError(std::string file, int line, int column, std::string key,
                      const std::string& message)
-    : std::runtime_error(FormatSpecError(file, line, column, key, message)),
+    : UserError(FormatSpecError(file, line, column, key, message)),
       file_(std::move(file)),
       line_(line),
       column_(column),
