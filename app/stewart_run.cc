@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <filesystem>
 #include <atomic>
 #include <csignal>
@@ -27,6 +26,7 @@
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/show.h"
 #include "stewart/experiment/spec.h"
+#include "stewart/io/analysis_writer.h"
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/version.h"
 
@@ -188,33 +188,9 @@ int Analyze(const std::string& spec_path, const std::vector<std::string>& sets,
     }
   }
   if (!output.empty()) {
-    stewart::TraceFile file(output, force, spec.name, VersionLine());
-    for (std::size_t i = 0; i < reports.size(); ++i) {
-      const stewart::AnalysisReport& r = reports[i];
-      const std::string g = "/" + spec.runs[i].name + "/analysis/";
-      Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic> indices(1, 6), ranks(3, 6);
-      Eigen::MatrixXd eig(r.closed_loop_eigenvalues.size(), 2);  // 12, or 18 with integral action
-      // Counts are int64: the rank a scalar, the indices and the ranks
-      // added (rows H, HA, HA²) matrices with named columns.
-      for (int k = 0; k < 6; ++k) indices(0, k) = r.controllability.indices[k];
-      for (int c = 0; c < 6; ++c) {
-        for (int k = 0; k < 3; ++k) ranks(k, c) = r.observability[c].rank_added[k];
-      }
-      for (Eigen::Index k = 0; k < eig.rows(); ++k) {
-        eig(k, 0) = r.closed_loop_eigenvalues(k).real();
-        eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
-      }
-      file.WriteInteger(g + "controllability_rank", r.controllability.rank, "1");
-      file.WriteIntegerMatrix(g + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
-      file.WriteMatrix(g + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
-                       "real, imaginary");
-      file.WriteIntegerMatrix(g + "observability_rank_added", ranks, "1",
-                       "r observed f = 0, r observed f ≠ 0, r unobserved f = 0, "
-                       "r unobserved f ≠ 0, only r_x observed f = 0, only r_x observed f ≠ 0");
-      file.WriteString(g + "table1", stewart::FormatTable1(r.observability));
-      stewart::StoreLinearModel(file, g, r);  // A, D, K, P, K_integral, closed_loop_A, directions
-    }
-    file.Commit();
+    std::vector<std::string> names;
+    for (const stewart::RunSpec& run : spec.runs) names.push_back(run.name);
+    stewart::WriteAnalysisFile(output, force, spec.name, VersionLine(), names, reports);
     if (!quiet) std::cout << "wrote " << output << "\n";
   }
   return kExitOk;

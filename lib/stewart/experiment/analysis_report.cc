@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "stewart/control/controller.h"
+#include "stewart/io/analysis_writer.h"
 #include "stewart/model/linearization.h"
-#include "stewart/io/hdf5_writer.h"
 
 namespace stewart {
 namespace {
@@ -22,11 +22,6 @@ void FormatMatrix(std::ostringstream& os, const Eigen::MatrixXd& m) {
     }
     os << "\n";
   }
-}
-
-// The LQI design of an integral-action report with kind lqr, else null.
-const LqrDesignOf<18>* LqiOf(const AnalysisReport& r) {
-  return r.integral && r.integral->lqi ? &*r.integral->lqi : nullptr;
 }
 
 }  // namespace
@@ -60,25 +55,6 @@ AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
   return report;
 }
 
-std::string CaseName(const ObservabilityCase& c) {
-  std::string name;
-  switch (c.observation) {
-    case PointObservation::kObserved:
-      name = "observed";
-      break;
-    case PointObservation::kUnobserved:
-      name = "unobserved";
-      break;
-    case PointObservation::kOnlyX:
-      name = "only_rx";
-      break;
-    case PointObservation::kAxes:
-      name = "spec_axes";
-      break;
-  }
-  return name + (c.with_force ? "_f" : "_f0");
-}
-
 std::string FormatAnalysis(const AnalysisReport& r) {
   std::ostringstream os;
   char buf[128];
@@ -86,7 +62,7 @@ std::string FormatAnalysis(const AnalysisReport& r) {
      << ", the one the controller and the filter are built on\n\n";
   os << "Controllability at home (u = u0): rank " << r.controllability.rank << " of 12, indices";
   for (int mu : r.controllability.indices) os << " " << mu;
-  const LqrDesignOf<18>* lqi = LqiOf(r);
+  const LqrDesignOf<18>* lqi = r.lqi();
   const bool lqr = r.lqr || lqi != nullptr;
   os << "\n\nGain K (6x12; columns t, theta, tdot, omega; "
      << (lqi ? "LQI" : lqr ? "LQR" : "pole placement") << "):\n";
@@ -137,60 +113,6 @@ std::string FormatAnalysis(const AnalysisReport& r) {
     }
   }
   return os.str();
-}
-
-void StoreLinearModel(TraceFile& file, const std::string& group, const AnalysisReport& r) {
-  // Columns of A, K and P are the 12 plant states; those of D are the legs.
-  const char* kStateColumns = "x, y, z, θx, θy, θz, ẋ, ẏ, ż, ωx, ωy, ωz";
-  file.WriteMatrix(group + "A", r.linear_model.A,
-                   "SI: entry (i, j) in (unit of d chi_i/dt)/(unit of chi_j); chi = t (m), theta "
-                   "(rad), tdot (m/s), omega (rad/s)",
-                   kStateColumns);
-  file.WriteMatrix(group + "D", r.linear_model.D,
-                   "SI: 1/kg (tdot rows: m/s^2 per N), 1/(kg m) (omega rows: rad/s^2 per N), 0 "
-                   "elsewhere",
-                   "u1, u2, u3, u4, u5, u6");
-  file.WriteMatrix(group + "K", r.K,
-                   "N/m, N/m, N/m, N/rad, N/rad, N/rad, N s/m, N s/m, N s/m, N s/rad, N s/rad, "
-                   "N s/rad",
-                   kStateColumns);
-  // With integral action the closed loop's states are χ and ξ (m s, rad s).
-  const std::string loop_columns =
-      std::string(kStateColumns) + (r.integral ? ", ξx, ξy, ξz, ξθx, ξθy, ξθz" : "");
-  const LqrDesignOf<18>* lqi = LqiOf(r);
-  if (r.lqr || lqi) {
-    file.WriteMatrix(group + "P", lqi != nullptr ? Eigen::MatrixXd(lqi->P) : Eigen::MatrixXd(r.lqr->P),
-                     "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",
-                     loop_columns);
-  }
-  if (r.integral) {
-    file.WriteMatrix(group + "K_integral", r.integral->K_integral,
-                     "N/(m s), N/(m s), N/(m s), N/(rad s), N/(rad s), N/(rad s)",
-                     "ξx, ξy, ξz, ξθx, ξθy, ξθz");
-  }
-  file.WriteMatrix(group + "closed_loop_A", r.closed_loop_A,
-                   "SI: entry (i, j) in (unit of dz_i/dt)/(unit of z_j); z = t (m), theta (rad), "
-                   "tdot (m/s), omega (rad/s)" +
-                       std::string(r.integral ? ", xi (m s, rad s)" : ""),
-                   loop_columns);
-  std::vector<ObservabilityCase> cases = r.observability;
-  cases.insert(cases.end(), r.spec_axes.begin(), r.spec_axes.end());
-  for (const ObservabilityCase& c : r.spec_axes) {
-    Eigen::Matrix<std::int64_t, 1, 4> ranks;  // counts: stored as int64
-    ranks << c.rank_added[0], c.rank_added[1], c.rank_added[2], c.total_rank;
-    file.WriteIntegerMatrix(group + "observability_ranks/" + CaseName(c), ranks,
-                     "1 (rank added by H, HA, HA², and the total, of 18)", "H, HA, HA2, total");
-  }
-  for (const ObservabilityCase& c : cases) {
-    std::string columns;  // one unobservable direction per column
-    for (Eigen::Index j = 0; j < c.unobservable_directions.cols(); ++j) {
-      columns += (j > 0 ? ", d" : "d") + std::to_string(j + 1);
-    }
-    file.WriteMatrix(group + "unobservable_directions/" + CaseName(c), c.unobservable_directions,
-                     "1 (orthonormal columns; rows x, y, z, thx, thy, thz, vx, vy, vz, wx, wy, "
-                     "wz, fx, fy, fz, rx, ry, rz)",
-                     columns);
-  }
 }
 
 }  // namespace stewart
