@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
+#include "stewart/estimation/mh_ekf_filters.h"
 
 namespace stewart {
 namespace {
@@ -251,14 +252,14 @@ TEST(KalmanFilterConstruction, RejectsInvalidCovariances) {
                std::invalid_argument);
 }
 
-TEST(KalmanFilterRestart, SymmetrisesWithoutTheDefinitenessCheck) {
+TEST(HypothesisFilterRestart, SymmetrisesWithoutTheDefinitenessCheck) {
   // Restart (mh-ekf's re-seeding, whose moments are positive semi-definite
-  // by construction) takes x and (P + Pᵀ)/2 as they are: an exactly
-  // symmetric P bit for bit, an asymmetric one averaged; it rejects
-  // non-finite values, and leaves definiteness to the checks after each
-  // update.
+  // by construction; estimation/mh_ekf_filters.h) takes x and (P + Pᵀ)/2
+  // as they are: an exactly symmetric P bit for bit, an asymmetric one
+  // averaged; it rejects non-finite values, and leaves definiteness to the
+  // checks after each update.
   const Problem p = MakeProblem(11);
-  LinearEkf ekf(p.model, p.x0, p.P0, p.Q, p.R);
+  HypothesisFilter<LinearModel> ekf(p.model, p.x0, p.P0, p.Q, p.R);
   const Vector4 x(0.1, -0.2, 0.3, 0.4);
   Matrix4 P = 2.0 * p.P0;
   ekf.Restart(x, P);

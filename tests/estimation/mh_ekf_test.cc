@@ -189,7 +189,7 @@ TEST(MhEkf, SharedNoForcePredictionIsTheFullOneBitForBit) {
     MotionFilterModel h0(model, substeps);
     h0.set_shared_prediction(shared);
     PlatformFilterModel full(model, substeps);
-    PlatformFilterModel h1(model, substeps);
+    ForceFilterModel h1{PlatformFilterModel(model, substeps)};
     h1.set_shared_prediction(shared);
     for (int k = 0; k < 50; ++k) {
       Vector18d x = Vector18d::Zero();

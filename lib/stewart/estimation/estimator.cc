@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include "stewart/estimation/mh_ekf.h"
-#include "stewart/estimation/quantisation_floor.h"
 #include "stewart/common/small_cholesky.h"
+#include "stewart/estimation/mh_ekf.h"
 
 namespace stewart {
 namespace {
@@ -33,17 +32,11 @@ bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_boun
   return changed;
 }
 
-void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound,
-                          PlatformEkf* ekf) {
-  const Matrix18d& P = ekf->covariance();
+bool ExceedsPointBound(const std::array<bool, 3>& point_axes, double std_bound,
+                       const Matrix18d& P) {
   const double bound = std_bound * std_bound;
-  if (!AboveBound(point_axes, bound, P, 0) && !AboveBound(point_axes, bound, P, 1) &&
-      !AboveBound(point_axes, bound, P, 2)) {
-    return;  // nothing to bound: no copy of P
-  }
-  Matrix18d P_bounded = P;
-  BoundUnmeasuredPoint(point_axes, std_bound, &P_bounded);
-  ekf->set_covariance(P_bounded);
+  return AboveBound(point_axes, bound, P, 0) || AboveBound(point_axes, bound, P, 1) ||
+         AboveBound(point_axes, bound, P, 2);
 }
 
 EkfEstimator::EkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
@@ -69,20 +62,18 @@ Status EkfEstimator::Predict(const Vector6d& u, double dt) {
   return {};
 }
 
-EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
-                                           PlatformEkf::UpdateResult* result, double leg_floor) {
+EstimatorUpdate EkfEstimator::UpdateOutcome(const Status& status, double nis,
+                                            const Vector9d& innovation, int measured_point_axes,
+                                            const Matrix18d& P) {
   EstimatorUpdate out;
-  const auto update = ekf->Update(FilterInput(y, ekf->model().point_axes()));
-  if (result != nullptr) *result = update;
-  if (!update.status.ok()) {
-    out.status = update.status;
+  if (!status.ok()) {
+    out.status = status;
     return out;
   }
-  FloorFilterLegVariance(ekf->model().platform(), leg_floor, ekf);
-  out.nis = update.nis;
-  out.nis_dof = kLegs + ekf->model().measured_point_axes();
-  out.leg_innovation = update.innovation.head<kLegs>().cwiseAbs().maxCoeff();
-  Matrix18d L = ekf->covariance();
+  out.nis = nis;
+  out.nis_dof = kLegs + measured_point_axes;
+  out.leg_innovation = innovation.head<kLegs>().cwiseAbs().maxCoeff();
+  Matrix18d L = P;
   if (!FactorCholeskyInPlace(&L)) {  // common/small_cholesky.h
     out.status = {StopReason::kFilter, 0, "the filter covariance lost positive definiteness"};
   } else {
@@ -91,7 +82,11 @@ EstimatorUpdate EkfEstimator::UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
   return out;
 }
 
-EstimatorUpdate EkfEstimator::Update(const Vector9d& y) { return UpdateFilter(&ekf_, y); }
+EstimatorUpdate EkfEstimator::Update(const Vector9d& y) {
+  const auto update = ekf_.Update(FilterInput(y, ekf_.model().point_axes()));
+  return UpdateOutcome(update.status, update.nis, update.innovation,
+                       ekf_.model().measured_point_axes(), ekf_.covariance());
+}
 
 std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
                                          const EstimatorOptions& estimator,

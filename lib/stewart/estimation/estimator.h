@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "stewart/estimation/platform_filter.h"
 #include "stewart/common/status.h"
+#include "stewart/estimation/platform_filter.h"
 
 namespace stewart {
 
@@ -89,10 +89,20 @@ std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
 /// positive, which keeps P symmetric positive semi-definite and the
 /// correlations unchanged. Returns true if P changed.
 bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P);
-/// The same on the filter's covariance, replaced (set_covariance) only when
-/// it changes: no copy of P in the common case of nothing to bound.
-void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound,
-                          PlatformEkf* ekf);
+/// Whether BoundUnmeasuredPoint would change P: an unmeasured point
+/// coordinate's variance is above σ² (a NaN one is not).
+bool ExceedsPointBound(const std::array<bool, 3>& point_axes, double std_bound,
+                       const Matrix18d& P);
+/// The same on a platform filter's covariance (the paper's EKF or a
+/// hypothesis of mh-ekf), replaced (set_covariance) only when it changes: no
+/// copy of P in the common case of nothing to bound.
+template <class Filter>
+void BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Filter* ekf) {
+  if (!ExceedsPointBound(point_axes, std_bound, ekf->covariance())) return;
+  Matrix18d P = ekf->covariance();
+  BoundUnmeasuredPoint(point_axes, std_bound, &P);
+  ekf->set_covariance(P);
+}
 
 /// The paper's EKF behind the interface; with every point axis measured,
 /// exactly MakePlatformEkf's filter (the same operations, the same numbers).
@@ -108,14 +118,15 @@ class EkfEstimator : public Estimator {
   EstimatorDiagnostics diagnostics() const override { return {}; }
   const PlatformEkf& filter() const { return ekf_; }
 
-  /// The update of a PlatformEkf with y (NaN where unmeasured), the pose
-  /// covariance then floored at `leg_floor` m² along each leg
-  /// (FloorLegVariance; 0: none), the checks of the closed loop (a failed
-  /// update, a covariance that lost positive definiteness) turned into
-  /// EstimatorUpdate. Shared with mh-ekf's hypotheses.
-  static EstimatorUpdate UpdateFilter(PlatformEkf* ekf, const Vector9d& y,
-                                      PlatformEkf::UpdateResult* result = nullptr,
-                                      double leg_floor = 0);
+  /// The closed loop's account of a finished update of a platform filter
+  /// (the outcome `status`, `nis` and `innovation` of its Update; `P` its
+  /// covariance now; `measured_point_axes` of the point measured): the
+  /// failed update, or the NIS with its degrees of freedom, the leg
+  /// innovation and the factor of P's motion block, or a covariance that
+  /// lost positive definiteness. Shared with mh-ekf's hypotheses.
+  static EstimatorUpdate UpdateOutcome(const Status& status, double nis,
+                                       const Vector9d& innovation, int measured_point_axes,
+                                       const Matrix18d& P);
   /// The status of a prediction that became non-finite. Shared with mh-ekf.
   static Status PredictionFailure();
 

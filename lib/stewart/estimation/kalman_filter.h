@@ -35,8 +35,8 @@
 
 #include <Eigen/Dense>
 
-#include "stewart/common/small_products.h"
 #include "stewart/common/small_cholesky.h"
+#include "stewart/common/small_products.h"
 #include "stewart/common/status.h"
 
 namespace stewart {
@@ -212,9 +212,6 @@ class ExtendedKalmanFilter {
   /// Measurement-noise covariance R.
   const MeasMatrix& measurement_noise() const { return R_; }
   const Model& model() const { return model_; }
-  /// The model, to configure what does not change its equations (mh-ekf's
-  /// shared predictions).
-  Model& mutable_model() { return model_; }
 
   /// Whether Predict takes the reduced product ΦPΦᵀ for this Φ: the model
   /// declares kConstantStates = c > 0 and Φ's last c rows are exactly [0 I].
@@ -253,18 +250,6 @@ class ExtendedKalmanFilter {
   /// Replaces P. Throws std::invalid_argument unless finite, symmetric and
   /// positive semi-definite.
   void set_covariance(const StateMatrix& P) { P_ = CheckedCovariance(P, "covariance", false); }
-  /// Replaces x and P, P symmetrised ((P + Pᵀ)/2, P itself when exactly
-  /// symmetric) but neither tested for symmetry nor factorised: for a caller
-  /// whose P is positive semi-definite by construction and which checks the
-  /// definiteness of the covariance after every update. mh-ekf re-seeds its
-  /// force hypothesis this way every sample without a force (issue #16:
-  /// set_covariance's check was 12.8 k instructions a reset, 9.6 k a
-  /// sample). Throws std::invalid_argument if x or P is not finite.
-  void Restart(const StateVector& x, const StateMatrix& P) {
-    if (!P.allFinite()) throw std::invalid_argument("ExtendedKalmanFilter: covariance is not finite");
-    set_state(x);
-    P_ = 0.5 * (P + P.transpose());
-  }
   /// Replaces Q. Throws std::invalid_argument unless finite, symmetric and
   /// positive semi-definite (zero is allowed: a perfectly known model).
   void set_process_noise(const StateMatrix& Q) { Q_ = CheckedCovariance(Q, "process noise", false); }
@@ -282,8 +267,8 @@ class ExtendedKalmanFilter {
   // ΦPΦᵀ. When the model declares its last c states constant and Φ's last c
   // rows are indeed [0 I], Φ = [Φ₁; 0 I] with Φ₁ its top n − c rows, and
   //   ΦPΦᵀ = [Y Φ₁ᵀ, Y₂; Y₂ᵀ, P₂₂],  Y = Φ₁P, Y₂ = Y's last c columns
-  // (P symmetric): the products of Φ₁ alone, about 45% fewer operations for
-  // 6 constant states of 18. Y Φ₁ᵀ is symmetric: its lower blocks are
+  // (P symmetric): the products of Φ₁ alone, about 45% fewer multiply-adds
+  // for 6 constant states of 18. Y Φ₁ᵀ is symmetric: its lower blocks are
   // computed and mirrored, so the result is exactly symmetric (common/small_products.h
   // for the products). Otherwise (reduced false), the dense product.
   StateMatrix PropagateCovariance(const StateMatrix& Phi, bool reduced) const {
@@ -306,8 +291,8 @@ class ExtendedKalmanFilter {
       }
     }
     // Dense: (ΦP)Φᵀ by columns and its lower triangle mirrored, exactly
-    // symmetric (common/small_products.h; Eigen's Φ * P * Φᵀ takes its blocked GEMM
-    // from 12×12 on: ~1.6× the instructions for the 12-state motion filter).
+    // symmetric (common/small_products.h; Eigen's Φ * P * Φᵀ takes its
+    // blocked GEMM from 12×12 on, which costs more at these sizes).
     const StateMatrix PhiP = internal::ProductByColumns(Phi, P_);
     StateMatrix result = StateMatrix::Zero();
     internal::AddLowerProduct(PhiP, Phi, &result);
@@ -317,10 +302,9 @@ class ExtendedKalmanFilter {
 
   // K = P⁻HᵀS⁻¹ from the lower Cholesky factor L of S = LLᵀ (its lower
   // triangle read only): Y Lᵀ = P⁻Hᵀ by forward substitution, then K L = Y
-  // by back substitution, column by column (each
-  // step an operation on a whole column of kStates entries; Eigen's blocked
-  // triangular solve of the transposed system takes twice the instructions
-  // at these sizes).
+  // by back substitution, column by column (each step an operation on a
+  // whole column of kStates entries; Eigen's blocked triangular solve of the
+  // transposed system costs about twice as much at these sizes).
   static GainMatrix SolveGain(const MeasMatrix& L, const GainMatrix& PHt) {
     GainMatrix K = PHt;
     for (int j = 0; j < kMeasurements; ++j) {
@@ -419,15 +403,16 @@ class ExtendedKalmanFilter {
   template <class Matrix>
   static Matrix CheckedCovariance(const Matrix& M, const char* what, bool definite) {
     constexpr double kSymmetryTol = 1e-9;
-    // The message is built on failure only (mh-ekf resets a covariance every sample).
+    // The message is built on failure only: a covariance may be replaced
+    // every sample.
     const auto invalid = [what](const char* why) {
       return std::invalid_argument(std::string("ExtendedKalmanFilter: ") + what + why);
     };
     if (!M.allFinite()) throw invalid(" is not finite");
     // One pass over the pairs (i ≥ j) for the largest entry, the largest
-    // asymmetry and S = (M + Mᵀ)/2, the same values as the three whole-matrix
-    // expressions (max |M|, max |M − Mᵀ|, Symmetrise) in a third of the
-    // instructions: mh-ekf resets a covariance every sample (issue #16).
+    // asymmetry and S = (M + Mᵀ)/2: the same values as the three whole-matrix
+    // expressions (max |M|, max |M − Mᵀ|, Symmetrise), in one pass instead
+    // of three.
     Matrix S;
     double scale = 0.0;
     double asymmetry = 0.0;
@@ -444,10 +429,7 @@ class ExtendedKalmanFilter {
     // The loop Cholesky (common/small_cholesky.h; Eigen::LLT's verdict)
     // decides definiteness, and its success also proves semi-definiteness;
     // only a matrix it rejects goes to the pivoting LDLT, which admits
-    // singular ones. Issue #16: mh-ekf resets its hypotheses with mixed
-    // moments every sample, and these checks (then LLT or LDLT) were 17.6 k
-    // of its 247 k instructions a sample; 11.3 k, then 9.6 k with the
-    // one-pass check above.
+    // singular ones (and costs several times as much).
     Matrix L = S;
     if (FactorCholeskyInPlace(&L)) return S;
     if (definite) throw invalid(" is not positive definite");
@@ -457,9 +439,15 @@ class ExtendedKalmanFilter {
     return S;
   }
 
+ protected:
+  // The model, the estimate and its covariance, for a derived filter that
+  // replaces them under a contract of its own (mh-ekf's hypotheses,
+  // estimation/mh_ekf_filters.h: re-seeded without the definiteness check).
   Model model_;
   StateVector x_;
   StateMatrix P_;
+
+ private:
   StateMatrix Q_;
   MeasMatrix R_;
   bool r_diagonal_ = false;

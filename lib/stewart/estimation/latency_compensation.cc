@@ -1,8 +1,6 @@
 #include "stewart/estimation/latency_compensation.h"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "stewart/common/small_cholesky.h"
 
@@ -22,15 +20,15 @@ LatencyCompensation::LatencyCompensation(std::unique_ptr<Estimator> inner,
                                          const EstimatorOptions& estimator, int delay,
                                          double time_constant, const Vector6d& u0)
     : inner_(std::move(inner)),
-      model_(model, estimator.prediction_substeps),
-      Q_(CalcProcessNoiseCovariance(estimator)),
+      reprediction_(PlatformFilterModel(model, estimator.prediction_substeps),
+                    CalcProcessNoiseCovariance(estimator), kMaxChunkSamples),
       delay_(delay),
       actuator_(time_constant, u0),
       x_(inner_->estimate()),
       P_(inner_->covariance()) {}
 
 Status LatencyCompensation::Predict(const Vector6d& u, double dt) {
-  pending_.emplace_back(actuator_.Hold(u, dt), dt);
+  reprediction_.Push(actuator_.Hold(u, dt), dt);
   return {};
 }
 
@@ -39,8 +37,7 @@ EstimatorUpdate LatencyCompensation::Update(const Vector9d& y) {
   EstimatorUpdate out;
   if (k == 0 || k > delay_) {
     if (k > 0) {  // to t_{k−d} with the input held over [t_{k−d−1}, t_{k−d})
-      const auto [u, dt] = pending_.front();
-      pending_.pop_front();
+      const auto [u, dt] = reprediction_.PopOldest();
       if (Status predicted = inner_->Predict(u, dt); !predicted.ok()) {
         out.status = std::move(predicted);
         return out;
@@ -51,7 +48,7 @@ EstimatorUpdate LatencyCompensation::Update(const Vector9d& y) {
   }
   // k ≤ d: y_k repeats y₀, whose information is in already.
   Repredict();
-  if (pending_.empty() && out.motion_factor) return out;  // x_, P_ are the wrapped filter's
+  if (reprediction_.empty() && out.motion_factor) return out;  // x_, P_ are the wrapped filter's
   Matrix12d L = P_.topLeftCorner<state::kPlantSize, state::kPlantSize>();
   if (FactorCholeskyInPlace(&L)) {
     out.motion_factor = L;
@@ -66,34 +63,11 @@ EstimatorUpdate LatencyCompensation::Update(const Vector9d& y) {
 void LatencyCompensation::Repredict() {
   x_ = inner_->estimate();
   P_ = inner_->covariance();
-  model_.set_known_force(inner_->bias_force());  // the bias acts over the span too
-  // States the wrapped filter holds exactly (zero variance: mh-ekf's f ≡ 0
-  // under its no-force hypothesis) take no process noise.
-  Vector18d q = Q_.diagonal();
-  for (int i = 0; i < state::kFilterSize; ++i) {
-    if (P_(i, i) == 0) q(i) = 0;
-  }
-  std::size_t next = 0;
-  while (next < pending_.size()) {
-    const std::size_t end = std::min(pending_.size(), next + kMaxChunkSamples);
-    // Φ over the chunk's span at its start, with its mean input.
-    double span = 0;
-    Vector6d u_mean = Vector6d::Zero();
-    for (std::size_t i = next; i < end; ++i) {
-      span += pending_[i].second;
-      u_mean += pending_[i].first * pending_[i].second;
-    }
-    u_mean /= span;
-    Matrix18d Phi;
-    model_.Predict(x_, u_mean, span, &Phi);
-    for (std::size_t i = next; i < end; ++i) {
-      x_ = model_.Predict(x_, pending_[i].first, pending_[i].second, nullptr);
-    }
-    Matrix18d P = Phi * P_ * Phi.transpose();
-    P.diagonal() += static_cast<double>(end - next) * q;
-    P_ = 0.5 * (P + P.transpose());
-    next = end;
-  }
+  // The bias acts over the span too; the states the wrapped filter holds
+  // exactly (zero variance: mh-ekf's f ≡ 0 under its no-force hypothesis)
+  // take no process noise (Reprediction::Apply).
+  reprediction_.model().set_known_force(inner_->bias_force());
+  reprediction_.Apply(&x_, &P_);
 }
 
 std::unique_ptr<Estimator> MakeBelievingEstimator(const PlatformModel& model,

@@ -8,8 +8,9 @@
 // Its estimate is then re-predicted to t_k through the d inputs held since
 // (known: the controller computed them), which the filter's own state never
 // takes back: the re-prediction is recomputed from the fused estimate every
-// sample. Cost: d RK4 steps of the state and one covariance propagation per
-// kMaxChunkSamples of the d (doc/model.md derives it).
+// sample (Reprediction, estimation/reprediction.h). Cost: d RK4 steps of the
+// state and one covariance propagation per kMaxChunkSamples of the d
+// (doc/model.md derives it).
 //
 // Believed actuator lag τ: τ u̇ = u_cmd − u, u(0) = u₀, with the command held
 // over each sample. The filter is handed, for each sample, the mean force
@@ -18,11 +19,10 @@
 // sample a second-order effect — instead of the command.
 #pragma once
 
-#include <deque>
 #include <memory>
-#include <utility>
 
 #include "stewart/estimation/estimator.h"
+#include "stewart/estimation/reprediction.h"
 
 namespace stewart {
 
@@ -77,15 +77,14 @@ class LatencyCompensation : public Estimator {
   const Estimator& inner() const { return *inner_; }
 
  private:
-  // x_, P_ ← the wrapped filter's estimate re-predicted through pending_.
+  // x_, P_ ← the wrapped filter's estimate re-predicted through the inputs
+  // not yet fused.
   void Repredict();
 
   std::unique_ptr<Estimator> inner_;
-  PlatformFilterModel model_;
-  Matrix18d Q_;
+  Reprediction<PlatformFilterModel> reprediction_;  // the mean forces ū not yet fused
   int delay_;
   BelievedActuator actuator_;
-  std::deque<std::pair<Vector6d, double>> pending_;  // (ū, Δt) not yet fused, oldest first
   long updates_ = 0;
   Vector18d x_;
   Matrix18d P_;

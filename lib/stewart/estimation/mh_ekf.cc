@@ -5,13 +5,10 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/estimation/jacobian_products.h"
-#include "stewart/estimation/quantisation_floor.h"
 #include "stewart/common/small_products.h"
-#include "stewart/model/linearization.h"
+#include "stewart/estimation/quantisation_floor.h"
 #include "stewart/model/augmented_model.h"
-#include "stewart/model/dynamics.h"
-#include "stewart/model/kinematics.h"
+#include "stewart/model/linearization.h"
 
 namespace stewart {
 namespace {
@@ -42,7 +39,7 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   const Matrix12d A = J_chidot_x.leftCols<kMotion>();
   using Motion3 = Eigen::Matrix<double, kMotion, 3>;
   // The series applied to the three columns of ∂χ̇/∂f, A (A J) rather than
-  // (A A) J (issue #16: LagSensitivity 16.1 k → 9.5 k instructions a sample of mh-ekf).
+  // (A A) J: two 12×12×3 products instead of a 12×12×12 one.
   const Motion3 J = J_chidot_x.middleCols<3>(state::kForce);  // ∂χ̇/∂f
   // Column by column (common/small_products.h): A * J at 12×12×3 is past Eigen's
   // coefficient-based threshold and went through its blocked GEMM.
@@ -52,16 +49,30 @@ Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, con
   return J * tau + AJ * (tau * tau / 2) + AAJ * (tau * tau * tau / 6);
 }
 
+// The update of a platform hypothesis's filter with y (NaN where
+// unmeasured): EkfEstimator's, with the pose covariance floored at
+// `leg_floor` m² along each leg (FloorLegVariance; 0: none) before the
+// checks of the closed loop.
+template <class Filter>
+EstimatorUpdate UpdateHypothesisFilter(Filter* ekf, const Vector9d& y, double leg_floor,
+                                       typename Filter::UpdateResult* result) {
+  *result = ekf->Update(FilterInput(y, ekf->model().point_axes()));
+  if (result->status.ok()) FloorFilterLegVariance(ekf->model().platform(), leg_floor, ekf);
+  return EkfEstimator::UpdateOutcome(result->status, result->nis, result->innovation,
+                                     ekf->model().measured_point_axes(), ekf->covariance());
+}
+
 // The hypothesis update of a platform filter's update, compared on the leg
 // lengths: the point reading says nothing about whether a force acts, and
 // the no-force hypothesis has no point state (doc/model.md).
-HypothesisUpdate LegLikelihood(const PlatformEkf::UpdateResult& result) {
+template <class Result>
+HypothesisUpdate LegLikelihood(const Result& result) {
   HypothesisUpdate out;
   out.ok = result.status.ok();
   if (out.ok) {
-    out.log_likelihood =
-        LogGaussian<kLegs>(result.innovation.head<kLegs>(),
-                           result.innovation_covariance.topLeftCorner<kLegs, kLegs>().eval());
+    const auto& S = result.innovation_covariance;
+    out.log_likelihood = LogGaussian<kLegs>(result.innovation.template head<kLegs>(),
+                                            S.template topLeftCorner<kLegs, kLegs>().eval());
   }
   return out;
 }
@@ -166,7 +177,7 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
   static constexpr double kPinnedPointStd = 1e-6;  // m: r × b < 1e-6 N·m per newton of bias
 
-  BiasedNoForceHypothesis(PlatformEkf ekf, const PlatformModel& model, double lag,
+  BiasedNoForceHypothesis(PlatformHypothesisEkf ekf, const PlatformModel& model, double lag,
                           double leg_floor)
       : ekf_(std::move(ekf)),
         model_(model),
@@ -180,8 +191,8 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   }
 
   HypothesisUpdate Update(const Vector9d& y) override {
-    PlatformEkf::UpdateResult result;
-    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
+    PlatformHypothesisEkf::UpdateResult result;
+    last_update_ = UpdateHypothesisFilter(&ekf_, y, leg_floor_, &result);
     return LegLikelihood(result);
   }
 
@@ -225,12 +236,12 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     ekf_.Restart(x, P);
   }
 
-  const PlatformEkf& filter() const { return ekf_; }
+  const PlatformHypothesisEkf& filter() const { return ekf_; }
   const EstimatorUpdate& last_update() const { return last_update_; }
   Vector3d bias() const { return ekf_.state().segment<3>(state::kForce); }
 
  private:
-  PlatformEkf ekf_;
+  PlatformHypothesisEkf ekf_;
   PlatformModel model_;
   double lag_;
   double leg_floor_;
@@ -240,8 +251,9 @@ class BiasedNoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
 
 // The options and sensors of H0's filter with a bias: the force is the bias
 // (its random walk and prior), the point pinned at the origin.
-PlatformEkf MakeBiasedNoForceEkf(const PlatformModel& model, const EstimatorOptions& estimator,
-                                 const SensorOptions& sensors, const Vector9d& y0) {
+PlatformHypothesisEkf MakeBiasedNoForceEkf(const PlatformModel& model,
+                                           const EstimatorOptions& estimator,
+                                           const SensorOptions& sensors, const Vector9d& y0) {
   EstimatorOptions options = estimator;
   options.process_std.force = estimator.bias.process_std;
   options.initial_std.force = estimator.bias.initial_std;
@@ -249,14 +261,22 @@ PlatformEkf MakeBiasedNoForceEkf(const PlatformModel& model, const EstimatorOpti
   options.unmeasured_point_std = BiasedNoForceHypothesis::kPinnedPointStd;
   SensorOptions pinned = sensors;
   pinned.point_axes = {false, false, false};
-  return MakePlatformEkf(model, options, pinned, y0);
+  const PlatformEkf ekf = MakePlatformEkf(model, options, pinned, y0);
+  return PlatformHypothesisEkf(ekf.model(), ekf);
+}
+
+// H1's filter: MakePlatformEkf's, on a model that can take H0's predictions.
+ForceEkf MakeForceEkf(const PlatformModel& model, const EstimatorOptions& estimator,
+                      const SensorOptions& sensors, const Vector9d& y0) {
+  const PlatformEkf ekf = MakePlatformEkf(model, estimator, sensors, y0);
+  return ForceEkf(ForceFilterModel(ekf.model()), ekf);
 }
 
 // H1: force. The paper's 18 states; seeded with f ~ N(0, σ_on²) and r from
 // the latest measured point (its prior on an unmeasured axis).
 class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
  public:
-  ForceHypothesis(PlatformEkf ekf, const EstimatorOptions& estimator, const SensorOptions& sensors,
+  ForceHypothesis(ForceEkf ekf, const EstimatorOptions& estimator, const SensorOptions& sensors,
                   const Vector9d& y0)
       : size_(estimator.bias.process_std > 0 ? kWithBias : kFull),
         ekf_(std::move(ekf)),
@@ -277,8 +297,8 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   }
 
   HypothesisUpdate Update(const Vector9d& y) override {
-    PlatformEkf::UpdateResult result;
-    last_update_ = EkfEstimator::UpdateFilter(&ekf_, y, &result, leg_floor_);
+    ForceEkf::UpdateResult result;
+    last_update_ = UpdateHypothesisFilter(&ekf_, y, leg_floor_, &result);
     const Vector3d point = FilterInput(y, point_axes_).segment<3>(measurement::kPoint);
     if (point.allFinite()) last_point_ = point;
     return LegLikelihood(result);
@@ -341,9 +361,9 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
   // The seeds are positive semi-definite by construction: Augment's are
   // T diag(P_χχ, σ_on² I, the point's variances) Tᵀ with T = [I G; 0 I]
   // (or a copy of a filter's covariance), kImm's mixtures are sums of such
-  // with weights ≥ 0 and outer products; and UpdateFilter factors P⁺ after
-  // every update, stopping the run if it is not positive definite. So the
-  // reset does not factorise P again (ExtendedKalmanFilter::Restart).
+  // with weights ≥ 0 and outer products; and UpdateHypothesisFilter factors
+  // P⁺ after every update, stopping the run if it is not positive definite.
+  // So the reset does not factorise P again (HypothesisFilter::Restart).
   void Reset(const HypothesisMoments& m) override {
     ekf_.Restart(m.x.head<kFull>(), m.P.topLeftCorner<kFull, kFull>());
     if (size_ == kWithBias) {
@@ -360,13 +380,13 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     ekf_.mutable_model().set_shared_prediction(std::move(shared));
   }
 
-  const PlatformEkf& filter() const { return ekf_; }
+  const ForceEkf& filter() const { return ekf_; }
   const EstimatorUpdate& last_update() const { return last_update_; }
 
  private:
   int size_;
   Matrix3d bias_covariance_ = Matrix3d::Zero();
-  PlatformEkf ekf_;
+  ForceEkf ekf_;
   std::array<bool, 3> point_axes_;
   double point_bound_, onset_std_, onset_lag_, point_var_;
   Vector3d last_point_;
@@ -393,10 +413,10 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
   const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
   const double leg_floor = LegVarianceFloor(sensors.leg_length_std, sensors.leg_length_resolution);
   std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
-  auto h1 = std::make_unique<ForceHypothesis>(MakePlatformEkf(model, estimator, sensors, y0),
+  auto h1 = std::make_unique<ForceHypothesis>(MakeForceEkf(model, estimator, sensors, y0),
                                               estimator, sensors, y0);
   if (estimator.bias.process_std > 0) {
-    PlatformEkf biased = MakeBiasedNoForceEkf(model, estimator, sensors, y0);
+    PlatformHypothesisEkf biased = MakeBiasedNoForceEkf(model, estimator, sensors, y0);
     if (initial_motion != nullptr) {
       Vector18d x = biased.state();
       x.head<kMotion>() = *initial_motion;
@@ -428,81 +448,6 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
 }
 
 }  // namespace
-
-MotionFilterModel::MotionFilterModel(const PlatformModel& model, int prediction_substeps)
-    : model_(model), substeps_(prediction_substeps) {
-  CheckPredictionSubsteps(prediction_substeps);
-}
-
-Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, double dt,
-                                     Matrix12d* Phi) const {
-  if (!std::isfinite(dt) || !(dt > 0)) {
-    throw std::invalid_argument("MotionFilterModel::Predict: dt must be finite and > 0");
-  }
-  // χ̇ with f = r = 0: the evaluation the EKF's CalcAugmentedStateDerivative
-  // makes of its motion block, without the 18-state vectors around it.
-  auto derivative = [&](const Vector12d& chi) {
-    return CalcStateDerivative(model_, chi, u, Vector3d::Zero(), Vector3d::Zero());
-  };
-  Matrix12x18d M;
-  Matrix12d series, series_M11;
-  if (Phi != nullptr) {
-    // ∂χ̇/∂x at f = 0 and r = H1's point when shared (its columns of χ do not
-    // depend on r at f = 0: ZeroForcePrediction), else r = 0.
-    const Vector3d r = shared_ != nullptr ? shared_->next_point : Vector3d::Zero();
-    M = CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), r) * dt;
-    // The series of PlatformFilterModel::Predict with M = M₁₁ (jacobian_products.h).
-    const Matrix12d M11 = M.leftCols<kMotion>();
-    series = internal::MotionSeries(M11);
-    series_M11 = internal::TimesMotionJacobian(series, M11);
-    Phi->setIdentity();
-    *Phi += series_M11;
-  }
-  const double h = dt / substeps_;
-  Vector12d x_end = x;
-  for (int n = 0; n < substeps_; ++n) {
-    const Vector12d k1 = derivative(x_end);
-    const Vector12d k2 = derivative(x_end + 0.5 * h * k1);
-    const Vector12d k3 = derivative(x_end + 0.5 * h * k2);
-    const Vector12d k4 = derivative(x_end + h * k3);
-    x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  if (Phi != nullptr && shared_ != nullptr) {
-    ZeroForcePrediction& share = *shared_;
-    share.chi = x;
-    share.u = u;
-    share.dt = dt;
-    share.substeps = substeps_;
-    share.point = share.next_point;
-    share.chi_end = x_end;
-    share.M = M;
-    share.series = series;
-    share.series_M11 = series_M11;
-    share.valid = true;
-  }
-  return x_end;
-}
-
-Vector6d MotionFilterModel::Measure(const Vector12d& x, Matrix6x12d* H) const {
-  if (H == nullptr) return CalcLegLengths(model_, x.head<6>());
-  Matrix6d J_l;
-  const Vector6d l = CalcLegLengthsAndJacobian(model_, x.head<6>(), &J_l);
-  H->setZero();
-  H->leftCols<6>() = J_l;
-  return l;
-}
-
-MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& estimator,
-                        const SensorOptions& sensors) {
-  estimator.Validate();
-  sensors.Validate();
-  Vector12d x0 = Vector12d::Zero();
-  x0.head<6>() = model.home();
-  return MotionEkf(MotionFilterModel(model, estimator.prediction_substeps), x0,
-                   CalcInitialCovariance(estimator, sensors).topLeftCorner<kMotion, kMotion>(),
-                   CalcProcessNoiseCovariance(estimator).topLeftCorner<kMotion, kMotion>(),
-                   CalcMeasurementNoiseCovariance(sensors).topLeftCorner<kLegs, kLegs>());
-}
 
 MhEkfEstimator::MhEkfEstimator(const PlatformModel& model, const EstimatorOptions& estimator,
                                const SensorOptions& sensors, const Vector9d& y0,
@@ -547,7 +492,7 @@ EstimatorUpdate MhEkfEstimator::Update(const Vector9d& y) {
     out.nis_dof = kLegs;
     out.leg_innovation = h0.leg_innovation();
     // The check's factor is the composed covariance's motion block's
-    // (Compose: H0's P), for the NEES (issue #16: no second factorisation).
+    // (Compose: H0's P), for the NEES without a second factorisation.
     Matrix12d L = h0.filter().covariance();
     if (FactorCholeskyInPlace(&L)) {
       out.motion_factor = L;

@@ -2,7 +2,8 @@
 // "Multiple hypotheses"): H0 "no force" (the 12 motion states, f ≡ 0) and
 // H1 "force" (the paper's 18 states), run as a MultipleModelFilter
 // (estimation/multiple_model.h) in the common 18-state space [q; q̇; f; r],
-// by default with sequence pruning (Eriksson & Isaksson 1996).
+// by default with sequence pruning (Eriksson & Isaksson 1996). The filters
+// of the hypotheses are estimation/mh_ekf_filters.h's.
 #pragma once
 
 #include <array>
@@ -11,55 +12,19 @@
 #include <memory>
 #include <utility>
 
-#include "stewart/estimation/estimator.h"
-#include "stewart/estimation/multiple_model.h"
 #include "stewart/common/small_cholesky.h"
+#include "stewart/estimation/estimator.h"
+#include "stewart/estimation/mh_ekf_filters.h"
+#include "stewart/estimation/multiple_model.h"
 
 namespace stewart {
-
-using Matrix6x12d = Mat<double, 6, 12>;
-
-/// H0's model: the motion states χ = [q; q̇] (12) with f ≡ 0, measured
-/// through the six leg lengths. The same equations and operations as the
-/// 18-state PlatformFilterModel with f = 0 (its motion block).
-class MotionFilterModel {
- public:
-  static constexpr int kStates = state::kPlantSize;  // 12
-  static constexpr int kMeasurements = kLegs;        // 6
-  static constexpr std::array<int, 6> kMeasuredStates = {0, 1, 2, 3, 4, 5};
-  using Input = Vector6d;
-
-  explicit MotionFilterModel(const PlatformModel& model, int prediction_substeps = 1);
-
-  /// χ⁻ by RK4 of χ̇(χ, u, f = 0) and Φ = I + (I + M/2 + M²/6) M, M = ∂χ̇/∂χ Δt.
-  Vector12d Predict(const Vector12d& x, const Vector6d& u, double dt, Matrix12d* Phi) const;
-  /// l(q) (6, m) and H = [∂l/∂q 0].
-  Vector6d Measure(const Vector12d& x, Matrix6x12d* H) const;
-  /// Stores each prediction with Φ in `shared` for H1 (ZeroForcePrediction;
-  /// ∂χ̇/∂x then evaluated at its next_point, which leaves ∂χ̇/∂χ as it is).
-  void set_shared_prediction(std::shared_ptr<ZeroForcePrediction> shared) {
-    shared_ = std::move(shared);
-  }
-
- private:
-  PlatformModel model_;
-  int substeps_;
-  std::shared_ptr<ZeroForcePrediction> shared_;
-};
-
-using MotionEkf = ExtendedKalmanFilter<MotionFilterModel>;
-
-/// H0 on its own, from y0 as MakePlatformEkf starts the EKF (home, at rest,
-/// the motion block of P₀, Q and R). Throws InvalidParameter.
-MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& estimator,
-                        const SensorOptions& sensors);
 
 /// log N(ν; 0, S) = −½ (νᵀS⁻¹ν + log det S + m log 2π) from S's Cholesky
 /// factor; −∞ when S is not positive definite or anything is non-finite.
 template <int m>
 double LogGaussian(const Eigen::Matrix<double, m, 1>& nu, const Eigen::Matrix<double, m, m>& S) {
-  // The loop Cholesky of common/small_cholesky.h (Eigen::LLT's verdict, half
-  // its instructions at m = 6; issue #16).
+  // The loop Cholesky of common/small_cholesky.h: Eigen::LLT's verdict at a
+  // fraction of its cost.
   Eigen::Matrix<double, m, m> L = S;
   if (!FactorCholeskyInPlace(&L) || !nu.allFinite()) {
     return -std::numeric_limits<double>::infinity();

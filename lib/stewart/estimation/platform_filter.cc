@@ -144,19 +144,6 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
   const double h = dt / substeps_;
   Vector18d x_end = x;
   const bool known = (known_force_.array() != 0.0).any();
-  if (Phi != nullptr && shared_ != nullptr && !known && shared_->Matches(x, u, dt, substeps_)) {
-    // H0's prediction of these inputs (ZeroForcePrediction): χ⁻, and Φ's
-    // left 12 columns; f and r stay (each RK4 step adds (h/6)·0 to them).
-    x_end.head<state::kPlantSize>() = shared_->chi_end;
-    x_end.tail<6>() = (x.tail<6>().array() + 0.0).matrix();
-    Phi->setIdentity();
-    Phi->topLeftCorner<state::kPlantSize, state::kPlantSize>() += shared_->series_M11;
-    for (int j = state::kPlantSize; j < state::kFilterSize; ++j) {
-      Phi->col(j).head<state::kPlantSize>() +=
-          internal::TimesMotionJacobianColumn(shared_->series, shared_->M, j);
-    }
-    return x_end;
-  }
   Vector18d k1 = CalcAugmentedStateDerivative(model_, x, u);
   if (Phi != nullptr) {
     // A = J_xdot_x = [J_chidot_x; 0] (ḟ = ṙ = 0; doc/model.md "Extended
@@ -169,7 +156,7 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
         CalcClosedFormJ_chidot_x(model_, x.head<state::kPlantSize>(), u,
                                  x.segment<3>(state::kForce), x.segment<3>(state::kPoint)) *
         dt;
-    // Without M's structural zeros (jacobian_products.h, issue #16).
+    // Without M's structural zeros (jacobian_products.h).
     Phi->setIdentity();
     Phi->topRows<state::kPlantSize>() += internal::SeriesTimesMotionJacobian(M1);
   }
@@ -199,14 +186,6 @@ Vector18d PlatformFilterModel::Predict(const Vector18d& x, const Vector6d& u, do
     x_end += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return x_end;
-}
-
-bool ZeroForcePrediction::Matches(const Vector18d& x, const Vector6d& u_in, double dt_in,
-                                  int substeps_in) const {
-  // == on doubles: a NaN never matches, and ±0 match (they predict the same).
-  return valid && (x.segment<3>(state::kForce).array() == 0.0).all() &&
-         x.head<state::kPlantSize>() == chi && x.segment<3>(state::kPoint) == point &&
-         u_in == u && dt_in == dt && substeps_in == substeps;
 }
 
 Vector9d PlatformFilterModel::Measure(const Vector18d& x, Matrix9x18d* H) const {

@@ -6,8 +6,6 @@
 
 #include <array>
 #include <limits>
-#include <memory>
-#include <utility>
 
 #include "stewart/estimation/kalman_filter.h"
 #include "stewart/model/augmented_model.h"
@@ -122,38 +120,6 @@ double BelievedTimeConstant(double time_constant, const EstimatorOptions::Belief
 /// prediction_substeps ≥ 1 (the RK4 steps per prediction interval).
 void CheckPredictionSubsteps(int prediction_substeps);
 
-/// One prediction of the motion states with no force, shared by mh-ekf's two
-/// hypotheses (issue #16). Without a force, H1 is re-seeded from H0 every
-/// sample: the same motion states, f = 0 and its point r, predicted with the
-/// same u over the same Δt. At f = 0 the point enters χ̇ and ∂χ̇/∂χ only
-/// through r × f = 0, so H1's motion prediction, its ∂χ̇/∂χ and the left 12
-/// columns of its Φ are H0's, bit for bit (up to the sign of an exact zero).
-/// H0 computes them once with r = `point` (ForceHypothesis's, set when it is
-/// re-seeded) and keeps them here with their inputs; H1 takes them when its
-/// inputs are those, bit for bit, and computes only Φ's columns of f and r.
-/// A memo of a pure function of its key: a stale entry is never used.
-struct ZeroForcePrediction {
-  /// The point H0's next prediction evaluates ∂χ̇/∂f at (H1's, re-seeded).
-  Vector3d next_point = Vector3d::Zero();
-  /// The key: the motion states, input, step, RK4 substeps and point of the
-  /// last prediction stored (valid once one is).
-  bool valid = false;
-  Vector12d chi;
-  Vector6d u;
-  double dt = 0;
-  int substeps = 0;
-  Vector3d point;
-  /// What H0 computed: χ⁻ by RK4, M = ∂χ̇/∂x Δt at (χ, u, f = 0, point)
-  /// (12 × 18), the series S = I + M₁₁/2 + M₁₁²/6 and S M₁₁ (Φ − I of H0).
-  Vector12d chi_end;
-  Matrix12x18d M;
-  Matrix12d series;
-  Matrix12d series_M11;
-
-  /// Whether the stored prediction is the one of these inputs, bit for bit.
-  bool Matches(const Vector18d& x, const Vector6d& u_in, double dt_in, int substeps_in) const;
-};
-
 /// The 18-state platform model in the form ExtendedKalmanFilter needs.
 /// Holds a copy of the PlatformModel, so it is self-contained and copyable.
 class PlatformFilterModel {
@@ -205,11 +171,6 @@ class PlatformFilterModel {
   /// force its no-force hypothesis estimated. Zero by default.
   void set_known_force(const Vector3d& force) { known_force_ = force; }
   const Vector3d& known_force() const { return known_force_; }
-  /// Takes a no-force prediction from `shared` when its inputs are this
-  /// prediction's (mh-ekf's H1; null: none, the plain EKF).
-  void set_shared_prediction(std::shared_ptr<const ZeroForcePrediction> shared) {
-    shared_ = std::move(shared);
-  }
 
  private:
   PlatformModel model_;
@@ -217,7 +178,6 @@ class PlatformFilterModel {
   std::array<bool, 3> point_axes_;
   bool all_axes_;
   Vector3d known_force_ = Vector3d::Zero();
-  std::shared_ptr<const ZeroForcePrediction> shared_;
 };
 
 using PlatformEkf = ExtendedKalmanFilter<PlatformFilterModel>;

@@ -7,6 +7,7 @@
 // mh-ekf's hypotheses take it (an overconfident no-force filter meets every
 // quantum a leg crosses as a surprise a force explains: false alarms); the
 // single ekf does not (the floor slows its force estimate, doc/model.md).
+// mh_ekf_filters.h applies it to a hypothesis's filter.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,18 +44,6 @@ bool FloorLegVariance(const PlatformModel& model, const Vector6d& pose, double f
   const Matrix6d added = J_inv * deficit.asDiagonal() * J_inv.transpose();
   P->template topLeftCorner<6, 6>() += 0.5 * (added + added.transpose());
   return true;
-}
-
-/// FloorLegVariance on an ExtendedKalmanFilter's covariance at its pose
-/// estimate (its first six states), the covariance replaced (Restart) only
-/// when the floor changes it.
-template <class Filter>
-void FloorFilterLegVariance(const PlatformModel& model, double floor, Filter* filter) {
-  if (!(floor > 0)) return;
-  auto P = filter->covariance();
-  if (FloorLegVariance(model, filter->state().template head<6>(), floor, &P)) {
-    filter->Restart(filter->state(), P);
-  }
 }
 
 }  // namespace stewart
