@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""The layout rules of lib/ and app/ (README "Architecture"), checked.
+"""The layout rules of lib/ and app/ (doc/architecture.md), checked.
 
     tests/layout/check_layout.py SOURCE_DIR
 
 1. Folders depend one way:
-       model <- control, estimation <- sim <- io <- experiment <- app
-   a file in lib/stewart/F/ includes "stewart/G/..." only for G allowed for F
-   (control and estimation do not include each other).
+       common <- model <- control, estimation <- sim <- io <- experiment <- app
+   a file in lib/stewart/F/ includes "stewart/G/..." only for G allowed for F:
+   every folder may include common/, common/ includes only common/ (besides
+   the standard library and Eigen), and control and estimation do not
+   include each other.
 2. Each third-party library's headers appear in one folder only: SUNDIALS in
    lib/stewart/sim/cvode/, HDF5 and zlib in lib/stewart/io/, yaml-cpp in
    lib/stewart/experiment/spec/, CLI11 in app/.
@@ -19,12 +21,13 @@ import re
 import sys
 
 ALLOWED = {
-    "model": {"model"},
-    "control": {"model", "control"},
-    "estimation": {"model", "estimation"},
-    "sim": {"model", "control", "estimation", "sim"},
-    "io": {"model", "control", "estimation", "sim", "io"},
-    "experiment": {"model", "control", "estimation", "sim", "io", "experiment"},
+    "common": {"common"},
+    "model": {"common", "model"},
+    "control": {"common", "model", "control"},
+    "estimation": {"common", "model", "estimation"},
+    "sim": {"common", "model", "control", "estimation", "sim"},
+    "io": {"common", "model", "control", "estimation", "sim", "io"},
+    "experiment": {"common", "model", "control", "estimation", "sim", "io", "experiment"},
 }
 # header prefix -> the one folder (relative to the source dir) allowed to include it
 THIRD_PARTY = [
