@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "stewart/model/dynamics.h"
 #include "stewart/common/number_format.h"
+#include "stewart/model/dynamics.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/metrics.h"

@@ -10,9 +10,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "stewart/estimation/motion_nees.h"
-#include "stewart/common/small_products.h"
 #include "stewart/common/small_cholesky.h"
+#include "stewart/common/small_products.h"
+#include "stewart/estimation/motion_nees.h"
 
 namespace stewart {
 namespace {

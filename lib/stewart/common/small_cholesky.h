@@ -4,8 +4,8 @@
 // of P (18×18), the motion NEES (12×12) and the validity monitor's
 // conditioning certificate (6×6). In common/, below every folder that uses
 // it. Eigen's LLT works on dynamic-size blocks, computes the L1 norm and
-// solves through its general triangular kernels: at these sizes it costs
-// about twice as much (doc/benchmarks.md "The small linear-algebra kernels").
+// solves through its general triangular kernels: at the filters' 12×12 and
+// 18×18 it costs more (doc/benchmarks.md "The small linear-algebra kernels").
 #pragma once
 
 #include <cmath>
@@ -46,7 +46,7 @@ bool FactorCholeskyColumns(Eigen::Matrix<double, n, n>& L) {
 /// term an operation on the column's rows k … n − 1 as a segment whose
 /// length is known at compile time (one instantiation a column). Rows
 /// above k are never touched, which makes it cheaper than Eigen's LLT at
-/// these sizes (doc/benchmarks.md "The small linear-algebra kernels").
+/// 12×12 and 18×18 (doc/benchmarks.md "The small linear-algebra kernels").
 /// Returns false, *A then partially overwritten, when a pivot is not > 0
 /// (A not positive definite, or NaN): the verdict of
 /// Eigen::LLT's info() for finite A.

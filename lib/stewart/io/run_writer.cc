@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "stewart/common/number_format.h"
 #include "stewart/io/hdf5_objects.h"
 #include "stewart/io/run_writer_state.h"
-#include "stewart/common/number_format.h"
 #include "stewart/sim/metric_units.h"
 
 namespace stewart {

@@ -13,8 +13,8 @@
 
 #include <Eigen/Dense>
 
-#include "stewart/model/platform_model.h"
 #include "stewart/common/status.h"
+#include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
 
 namespace stewart {

@@ -9,10 +9,10 @@
 #include <atomic>
 #include <memory>
 
+#include "stewart/common/status.h"
 #include "stewart/control/controller.h"
 #include "stewart/estimation/estimator.h"
 #include "stewart/model/platform_model.h"
-#include "stewart/common/status.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/cvode_plant.h"
 #include "stewart/sim/external_load.h"

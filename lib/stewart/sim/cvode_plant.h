@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "stewart/model/platform_model.h"
 #include "stewart/common/status.h"
+#include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/actuator_lag.h"
 #include "stewart/sim/external_load.h"

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "stewart/model/kinematics.h"
 #include "stewart/common/number_format.h"
+#include "stewart/model/kinematics.h"
 #include "stewart/sim/validity_monitor.h"
 
 namespace stewart {

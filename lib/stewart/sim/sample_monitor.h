@@ -19,8 +19,8 @@
 #include <atomic>
 #include <limits>
 
-#include "stewart/model/platform_model.h"
 #include "stewart/common/status.h"
+#include "stewart/model/platform_model.h"
 #include "stewart/sim/external_load.h"
 #include "stewart/sim/sample.h"
 #include "stewart/sim/scenario.h"

@@ -6,9 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "stewart/model/kinematics.h"
 #include "stewart/common/number_format.h"
 #include "stewart/common/small_cholesky.h"
+#include "stewart/model/kinematics.h"
 
 namespace stewart {
 namespace {

@@ -8,8 +8,8 @@
 // at the first sample past its threshold.
 #pragma once
 
-#include "stewart/model/platform_model.h"
 #include "stewart/common/status.h"
+#include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/scenario.h"
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <optional>
 
-#include "stewart/model/kinematics.h"
 #include "stewart/common/number_format.h"
+#include "stewart/model/kinematics.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/pose_preflight.h"
 

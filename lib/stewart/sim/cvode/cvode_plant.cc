@@ -16,9 +16,9 @@
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "stewart/common/number_format.h"
 #include "stewart/model/augmented_model.h"
 #include "stewart/model/dynamics.h"
-#include "stewart/common/number_format.h"
 #include "stewart/sim/cvode/fixed_size_vector.h"
 #include "stewart/sim/cvode/newton_solver.h"
 #include "stewart/sim/cvode/sundials_handles.h"
