@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace stewart {
 namespace {
@@ -43,7 +43,7 @@ std::vector<Field> SplitLine(const std::string& line) {
 
 CsvError::CsvError(std::string file, int line, int column, std::string column_name,
                    const std::string& message)
-    : std::runtime_error(Location(file, line, column) +
+    : UserError(Location(file, line, column) +
                          (column_name.empty() ? "" : "column " + column_name + ": ") + message),
       file_(std::move(file)),
       line_(line),
