@@ -161,8 +161,11 @@ LqrDesignOf<n> DesignFromWeights(const Mat<double, n, n>& A, const Mat<double, n
   design.P = s.P;
   design.residual = s.residual;
   design.iterations = s.iterations;
+  // The dynamic-size solver serves every state count: it computes the same
+  // eigenvalues, bit for bit, as the fixed-size one, and one instantiation
+  // of EigenSolver is a large part of this file's compile time.
   design.closed_loop_eigenvalues =
-      Eigen::EigenSolver<Mat<double, n, n>>(A + D * design.K).eigenvalues();
+      Eigen::EigenSolver<MatrixXd>(MatrixXd(A + D * design.K)).eigenvalues();
   // The accuracy guard is the residual relative to the size of the terms that
   // cancel in it, ‖Q‖ + ‖AᵀP + PA‖ + ‖P D R⁻¹ Dᵀ P‖ (the normalised residual
   // of Riccati solvers' backward-error analyses): rounding alone leaves a

@@ -189,8 +189,11 @@ PolePlacementOf<kIndex> PlaceOnCanonicalForm(const typename CanonicalFormOf<kInd
   // assuming I lands the closed loop on the target to the last digit.
   design.K_bar = D_bar_last.fullPivLu().solve(target - A_bar_last);
   design.K = design.K_bar * cf.T;
+  // The dynamic-size solver serves every state count: it computes the same
+  // eigenvalues, bit for bit, as the fixed-size one, and one instantiation
+  // of EigenSolver is a large part of this file's compile time.
   design.closed_loop_eigenvalues =
-      Eigen::EigenSolver<typename CanonicalFormOf<kIndex>::Square>(A + D * design.K).eigenvalues();
+      Eigen::EigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(A + D * design.K)).eigenvalues();
   return design;
 }
 
