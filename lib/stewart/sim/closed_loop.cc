@@ -8,6 +8,7 @@
 #include "stewart/control/reference_feedforward.h"
 #include "stewart/estimation/latency_compensation.h"
 #include "stewart/estimation/motion_nees.h"
+#include "stewart/sim/filter_sample.h"
 
 namespace stewart {
 namespace {
@@ -113,17 +114,10 @@ const Status& ClosedLoop::Estimate() {
     if (!predicted.ok()) return Stop(std::move(predicted));
   }
   EstimatorUpdate update = estimator_->Update(s_.y);
-  s_.x_hat = estimator_->estimate();
-  s_.P = estimator_->covariance();
-  s_.nis = update.nis;
-  s_.nis_dof = update.nis_dof;
-  s_.leg_innovation = update.leg_innovation;
+  RecordFilterUpdate(*estimator_, update, config_.estimator, &s_);
   s_.nees = update.motion_factor
                 ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
                 : MotionNees(s_.x_hat, s_.chi, s_.P);
-  s_.mode_probability = estimator_->diagnostics().mode_probability;
-  s_.bias = estimator_->bias_force();
-  s_.bias_estimated = config_.estimator.bias.process_std > 0;
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
     return Stop(std::move(stop));
   }
@@ -136,7 +130,10 @@ const Status& ClosedLoop::Control() {
   Enter(Part::kControl);
   const ReferencePoint ref = reference_.At(s_.t);
   s_.q_ref = ref.q;
-  try {
+  if (law_) {
+    s_.u = law_(s_.t, s_.x_hat, reference_.holds() ? controller_.chi_ref() : ref.Chi());
+    s_.u_ff.setZero();
+  } else try {
     if (reference_.holds()) {
       s_.u = controller_.Compute(s_.x_hat, controller_.chi_ref(), &s_.u_ff, s_.bias);
     } else {

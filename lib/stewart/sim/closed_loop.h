@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 
 #include "stewart/control/controller.h"
@@ -80,6 +81,17 @@ class ClosedLoop {
   const LinearController& controller() const { return controller_; }
   const ScenarioConfig& config() const { return config_; }
 
+  /// A control law in place of the built-in controller: u_k = law(t_k, x̂_k,
+  /// χ_ref), χ_ref the 12-vector the built-in controller would track at t_k
+  /// ([q_ref; q̇_ref]). Called once per sample by Control(); its u is the
+  /// whole command (u_ff is recorded as zero), checked, saturated and
+  /// recorded as the built-in one is. An exception from `law` propagates out
+  /// of Control() (Step()) with the sample incomplete: the loop must not be
+  /// stepped again. Empty: the built-in controller.
+  using ControlLaw =
+      std::function<Vector6d(double t, const Vector18d& x_hat, const Vector12d& chi_ref)>;
+  void set_control_law(ControlLaw law) { law_ = std::move(law); }
+
  private:
   enum class Part { kAdvancePlant, kSense, kEstimate, kControl };
   void Enter(Part part);
@@ -98,6 +110,7 @@ class ClosedLoop {
   const ReferenceTrajectory reference_;
   SampleMonitor monitor_;
   std::unique_ptr<Estimator> estimator_;  // built from y_0
+  ControlLaw law_;  // empty: controller_
 
   Sample s_;
   Status status_;
