@@ -51,7 +51,18 @@ if(NOT STEWART_STATIC_THIRD_PARTY)
   return()
 endif()
 
-target_link_libraries(stewart_third_party_cvode INTERFACE SUNDIALS::cvode_static)
+# A shared object (the Python module, python/CMakeLists.txt) sets the target
+# property STEWART_SHARED_THIRD_PARTY: Debian's archives are not
+# position-independent, so it links Debian's shared libraries instead. The
+# SUNDIALS built from source is PIC and stays static (the same CVODE code as
+# the CLI's).
+set(stewart_shared "$<BOOL:$<TARGET_PROPERTY:STEWART_SHARED_THIRD_PARTY>>")
+if(SUNDIALS_DIR STREQUAL stewart_sundials_own_dir)
+  target_link_libraries(stewart_third_party_cvode INTERFACE SUNDIALS::cvode_static)
+else()
+  target_link_libraries(stewart_third_party_cvode INTERFACE
+                        "$<IF:${stewart_shared},SUNDIALS::cvode,SUNDIALS::cvode_static>")
+endif()
 
 # FindHDF5's static list: libhdf5_cpp.a, libhdf5.a and their dependencies as
 # h5cc reports them. zlib comes from stewart::zlib (static); curl and crypto
@@ -68,6 +79,7 @@ get_target_property(stewart_yaml_includes yaml-cpp INTERFACE_INCLUDE_DIRECTORIES
 if(stewart_yaml_includes)
   target_include_directories(stewart_third_party_yaml_cpp SYSTEM INTERFACE ${stewart_yaml_includes})
 endif()
-target_link_libraries(stewart_third_party_yaml_cpp INTERFACE ${STEWART_YAML_CPP_ARCHIVE})
+target_link_libraries(stewart_third_party_yaml_cpp INTERFACE
+                      "$<IF:${stewart_shared},yaml-cpp,${STEWART_YAML_CPP_ARCHIVE}>")
 
 add_link_options(-Wl,--as-needed $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)

@@ -11,6 +11,8 @@
    lib/stewart/sim/cvode/, HDF5 and zlib in lib/stewart/io/, yaml-cpp in
    lib/stewart/experiment/spec/, CLI11 in app/.
 3. No file in lib/ or app/ is over 600 lines.
+4. The Python binding, python/, may include anything in lib/; pybind11's
+   headers appear in python/ only.
 
 Prints one line per violation (file:line and the rule) and exits 1 if any.
 """
@@ -32,6 +34,7 @@ THIRD_PARTY = [
     (re.compile(r"^(H5[A-Za-z]*\.h|H5Cpp\.h|hdf5\.h|hdf5_hl\.h|zlib\.h)$"), "lib/stewart/io/"),
     (re.compile(r"^yaml-cpp/"), "lib/stewart/experiment/spec/"),
     (re.compile(r"^CLI/"), "app/"),
+    (re.compile(r"^pybind11/"), "python/"),
 ]
 MAX_LINES = 600
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
@@ -40,7 +43,7 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 def main():
     root = pathlib.Path(sys.argv[1]).resolve()
     problems = []
-    files = sorted(p for d in ("lib", "app") for p in (root / d).rglob("*")
+    files = sorted(p for d in ("lib", "app", "python") for p in (root / d).rglob("*")
                    if p.suffix in (".h", ".cc"))
     if not files:
         problems.append(f"{root}: no sources found under lib/ and app/")
