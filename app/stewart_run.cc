@@ -28,6 +28,7 @@
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/model/status.h"
 #include "stewart/version.h"
+#include "estimate_command.h"
 
 namespace {
 
@@ -353,7 +354,7 @@ int ExportMain(int argc, char** argv) {
 std::string MistypedCommand(const std::string& word) {
   std::error_code ec;
   if (word.empty() || word[0] == '-' || std::filesystem::exists(word, ec)) return "";
-  for (const char* command : {"keys", "merge", "analyze", "show", "export"}) {
+  for (const char* command : {"keys", "merge", "analyze", "show", "export", "estimate"}) {
     if (word == command) return "";
     if (stewart::EditDistance(word, command) <= 2) return command;
   }
@@ -368,6 +369,9 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "merge") return MergeMain(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "show") return ShowMain(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "export") return ExportMain(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "estimate") {
+    return stewart_app::EstimateMain(argc - 1, argv + 1);
+  }
   if (argc > 1) {
     if (const std::string command = MistypedCommand(argv[1]); !command.empty()) {
       std::cerr << "stewart-run: '" << argv[1] << "' is neither a spec file nor a command; did you "
@@ -383,6 +387,7 @@ int main(int argc, char** argv) {
                          "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force] [--quiet]\n"
                          "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--diff]   (runs nothing)\n"
                          "  stewart-run export OUT.h5 [--run RUN] --csv DIR [--force]\n"
+                         "  stewart-run estimate SPEC.yaml [--run R] --measurements REC.h5|REC.csv -o OUT.h5\n"
                          "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
                          "  stewart-run keys    (every spec key with its default, unit and meaning)",
                analyze ? "stewart-run analyze" : "stewart-run"};

@@ -258,6 +258,21 @@ void RunWriter::Finish(const Metrics& metrics, const IntegratorCounters& counter
   }
 }
 
+void RunWriter::OmitDataset(const std::string& name) {
+  State& st = *state_;
+  if (st.rows_written + st.rows_buffered > 0) {
+    throw std::logic_error("RunWriter::OmitDataset after the first sample of " + st.Describe());
+  }
+  for (auto& c : st.columns) {
+    if (name != c.spec->name) continue;
+    c.enabled = false;
+    c.buffer.clear();
+    c.buffer.shrink_to_fit();
+    return;
+  }
+  throw std::logic_error("RunWriter::OmitDataset: no dataset " + Quote(name));
+}
+
 long RunWriter::rows() const {
   std::lock_guard<std::mutex> lock(Hdf5Mutex());
   return static_cast<long>(state_->rows_written + state_->rows_buffered);

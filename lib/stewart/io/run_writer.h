@@ -29,6 +29,11 @@ class RunWriter : public SampleSink {
   /// after Finish().
   void OnSample(const Sample& s) override;
 
+  /// Writes no dataset `name` (one of io/trace_columns.h's) for this run:
+  /// a trace without the plant's datasets (`stewart-run estimate`). Throws
+  /// std::logic_error for an unknown name or once a sample was kept.
+  void OmitDataset(const std::string& name);
+
   /// Flushes the buffered rows and writes the `metrics` subgroup (metrics and
   /// integrator counters), `status`, `message`, `status_quantity` and
   /// `status_time`. A failed status with an empty message gets the message
