@@ -80,10 +80,11 @@ class PyClosedLoop {
   }
 
   // The rest of the run; the result of the whole run (the samples step()
-  // made included). The GIL is released when the controller is built in.
+  // made included; also once the run stopped). The GIL is released when the
+  // controller is built in.
   py::object Run() {
+    if (!broken_.empty()) throw std::runtime_error(broken_);
     if (!finished_) {
-      RequireSteppable();
       if (controller_.is_none()) {
         py::gil_scoped_release release;
         while (!loop_->done()) StepOnce();

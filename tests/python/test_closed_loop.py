@@ -86,6 +86,22 @@ def test_lqr_designed_with_scipy_gives_the_builtin_lqr(tmp_path, short_step):
     assert_close_in_q_x_hat_u(loop.run(), stewart.run(exp, "without-feedforward"))
 
 
+def test_a_failed_run_is_a_result_not_an_exception():
+    exp = stewart.load(EXPERIMENTS / "step.yaml",
+                       set={"duration": 0.3, "monitor.nis_limit": 0.01, "monitor.nis_window": 0.01})
+    loop = stewart.ClosedLoop(exp, "with-feedforward")
+    samples = []
+    while (s := loop.step()) is not None:
+        samples.append(s)
+    assert loop.done and loop.status == "failed" and "nis_limit" in loop.message
+    res = loop.run()
+    ref = stewart.run(exp, "with-feedforward")
+    assert res.status == ref.status and res.message == ref.message
+    assert np.array_equal(res.x_hat, ref.x_hat) and len(res.t) == len(samples)
+    with pytest.raises(RuntimeError, match="the run is over"):
+        loop.step()
+
+
 def test_controller_exception_propagates_and_the_loop_refuses(short_step):
     class Boom(Exception):
         pass
