@@ -1,11 +1,13 @@
 """stewart-run estimate: the filter of a run replayed on a recording (an
 HDF5 trace group, a CSV, the export's CSV) into a trace of the filter."""
+import subprocess
+
 import h5py
 import numpy as np
 import pytest
 
 import stewart
-from conftest import EXPERIMENTS, cli_trace, run_cli
+from conftest import EXPERIMENTS, ROOT, cli_trace, run_cli
 
 NAME = "with-feedforward"
 FILTER_DATASETS = {"t", "x_hat", "P_diag", "y", "u", "nis"}
@@ -45,8 +47,12 @@ def test_export_then_estimate_round_trips(tmp_path, trace):
     run_cli("estimate", EXPERIMENTS / "step.yaml", "--run", NAME, "--measurements",
             tmp_path / "csv" / f"{NAME}.csv", "-o", out, "--quiet")
     assert_replays(out, trace)
-    # The filter trace exports in turn.
+    # The filter trace exports, and plots, in turn.
     run_cli("export", out, "--csv", tmp_path / "csv2")
+    plot = subprocess.run(["/usr/bin/python3", ROOT / "scripts" / "plot_run", out, "-o",
+                           tmp_path / "est.png"], capture_output=True, text=True)
+    assert plot.returncode == 0, plot.stderr
+    assert (tmp_path / "est.png").stat().st_size > 0
 
 
 def write_csv(path, t, y, u, header=None):
