@@ -43,23 +43,14 @@ def cli_cpu(binary, args):
     return usage.ru_utime + usage.ru_stime
 
 
-def best(repeat, f):
-    """The least CPU time of `repeat` calls of f (process time: this thread's
-    and the module's own threads')."""
+def best(repeat, f, clock=time.process_time):
+    """The least time of `repeat` calls of f: CPU time (this thread's and
+    the module's own threads'), or wall time with clock=time.perf_counter."""
     times = []
     for _ in range(repeat):
-        t0 = time.process_time()
+        t0 = clock()
         f()
-        times.append(time.process_time() - t0)
-    return min(times)
-
-
-def best_wall(repeat, f):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return min(times)
 
 
@@ -122,8 +113,8 @@ def main():
 
     # 3. Threads.
     sweep = stewart.load(STEP, set={"duration": 1.0, "sweep": {"seed": {"count": 8}}})
-    w1 = best_wall(r, lambda: stewart.run_all(sweep, jobs=1))
-    w2 = best_wall(r, lambda: stewart.run_all(sweep, jobs=2))
+    w1 = best(r, lambda: stewart.run_all(sweep, jobs=1), time.perf_counter)
+    w2 = best(r, lambda: stewart.run_all(sweep, jobs=2), time.perf_counter)
     print(f"| 16 points of 1 s, wall: run_all(jobs=1) / run_all(jobs=2) | "
           f"{w1 * 1e3:.0f} ms / {w2 * 1e3:.0f} ms = {w1 / w2:.2f}× (cores: {os.cpu_count()}) |")
 
