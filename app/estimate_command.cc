@@ -10,6 +10,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "exit_codes.h"
+
 #include "stewart/experiment/recording.h"
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
@@ -63,10 +65,10 @@ const RunSpec& PickRun(const stewart::ExperimentSpec& spec, const std::string& r
     if (r.name == wanted) return r;
   }
   if (wanted.empty()) {
-    throw std::invalid_argument(spec.source + " has runs " + Names(names) +
+    throw stewart::UserError(spec.source + " has runs " + Names(names) +
                                 ": name the one to replay with --run");
   }
-  throw std::invalid_argument("--run: " + spec.source + " has no run '" + wanted + "' (it has " +
+  throw stewart::UserError("--run: " + spec.source + " has no run '" + wanted + "' (it has " +
                               Names(names) + ")");
 }
 
@@ -77,7 +79,7 @@ std::string PickGroup(const std::string& path, const std::string& run,
     if (g == run) return g;
   }
   if (groups.size() == 1) return groups.front();
-  throw std::invalid_argument("--measurements: '" + path + "' has " +
+  throw stewart::UserError("--measurements: '" + path + "' has " +
                               (groups.empty() ? std::string("no group with a dataset 't'")
                                               : "no group '" + run + "' (it has " + Names(groups) +
                                                     "); name it with --run"));
@@ -146,28 +148,9 @@ int EstimateMain(int argc, char** argv) {
     std::cerr << "stewart-run estimate: " << e.what() << " (see --help)\n";
     return 2;
   }
-  try {
+  return WithExitCodes(spec_path, [&] {
     return Estimate(spec_path, sets, run, measurements, output, force, quiet);
-  } catch (const stewart::InvalidParameter& e) {
-    std::cerr << "stewart-run: " << spec_path << ": " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {  // the recording, --run
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return 2;
-  } catch (const stewart::SpecError& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return 2;
-  } catch (const stewart::OutputError& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    // As for a run: skip HDF5's exit-time clean-up, which can crash after a
-    // failed write, so that the exit code stays 2.
-    std::cout.flush();
-    std::cerr.flush();
-    std::_Exit(2);
-  } catch (const std::exception& e) {
-    std::cerr << "stewart-run: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace stewart_app

@@ -17,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "exit_codes.h"
+
 #include "stewart/common/status.h"
 #include "stewart/common/user_error.h"
 #include "stewart/experiment/analysis_report.h"
@@ -30,6 +32,8 @@
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/version.h"
 #include "estimate_command.h"
+
+using stewart_app::WithExitCodes;
 
 namespace {
 
@@ -234,28 +238,6 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-// Runs `body`, turning an exception into one line on stderr and the exit
-// code of stewart::ExitCodeFor. An InvalidParameter names a field of the
-// spec, not the spec: its line is prefixed by `spec_path`.
-template <typename F>
-int WithExitCodes(const std::string& spec_path, F&& body) {
-  try {
-    return body();
-  } catch (const std::exception& e) {
-    const bool names_a_field = dynamic_cast<const stewart::InvalidParameter*>(&e) != nullptr;
-    std::cerr << "stewart-run: " << (names_a_field ? spec_path + ": " : "") << e.what() << "\n";
-    const int code = stewart::ExitCodeFor(e);
-    if (dynamic_cast<const stewart::OutputError*>(&e) != nullptr) {
-      // The trace file is closed and its temporary removed by now. After a
-      // failed write (a full disk) HDF5 1.10.8 crashes in its own exit-time
-      // clean-up (H5F__close_cb); skip it so that the exit code stays.
-      std::cout.flush();
-      std::cerr.flush();
-      std::_Exit(code);
-    }
-    return code;
-  }
-}
 
 int MergeMain(int argc, char** argv) {
   CLI::App app{"Join the shard files of one experiment (stewart-run SPEC.yaml --shard I/N) into "

@@ -55,6 +55,6 @@ if(STEWART_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/python)
-  set_tests_properties(Python.pytest PROPERTIES
+  set_tests_properties(Python.pytest PROPERTIES LABELS cli
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STEWART_RUN=$<TARGET_FILE:stewart-run>;PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -15,7 +15,7 @@
 #include "experiment.h"
 #include "stewart/control/reference_feedforward.h"
 #include "stewart/model/kinematics.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/reference.h"

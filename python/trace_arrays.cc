@@ -6,7 +6,7 @@
 
 #include <pybind11/numpy.h>
 
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
 
 namespace py = pybind11;
 

@@ -11,7 +11,7 @@
 #include <pybind11/pybind11.h>
 
 #include "stewart/io/trace_columns.h"
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/metrics.h"
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stewart/common/user_error.h"
 #include "stewart/io/trace_reader.h"
 
 namespace stewart {
@@ -62,7 +63,7 @@ Recording ReadHdf5Recording(const std::string& path, const std::string& group) {
   rec.source = Quote(path) + " group " + Quote(group);
   for (const char* name : {"t", "y", "u"}) {
     if (!reader.IsDataset(group + "/" + name)) {
-      throw std::invalid_argument(rec.source + ": no dataset " + Quote(name) +
+      throw UserError(rec.source + ": no dataset " + Quote(name) +
                                   " (a recording needs t, y (N×9) and u (N×6))");
     }
   }
@@ -70,14 +71,14 @@ Recording ReadHdf5Recording(const std::string& path, const std::string& group) {
     const double every = reader.ReadNumberAttribute(group, "output_every");
     if (every > 1) {
       const std::string n = std::to_string(static_cast<long>(every));
-      throw std::invalid_argument(rec.source + ": written with output.every = " + n +
+      throw UserError(rec.source + ": written with output.every = " + n +
                                   ", which keeps one sample in " + n +
                                   "; a replay needs every sample (output.every: 1)");
     }
   }
   const Eigen::MatrixXd t = reader.ReadDataset(group + "/t");
   if (t.cols() != 1) {
-    throw std::invalid_argument(rec.source + ": t: " + std::to_string(t.rows()) + "×" +
+    throw UserError(rec.source + ": t: " + std::to_string(t.rows()) + "×" +
                                 std::to_string(t.cols()) + " values, expected N");
   }
   rec.t = t.col(0);
@@ -97,12 +98,12 @@ Recording ReadHdf5Recording(const std::string& path, const std::string& group) {
 
 Recording ReadCsvRecording(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(Quote(path) + ": cannot open the recording");
+  if (!in) throw UserError(Quote(path) + ": cannot open the recording");
   Recording rec;
   rec.source = Quote(path);
   rec.csv_columns = true;
   std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument(rec.source + ": empty file");
+  if (!std::getline(in, line)) throw UserError(rec.source + ": empty file");
   const std::vector<std::string> header = Cells(line);
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -115,7 +116,7 @@ Recording ReadCsvRecording(const std::string& path) {
     const auto it = index.find(name);
     if (it != index.end()) return static_cast<long>(it->second);
     if (!required) return -1;
-    throw std::invalid_argument(rec.source + ": no column " + Quote(name) +
+    throw UserError(rec.source + ": no column " + Quote(name) +
                                 " (a CSV recording needs t,l1,l2,l3,l4,l5,l6,rx,ry,rz,u1,u2,u3,"
                                 "u4,u5,u6)");
   };
@@ -134,7 +135,7 @@ Recording ReadCsvRecording(const std::string& path) {
     if (Trim(line).empty()) continue;
     const std::vector<std::string> cells = Cells(line);
     if (cells.size() != header.size()) {
-      throw std::invalid_argument(rec.source + " line " + std::to_string(number) + ": " +
+      throw UserError(rec.source + " line " + std::to_string(number) + ": " +
                                   std::to_string(cells.size()) + " cells, expected " +
                                   std::to_string(header.size()) + " (as the header)");
     }
@@ -149,7 +150,7 @@ Recording ReadCsvRecording(const std::string& path) {
       errno = 0;
       const double v = std::strtod(cell.c_str(), &end);
       if (end != cell.c_str() + cell.size() || errno == ERANGE) {
-        throw std::invalid_argument(rec.source + " line " + std::to_string(number) + ", column " +
+        throw UserError(rec.source + " line " + std::to_string(number) + ", column " +
                                     Quote(ColumnName(header[static_cast<std::size_t>(c)])) +
                                     ": " + Quote(cell) + " is not a number");
       }

@@ -9,7 +9,8 @@
 
 #include "stewart/estimation/latency_compensation.h"
 #include "stewart/model/linearization.h"
-#include "stewart/model/number_format.h"
+#include "stewart/common/number_format.h"
+#include "stewart/common/user_error.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/filter_sample.h"
 #include "stewart/sim/sample_monitor.h"
@@ -21,7 +22,7 @@ constexpr const char* kYColumns[9] = {"l1", "l2", "l3", "l4", "l5", "l6", "rx", 
 constexpr const char* kUColumns[6] = {"u1", "u2", "u3", "u4", "u5", "u6"};
 
 [[noreturn]] void Refuse(const Recording& rec, const std::string& what) {
-  throw std::invalid_argument((rec.source.empty() ? "" : rec.source + ": ") + what);
+  throw UserError((rec.source.empty() ? "" : rec.source + ": ") + what);
 }
 
 std::string Seconds(double t) { return FormatNumber(t, 12) + " s"; }

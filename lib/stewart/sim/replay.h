@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "stewart/model/status.h"
+#include "stewart/common/status.h"
 #include "stewart/model/types.h"
 #include "stewart/sim/sample.h"
 #include "stewart/sim/scenario.h"
