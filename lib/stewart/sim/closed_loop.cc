@@ -133,18 +133,20 @@ const Status& ClosedLoop::Control() {
   if (law_) {
     s_.u = law_(s_.t, s_.x_hat, reference_.holds() ? controller_.chi_ref() : ref.Chi());
     s_.u_ff.setZero();
-  } else try {
-    if (reference_.holds()) {
-      s_.u = controller_.Compute(s_.x_hat, controller_.chi_ref(), &s_.u_ff, s_.bias);
-    } else {
-      s_.u = controller_.Compute(s_.x_hat, ref.Chi(), &s_.u_ff, s_.bias);
-      if (config_.controller.reference_feedforward) {
-        s_.u += CalcReferenceFeedforward(controller_.model(), controller_.u0(), ref.q, ref.twist,
-                                         ref.acceleration);
+  } else {
+    try {
+      if (reference_.holds()) {
+        s_.u = controller_.Compute(s_.x_hat, controller_.chi_ref(), &s_.u_ff, s_.bias);
+      } else {
+        s_.u = controller_.Compute(s_.x_hat, ref.Chi(), &s_.u_ff, s_.bias);
+        if (config_.controller.reference_feedforward) {
+          s_.u += CalcReferenceFeedforward(controller_.model(), controller_.u0(), ref.q, ref.twist,
+                                           ref.acceleration);
+        }
       }
+    } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
+      return Stop({StopReason::kPose, s_.t, e.what()});
     }
-  } catch (const std::runtime_error& e) {  // B(q̂) singular: the estimate is degenerate
-    return Stop({StopReason::kPose, s_.t, e.what()});
   }
   if (Status stop = SampleMonitor::CheckControl(s_); !stop.ok()) return Stop(std::move(stop));
   const double u_limit = config_.actuator.force_limit;
