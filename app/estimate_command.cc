@@ -66,10 +66,10 @@ const RunSpec& PickRun(const stewart::ExperimentSpec& spec, const std::string& r
   }
   if (wanted.empty()) {
     throw stewart::UserError(spec.source + " has runs " + Names(names) +
-                                ": name the one to replay with --run");
+                             ": name the one to replay with --run");
   }
   throw stewart::UserError("--run: " + spec.source + " has no run '" + wanted + "' (it has " +
-                              Names(names) + ")");
+                           Names(names) + ")");
 }
 
 // The recording's group: the run's name, else its only group.
@@ -80,9 +80,9 @@ std::string PickGroup(const std::string& path, const std::string& run,
   }
   if (groups.size() == 1) return groups.front();
   throw stewart::UserError("--measurements: '" + path + "' has " +
-                              (groups.empty() ? std::string("no group with a dataset 't'")
-                                              : "no group '" + run + "' (it has " + Names(groups) +
-                                                    "); name it with --run"));
+                           (groups.empty() ? std::string("no group with a dataset 't'")
+                                           : "no group '" + run + "' (it has " + Names(groups) +
+                                                 "); name it with --run"));
 }
 
 int Estimate(const std::string& spec_path, const std::vector<std::string>& sets,
@@ -93,9 +93,9 @@ int Estimate(const std::string& spec_path, const std::vector<std::string>& sets,
   const std::vector<std::string> groups =
       hdf5 ? stewart::RecordingGroups(measurements) : std::vector<std::string>{};
   const RunSpec& run = PickRun(spec, run_name, groups);
-  const Recording rec = hdf5 ? stewart::ReadHdf5Recording(
-                                   measurements, PickGroup(measurements, run.name, groups))
-                             : stewart::ReadCsvRecording(measurements);
+  const Recording rec =
+      hdf5 ? stewart::ReadHdf5Recording(measurements, PickGroup(measurements, run.name, groups))
+           : stewart::ReadCsvRecording(measurements);
   run.config.Validate();
   stewart::CheckRecording(run.config, rec);  // before the output is created
 
@@ -123,10 +123,11 @@ int Estimate(const std::string& spec_path, const std::vector<std::string>& sets,
 }  // namespace
 
 int EstimateMain(int argc, char** argv) {
-  CLI::App app{"Replay a run's filter alone on recorded measurements y and leg forces u (an "
-               "HDF5 group with t, y, u, such as a trace's, or a CSV with the columns "
-               "t,l1..l6,rx,ry,rz,u1..u6) into a trace of the filter",
-               "stewart-run estimate"};
+  CLI::App app{
+      "Replay a run's filter alone on recorded measurements y and leg forces u (an "
+      "HDF5 group with t, y, u, such as a trace's, or a CSV with the columns "
+      "t,l1..l6,rx,ry,rz,u1..u6) into a trace of the filter",
+      "stewart-run estimate"};
   std::string spec_path, run, measurements, output;
   std::vector<std::string> sets;
   bool force = false, quiet = false;

@@ -5,10 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -19,6 +19,7 @@
 
 #include "exit_codes.h"
 
+#include "estimate_command.h"
 #include "stewart/common/status.h"
 #include "stewart/common/user_error.h"
 #include "stewart/experiment/analysis_report.h"
@@ -31,7 +32,6 @@
 #include "stewart/io/analysis_writer.h"
 #include "stewart/io/hdf5_writer.h"
 #include "stewart/version.h"
-#include "estimate_command.h"
 
 using stewart_app::WithExitCodes;
 
@@ -93,8 +93,9 @@ struct RunArguments {
 int ParseJobs(const std::string& text) {
   if (text.empty()) return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int jobs = 0;
-  const bool digits = !text.empty() && text.size() <= 6 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !text.empty() && text.size() <= 6 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (digits) jobs = std::stoi(text);
   if (jobs < 1) throw stewart::UserError("--jobs must be a positive integer, got '" + text + "'");
   return jobs;
@@ -102,7 +103,8 @@ int ParseJobs(const std::string& text) {
 
 // The spec's warnings, one stderr line each.
 void PrintWarnings(const stewart::ExperimentSpec& spec) {
-  for (const std::string& w : stewart::SpecWarnings(spec)) std::cerr << "stewart-run: warning: " << w << "\n";
+  for (const std::string& w : stewart::SpecWarnings(spec))
+    std::cerr << "stewart-run: warning: " << w << "\n";
 }
 
 // A resume folder beside the output that a run without --resume neither
@@ -161,10 +163,11 @@ int Run(const std::string& spec_path, const std::vector<std::string>& sets, RunA
       std::cerr << "stewart-run: warning: " << *warning << "\n";
     }
     std::cout << "wrote " << args.output;
-    if (failed > 0) std::cout << " (" << failed << " of " << Count(outcome.runs.size(), "run") << " failed)";
+    if (failed > 0)
+      std::cout << " (" << failed << " of " << Count(outcome.runs.size(), "run") << " failed)";
     if (shard && outcome.runs.empty()) {
-      std::cout << " (empty shard " << shard->index << "/" << shard->count << ": the experiment has "
-                << Count(spec.runs.size(), "point") << ")";
+      std::cout << " (empty shard " << shard->index << "/" << shard->count
+                << ": the experiment has " << Count(spec.runs.size(), "point") << ")";
     }
     std::cout << "\n";
   }
@@ -238,11 +241,11 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-
 int MergeMain(int argc, char** argv) {
-  CLI::App app{"Join the shard files of one experiment (stewart-run SPEC.yaml --shard I/N) into "
-               "the file the unsharded run would have written",
-               "stewart-run merge"};
+  CLI::App app{
+      "Join the shard files of one experiment (stewart-run SPEC.yaml --shard I/N) into "
+      "the file the unsharded run would have written",
+      "stewart-run merge"};
   std::string output;
   std::vector<std::string> shards;
   bool force = false;
@@ -254,15 +257,17 @@ int MergeMain(int argc, char** argv) {
 }
 
 int ShowMain(int argc, char** argv) {
-  CLI::App app{"Print what a run would do: the resolved spec, the table of runs and sweep "
-               "points (index → swept values) and the output path; runs nothing",
-               "stewart-run show"};
+  CLI::App app{
+      "Print what a run would do: the resolved spec, the table of runs and sweep "
+      "points (index → swept values) and the output path; runs nothing",
+      "stewart-run show"};
   std::string spec_path, output;
   std::vector<std::string> sets;
   bool diff = false;
   app.add_option("spec", spec_path, "experiment spec (YAML)")->required();
   app.add_option("--set", sets, "override a spec key, as for a run; repeatable");
-  app.add_option("-o,--output", output, "the output the run would write; default results/<name>.h5");
+  app.add_option("-o,--output", output,
+                 "the output the run would write; default results/<name>.h5");
   app.add_flag("--diff", diff,
                "instead of each run's resolved spec, only its keys that differ from the defaults "
                "(design.* from the run's platform.*)");
@@ -277,9 +282,10 @@ int ShowMain(int argc, char** argv) {
 }
 
 int ExportMain(int argc, char** argv) {
-  CLI::App app{"Write the runs of a trace as CSV files (one per run, a header naming every "
-               "column and unit) plus summary.csv",
-               "stewart-run export"};
+  CLI::App app{
+      "Write the runs of a trace as CSV files (one per run, a header naming every "
+      "column and unit) plus summary.csv",
+      "stewart-run export"};
   std::string trace, run, dir;
   bool force = false;
   app.add_option("trace", trace, "trace file (HDF5) written by stewart-run")->required();
@@ -324,17 +330,21 @@ int main(int argc, char** argv) {
     }
   }
   const bool analyze = argc > 1 && std::string(argv[1]) == "analyze";
-  CLI::App app{analyze ? "Linearise a spec's platform and print controllability, K, the "
-                         "closed-loop eigenvalues and the observability table (Table 1)"
-                       : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
-                         "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] [--resume]\n"
-                         "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force] [--quiet]\n"
-                         "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--diff]   (runs nothing)\n"
-                         "  stewart-run export OUT.h5 [--run RUN] --csv DIR [--force]\n"
-                         "  stewart-run estimate SPEC.yaml [--run R] --measurements REC.h5|REC.csv -o OUT.h5\n"
-                         "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
-                         "  stewart-run keys    (every spec key with its default, unit and meaning)",
-               analyze ? "stewart-run analyze" : "stewart-run"};
+  CLI::App app{
+      analyze
+          ? "Linearise a spec's platform and print controllability, K, the "
+            "closed-loop eigenvalues and the observability table (Table 1)"
+          : "Run Stewart-platform experiments from a YAML spec and write HDF5 traces.\n"
+            "  stewart-run SPEC.yaml [-o OUT.h5] [--set KEY=VALUE]... [--jobs N] [--shard I/N] "
+            "[--resume]\n"
+            "  stewart-run analyze SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--force] [--quiet]\n"
+            "  stewart-run show SPEC.yaml [--set KEY=VALUE]... [-o OUT.h5] [--diff]   (runs "
+            "nothing)\n"
+            "  stewart-run export OUT.h5 [--run RUN] --csv DIR [--force]\n"
+            "  stewart-run estimate SPEC.yaml [--run R] --measurements REC.h5|REC.csv -o OUT.h5\n"
+            "  stewart-run merge OUT.h5 SHARD.h5... [--force]\n"
+            "  stewart-run keys    (every spec key with its default, unit and meaning)",
+      analyze ? "stewart-run analyze" : "stewart-run"};
   std::string spec_path;
   std::vector<std::string> sets;
   RunArguments args;
@@ -342,8 +352,9 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", args.output,
                  analyze ? "also store the analysis in this HDF5 file"
                          : "output trace (HDF5); default results/<spec name>.h5");
-  app.add_option("--set", sets, "override a spec key by dotted path, value parsed as YAML "
-                                "(e.g. --set sensors.point_std=0.05); repeatable");
+  app.add_option("--set", sets,
+                 "override a spec key by dotted path, value parsed as YAML "
+                 "(e.g. --set sensors.point_std=0.05); repeatable");
   app.add_flag("--force", args.force, "overwrite an existing output file (default: refuse)");
   app.add_flag("-q,--quiet", args.quiet, "print nothing but errors");
   if (!analyze) {
@@ -357,7 +368,8 @@ int main(int argc, char** argv) {
                  "keep each finished point in a folder next to the output (.OUT.h5.resume); "
                  "rerun with --resume after an interruption to simulate only the rest");
   }
-  if (const std::optional<int> done = Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
+  if (const std::optional<int> done =
+          Parse(app, analyze ? argc - 1 : argc, analyze ? argv + 1 : argv)) {
     return *done;
   }
   return WithExitCodes(spec_path, [&] {

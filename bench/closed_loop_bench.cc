@@ -117,8 +117,12 @@ void BM_ClosedLoopPart(benchmark::State& st, Part part) {
     st.SetIterationTime(seconds);
   }
 }
-BENCHMARK_CAPTURE(BM_ClosedLoopPart, Plant, Part::kPlant)->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ClosedLoopPart, Sense, Part::kSense)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ClosedLoopPart, Plant, Part::kPlant)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ClosedLoopPart, Sense, Part::kSense)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ClosedLoopPart, Estimate, Part::kEstimate)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
@@ -175,9 +179,9 @@ void BM_Scenario(benchmark::State& st, const std::string& name, Sink sink) {
   // cpu_per_sample = CPU s per sample.
   st.counters["real_time_factor"] =
       benchmark::Counter(config.duration, benchmark::Counter::kIsIterationInvariantRate);
-  st.counters["cpu_per_sample"] =
-      benchmark::Counter(static_cast<double>(samples),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["cpu_per_sample"] = benchmark::Counter(
+      static_cast<double>(samples),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_Scenario, StepNoSink, "step-with-feedforward", Sink::kNone)
     ->Unit(benchmark::kMillisecond);

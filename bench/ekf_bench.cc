@@ -28,8 +28,8 @@ struct Scenario {
     const PlatformModel model;
     Vector18d truth;
     truth << 0.02, -0.01, 1.03, 0.05, -0.03, 0.08,  // t (m), θ (rad)
-        0.05, -0.02, 0.01, 0.1, -0.05, 0.2,          // ṫ (m/s), ω (rad/s)
-        3.0, -2.0, -5.0, 0.1, 0.05, 0.03;            // f (N), r (m)
+        0.05, -0.02, 0.01, 0.1, -0.05, 0.2,         // ṫ (m/s), ω (rad/s)
+        3.0, -2.0, -5.0, 0.1, 0.05, 0.03;           // f (N), r (m)
     const Vector6d u = CalcHoverForces(model, model.home()) +
                        (Vector6d() << 0.5, -0.3, 0.2, 0.1, -0.4, 0.3).finished();
     const Vector9d y = CalcMeasurement(model, truth);

@@ -15,8 +15,8 @@
 // none of the work can be hoisted out of the loop or dropped.
 #include <random>
 
-#include <Eigen/Cholesky>
 #include <benchmark/benchmark.h>
+#include <Eigen/Cholesky>
 
 #include "stewart/model/dynamics.h"
 #include "stewart/model/platform_model.h"

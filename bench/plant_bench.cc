@@ -10,8 +10,8 @@ namespace {
 
 constexpr double kSample = 1e-3;  // s
 
-const Vector3d kForce(1, -0.5, 7);    // N, in W
-const Vector3d kPoint(0.1, 0, 0);     // m, from the platform origin
+const Vector3d kForce(1, -0.5, 7);  // N, in W
+const Vector3d kPoint(0.1, 0, 0);   // m, from the platform origin
 
 Vector12d HomeAtRest(const PlatformModel& model) {
   Vector12d chi = Vector12d::Zero();

@@ -5,8 +5,8 @@
 // doc/benchmarks.md "The small linear-algebra kernels" gives the figures.
 #include <random>
 
-#include <Eigen/Dense>
 #include <benchmark/benchmark.h>
+#include <Eigen/Dense>
 
 #include "stewart/common/small_cholesky.h"
 #include "stewart/common/small_products.h"

@@ -13,9 +13,9 @@
 #include <pybind11/stl.h>
 
 #include "experiment.h"
+#include "stewart/common/number_format.h"
 #include "stewart/control/reference_feedforward.h"
 #include "stewart/model/kinematics.h"
-#include "stewart/common/number_format.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/reference.h"
@@ -129,8 +129,8 @@ class PyClosedLoop {
  private:
   void RequireSteppable() const {
     if (!broken_.empty()) throw std::runtime_error(broken_);
-    if (loop_->done()) throw std::runtime_error("ClosedLoop: the run is over (" +
-                                                StatusMessageOrOk() + ")");
+    if (loop_->done())
+      throw std::runtime_error("ClosedLoop: the run is over (" + StatusMessageOrOk() + ")");
   }
 
   std::string StatusMessageOrOk() const {
@@ -164,8 +164,8 @@ class PyClosedLoop {
     py::object out = controller_(t, ToArray(x_hat), ToArray(chi_ref));
     py::array a = py::array::ensure(out);
     if (!a) {
-      throw py::value_error("controller returned " + std::string(py::str(py::type::of(out))) +
-                            " " + At(t) + ": expected leg forces u of shape (6,)");
+      throw py::value_error("controller returned " + std::string(py::str(py::type::of(out))) + " " +
+                            At(t) + ": expected leg forces u of shape (6,)");
     }
     auto u = py::array_t<double, py::array::forcecast>::ensure(a);
     if (!u || u.ndim() != 1 || u.shape(0) != 6) {
@@ -175,8 +175,8 @@ class PyClosedLoop {
     Vector6d v;
     for (int i = 0; i < 6; ++i) v(i) = u.at(i);
     if (!v.allFinite()) {
-      throw py::value_error("controller returned non-finite leg forces " + At(t) + ": u = " +
-                            std::string(py::str(u)));
+      throw py::value_error("controller returned non-finite leg forces " + At(t) +
+                            ": u = " + std::string(py::str(u)));
     }
     return v;
   }
@@ -217,8 +217,8 @@ void BindClosedLoop(py::module_& m) {
                              [](const PyClosedLoop& l) {
                                return Eigen::Matrix<double, 6, 12>(l.loop().controller().K());
                              })
-      .def_property_readonly("K_integral",
-                             [](const PyClosedLoop& l) { return l.loop().controller().K_integral(); })
+      .def_property_readonly(
+          "K_integral", [](const PyClosedLoop& l) { return l.loop().controller().K_integral(); })
       .def_property_readonly("chi_ref",
                              [](const PyClosedLoop& l) { return l.loop().controller().chi_ref(); })
       .def_property_readonly("sample_period",
@@ -228,8 +228,8 @@ void BindClosedLoop(py::module_& m) {
                              [](const PyClosedLoop& l) { return l.loop().done() || l.broken(); })
       .def_property_readonly("status",
                              [](const PyClosedLoop& l) { return StatusText(l.loop().status()); })
-      .def_property_readonly("message",
-                             [](const PyClosedLoop& l) { return StatusMessage(l.loop().status()); });
+      .def_property_readonly(
+          "message", [](const PyClosedLoop& l) { return StatusMessage(l.loop().status()); });
 }
 
 }  // namespace stewart::python

@@ -97,7 +97,8 @@ py::dict RunAll(const Experiment& exp, int jobs) {
   }
   if (error) std::rethrow_exception(error);
   py::dict results;
-  for (std::size_t i = 0; i < runs.size(); ++i) results[py::str(runs[i].name)] = MakeResult(*data[i]);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    results[py::str(runs[i].name)] = MakeResult(*data[i]);
   return results;
 }
 
@@ -183,17 +184,19 @@ PYBIND11_MODULE(_stewart, m) {
                std::to_string(e.spec->runs.size()) + " runs>";
       });
 
-  m.def("_load",
-        [](const std::string& path, const std::vector<std::string>& overrides) {
-          return Wrap(stewart::LoadExperimentSpec(path, overrides));
-        },
-        py::arg("path"), py::arg("overrides"));
-  m.def("_parse",
-        [](const std::string& text, const std::string& source,
-           const std::vector<std::string>& overrides) {
-          return Wrap(stewart::ParseExperimentSpec(text, source, overrides));
-        },
-        py::arg("text"), py::arg("source"), py::arg("overrides"));
+  m.def(
+      "_load",
+      [](const std::string& path, const std::vector<std::string>& overrides) {
+        return Wrap(stewart::LoadExperimentSpec(path, overrides));
+      },
+      py::arg("path"), py::arg("overrides"));
+  m.def(
+      "_parse",
+      [](const std::string& text, const std::string& source,
+         const std::vector<std::string>& overrides) {
+        return Wrap(stewart::ParseExperimentSpec(text, source, overrides));
+      },
+      py::arg("text"), py::arg("source"), py::arg("overrides"));
   m.def("run", &Run, py::arg("exp"), py::arg("name"),
         "Simulates one run or sweep point: a Result with the trace's datasets.");
   m.def("run_all", &RunAll, py::arg("exp"), py::arg("jobs") = 0,

@@ -57,8 +57,8 @@ py::dict TraceArrays::TakeArrays() {
     if (c.spec->rank1) {
       arrays[c.spec->name] = py::array_t<double>({n}, values->data(), owner);
     } else {
-      arrays[c.spec->name] = py::array_t<double>({n, static_cast<py::ssize_t>(c.spec->width)},
-                                                 values->data(), owner);
+      arrays[c.spec->name] =
+          py::array_t<double>({n, static_cast<py::ssize_t>(c.spec->width)}, values->data(), owner);
     }
   }
   return arrays;
@@ -69,8 +69,8 @@ std::string StatusText(const Status& status) { return status.ok() ? "ok" : "fail
 std::string StatusMessage(const Status& status) {
   if (status.ok()) return "";
   if (!status.message.empty()) return status.message;
-  return std::string(StopReasonName(status.reason)) + " failed at t = " +
-         FormatNumber(status.time, 6) + " s";
+  return std::string(StopReasonName(status.reason)) +
+         " failed at t = " + FormatNumber(status.time, 6) + " s";
 }
 
 py::object MakeResult(RunData& data) {

@@ -10,8 +10,8 @@
 
 #include <pybind11/pybind11.h>
 
-#include "stewart/io/trace_columns.h"
 #include "stewart/common/status.h"
+#include "stewart/io/trace_columns.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/metrics.h"
 

@@ -16,8 +16,7 @@ namespace stewart {
 class TempFolderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "stewart_test.XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "stewart_test.XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     dir_ = pattern;
   }

@@ -23,7 +23,7 @@ TEST(NumberFormat, SignificantDigitsNeverPrintATinyNumberAsZero) {
   EXPECT_EQ(FormatNumber(-1e-12, 6), "-1e-12");
   EXPECT_EQ(FormatNumber(0.00123456, 3), "0.00123");
   EXPECT_EQ(FormatNumber(12345.6, 3), "1.23e+04");
-  EXPECT_EQ(FormatNumber(2.0, 0), "2");   // clamped to one digit
+  EXPECT_EQ(FormatNumber(2.0, 0), "2");  // clamped to one digit
   EXPECT_EQ(FormatNumber(0.1, 40), FormatNumber(0.1, 17));
 }
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
+#include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
-#include <gtest/gtest.h>
 
 namespace stewart {
 namespace {
@@ -21,7 +21,8 @@ Eigen::Matrix<double, N, N> WithEigenvalues(const Eigen::Matrix<double, N, 1>& l
   Eigen::Matrix<double, N, N> a;
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) a(i, j) = g(*rng);
-  const Eigen::Matrix<double, N, N> q = Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(a).householderQ();
+  const Eigen::Matrix<double, N, N> q =
+      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(a).householderQ();
   return q * lambda.asDiagonal() * q.transpose();
 }
 
@@ -34,7 +35,8 @@ TEST(SmallCholesky, FactorIsEigensOnRandomPositiveDefiniteMatrices) {
     const Eigen::Matrix<double, 6, 6> a = WithEigenvalues<6>(lambda, &rng);
     Eigen::Matrix<double, 6, 6> l = a;
     ASSERT_TRUE(FactorCholeskyInPlace(&l));
-    const Eigen::Matrix<double, 6, 6> expected = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).matrixL();
+    const Eigen::Matrix<double, 6, 6> expected =
+        Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).matrixL();
     const Eigen::Matrix<double, 6, 6> got = l.triangularView<Eigen::Lower>();
     // Two backward-stable factorisations of a matrix of condition ≤ 1000:
     // factors equal to ~1e-12 relative.
@@ -75,8 +77,8 @@ void ExpectFactorIsTheDefinitionsBitForBit(std::mt19937_64* rng) {
     for (int j = 0; j < N; ++j) {
       for (int i = 0; i < N; ++i) {
         if (i >= j) {
-          ASSERT_EQ(l(i, j), expected(i, j)) << "n " << N << ", matrix " << k << ", (" << i
-                                             << ", " << j << ")";
+          ASSERT_EQ(l(i, j), expected(i, j))
+              << "n " << N << ", matrix " << k << ", (" << i << ", " << j << ")";
         } else {
           ASSERT_EQ(l(i, j), a(i, j)) << "the strict upper triangle is left as it was";
         }

@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "eigen_matrix_compare.h"
 #include "stewart/model/dynamics.h"
@@ -71,9 +71,9 @@ TEST(Controller, RegulatesToHomeAtRestUnderTheHoverForces) {
   chi_ref.head<6>() = model.home();
   EXPECT_TRUE(MatrixNear(controller.chi_ref(), chi_ref, 0.0));
   constexpr double kEquilibriumTol = 1e-12;
-  EXPECT_TRUE(MatrixNear(CalcStateDerivative(model, chi_ref, controller.u0(), Vector3d::Zero(),
-                                             kPaperPoint),
-                         Vector12d::Zero(), kEquilibriumTol));
+  EXPECT_TRUE(MatrixNear(
+      CalcStateDerivative(model, chi_ref, controller.u0(), Vector3d::Zero(), kPaperPoint),
+      Vector12d::Zero(), kEquilibriumTol));
   // The default options are the paper's.
   EXPECT_EQ(controller.options().poles[0], -2.0);
   EXPECT_EQ(controller.options().poles[1], -3.0);
@@ -119,9 +119,9 @@ TEST(Controller, FeedforwardKeepsHomeAnEquilibriumUnderLoad) {
   // With a perfect estimate the legs carry gravity and cancel the load:
   // the nonlinear plant stays at rest at home (rounding of O(10) sums).
   constexpr double kEquilibriumTol = 1e-12;
-  EXPECT_TRUE(MatrixNear(CalcStateDerivative(model, controller.chi_ref(), u, kPaperForce,
-                                             kPaperPoint),
-                         Vector12d::Zero(), kEquilibriumTol));
+  EXPECT_TRUE(
+      MatrixNear(CalcStateDerivative(model, controller.chi_ref(), u, kPaperForce, kPaperPoint),
+                 Vector12d::Zero(), kEquilibriumTol));
 }
 
 TEST(Controller, WithoutFeedforwardTheLoadIsIgnored) {
@@ -135,9 +135,8 @@ TEST(Controller, WithoutFeedforwardTheLoadIsIgnored) {
   Vector6d u_ff = Vector6d::Constant(99.0);
   const Vector6d u = controller.Compute(x_hat, &u_ff);
   EXPECT_TRUE(MatrixNear(u_ff, Vector6d::Zero(), 0.0));
-  EXPECT_TRUE(MatrixNear(u, controller.u0() + controller.K() * (x_hat.head<12>() -
-                                                                 controller.chi_ref()),
-                         0.0));
+  EXPECT_TRUE(MatrixNear(
+      u, controller.u0() + controller.K() * (x_hat.head<12>() - controller.chi_ref()), 0.0));
 }
 
 TEST(Controller, RejectsBadPoles) {
@@ -186,9 +185,10 @@ TEST(Controller, IntegralActionAddsTheIntegratorTerm) {
   const Vector18d x_hat = Estimate(q_hat, Vector6d::Zero(), kPaperForce, kPaperPoint);
   Vector6d u_ff;
   const Vector6d u = controller.Compute(x_hat, &u_ff);
-  EXPECT_TRUE(MatrixNear(u, controller.u0() + controller.K() * (x_hat.head<12>() -
-                                                                 controller.chi_ref()) +
-                                u_ff + *controller.K_integral() * xi,
+  EXPECT_TRUE(MatrixNear(u,
+                         controller.u0() +
+                             controller.K() * (x_hat.head<12>() - controller.chi_ref()) + u_ff +
+                             *controller.K_integral() * xi,
                          kSolveTol, Compare::kRelative));
 }
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "eigen_matrix_compare.h"
 #include "stewart/control/controller.h"
@@ -64,9 +64,12 @@ TEST(IntegralAction, AugmentedPlantHasTheIntegratorRows) {
 
 TEST(IntegralAction, EigenvaluesAreTheThreePolesSixTimesEach) {
   const Plant p;
-  const std::vector<std::array<double, 3>> cases{
-      {-2.0, -3.0, kDefaultIntegralPole}, {-2.0, -3.0, -1.0}, {-2.0, -3.0, -4.0}, {-1.0, -4.0, -0.5},
-      {-5.0, -6.5, -2.0}, {-3.0, -3.0, -1.5}};  // the last: λ₁ = λ₂, allowed
+  const std::vector<std::array<double, 3>> cases{{-2.0, -3.0, kDefaultIntegralPole},
+                                                 {-2.0, -3.0, -1.0},
+                                                 {-2.0, -3.0, -4.0},
+                                                 {-1.0, -4.0, -0.5},
+                                                 {-5.0, -6.5, -2.0},
+                                                 {-3.0, -3.0, -1.5}};  // the last: λ₁ = λ₂, allowed
   double worst = 0;
   for (const auto& poles : cases) {
     SCOPED_TRACE("poles " + std::to_string(poles[0]) + ", " + std::to_string(poles[1]) + ", " +
@@ -111,8 +114,8 @@ TEST(IntegralAction, CanonicalFormWithIndicesThree) {
   const CanonicalFormOf<3>& cf = d.placement.canonical;
   for (int i = 0; i < 6; ++i) {
     EXPECT_TRUE(MatrixNear(cf.M.col(3 * i), p.aug.D.col(i), 0.0));
-    EXPECT_TRUE(MatrixNear(cf.M.col(3 * i + 2), p.aug.A * p.aug.A * p.aug.D.col(i),
-                           kStructureTol, Compare::kRelative));
+    EXPECT_TRUE(MatrixNear(cf.M.col(3 * i + 2), p.aug.A * p.aug.A * p.aug.D.col(i), kStructureTol,
+                           Compare::kRelative));
     EXPECT_TRUE(MatrixNear(cf.T.row(3 * i), cf.M_inv.row(3 * i + 2), 0.0));
   }
   Matrix18x6d D_expected = Matrix18x6d::Zero();
@@ -165,8 +168,8 @@ TEST(IntegralAction, RejectsBadIntegralPoles) {
   ExpectRejected(0.0, "0");
   ExpectRejected(std::numeric_limits<double>::quiet_NaN(), "nan");
   ExpectRejected(-std::numeric_limits<double>::infinity(), "-inf");
-  ExpectRejected(-2.0, "-2");        // repeated
-  ExpectRejected(-3.01, "-3.01");    // within 1 % of −3
+  ExpectRejected(-2.0, "-2");      // repeated
+  ExpectRejected(-3.01, "-3.01");  // within 1 % of −3
   EXPECT_NO_THROW(ValidateIntegralPole({-2.0, -3.0}, -2.5));
   EXPECT_NO_THROW(ValidateIntegralPole({-2.0, -3.0}, kDefaultIntegralPole));
   // Through the options, only with integral action on.
@@ -254,15 +257,15 @@ TEST(IntegratorStep, HoldsOnlyWhileTheStepDeepensASaturatedLeg) {
   EXPECT_TRUE(MatrixNear(NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, true, &held), xi, 0.0));
   EXPECT_TRUE(held);
   e(2) = -0.1;  // relieves it: integrated
-  EXPECT_TRUE(MatrixNear(NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, true, &held),
-                         xi + 0.001 * e, 0.0));
+  EXPECT_TRUE(
+      MatrixNear(NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, true, &held), xi + 0.001 * e, 0.0));
   EXPECT_FALSE(held);
   u(2) = -7.0;  // saturated below: now the negative step deepens it
   NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, true, &held);
   EXPECT_TRUE(held);
   // Without the scheme it integrates regardless.
-  EXPECT_TRUE(MatrixNear(NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, false, &held),
-                         xi + 0.001 * e, 0.0));
+  EXPECT_TRUE(
+      MatrixNear(NextIntegratorState(xi, e, Ki, u, 5.0, 0.001, false, &held), xi + 0.001 * e, 0.0));
   EXPECT_FALSE(held);
   // No limit (+∞): never saturated.
   NextIntegratorState(xi, e, Ki, u, std::numeric_limits<double>::infinity(), 0.001, true, &held);

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <initializer_list>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "stewart/control/controller.h"
-#include "stewart/model/linearization.h"
 #include "stewart/control/pole_placement.h"
+#include "stewart/model/linearization.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {
@@ -147,16 +147,15 @@ TEST(Lqr, BadlyScaledWeightsAreSolvedAndAgreeWithTheSignFunctionSolve) {
 
 TEST(Lqr, PlatformClosedLoopIsStableAndCheaperThanPolePlacement) {
   const PlatformLqr p;
-  const Eigen::VectorXcd eig = Eigen::EigenSolver<Matrix12d>(p.jac.A + p.jac.D * p.design.K)
-                                   .eigenvalues();
+  const Eigen::VectorXcd eig =
+      Eigen::EigenSolver<Matrix12d>(p.jac.A + p.jac.D * p.design.K).eigenvalues();
   EXPECT_LT(eig.real().maxCoeff(), 0.0);
   // The cost of δu = K δχ from δχ₀ is δχ₀ᵀ P_K δχ₀ with P_K the solution of
   // (A+DK)ᵀ P_K + P_K (A+DK) + Q + Kᵀ R K = 0; the LQR gain is optimal, so
   // P_pp − P_lqr is positive semidefinite for the pole-placement gain.
   const Matrix12d Acl = p.jac.A + p.jac.D * p.pp.K;
   const MatrixXd P_pp = SolveLyapunov(Acl, p.Q() + p.pp.K.transpose() * p.R() * p.pp.K);
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> diff(0.5 * (P_pp + P_pp.transpose()) -
-                                                     p.design.P);
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> diff(0.5 * (P_pp + P_pp.transpose()) - p.design.P);
   EXPECT_GE(diff.eigenvalues().minCoeff(), -1e-9 * p.design.P.norm());
   EXPECT_GT(diff.eigenvalues().maxCoeff(), 1e-3 * p.design.P.norm());  // strictly better somewhere
 }

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "eigen_matrix_compare.h"
-#include "stewart/model/linearization.h"
 #include "stewart/model/dynamics.h"
+#include "stewart/model/linearization.h"
 
 namespace stewart {
 namespace {
@@ -102,8 +102,8 @@ TEST(PolePlacement, CanonicalFormStructure) {
   EXPECT_TRUE(MatrixNear(cf.D_bar, D_expected, kStructureTol));
   for (int i = 0; i < 6; ++i) {
     // First row of every block of Ā: ż_i1 = z_i2.
-    EXPECT_TRUE(MatrixNear(cf.A_bar.row(2 * i), Matrix12d::Identity().row(2 * i + 1),
-                           kStructureTol));
+    EXPECT_TRUE(
+        MatrixNear(cf.A_bar.row(2 * i), Matrix12d::Identity().row(2 * i + 1), kStructureTol));
   }
 
   // Ā + D̄K̄: block diagonal, each block [0 1; −λ₁λ₂ λ₁+λ₂] = [0 1; −120 −22].
@@ -111,8 +111,8 @@ TEST(PolePlacement, CanonicalFormStructure) {
   for (int i = 0; i < 6; ++i) {
     target.block<2, 2>(2 * i, 2 * i) << 0.0, 1.0, -120.0, -22.0;
   }
-  EXPECT_TRUE(MatrixNear(cf.A_bar + cf.D_bar * design.K_bar, target, kCompanionTol,
-                         Compare::kRelative));
+  EXPECT_TRUE(
+      MatrixNear(cf.A_bar + cf.D_bar * design.K_bar, target, kCompanionTol, Compare::kRelative));
   EXPECT_TRUE(MatrixNear(design.K, design.K_bar * cf.T, 0.0));
 }
 

@@ -105,7 +105,8 @@ TEST(JacobianProducts, EqualTheDenseProductsExactly) {
     }
     const Matrix12d series_arg = 0.5 * Matrix12d::Identity() + M11 / 6.0;
     EXPECT_TRUE(Same(internal::MotionJacobianTimes(M11, series_arg),
-                     internal::ProductByColumns(M11, series_arg))) << trial;
+                     internal::ProductByColumns(M11, series_arg)))
+        << trial;
     EXPECT_TRUE(Same(internal::MotionJacobianTimes(M11, B), internal::ProductByColumns(M11, B)))
         << trial;
     EXPECT_TRUE(Same(internal::TimesMotionJacobian(A, M1), internal::ProductByColumns(A, M1)))

@@ -5,8 +5,8 @@
 #include <array>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "stewart/estimation/kalman_filter.h"
 #include "stewart/estimation/platform_filter.h"
@@ -60,8 +60,8 @@ constexpr double kStructureTol = 1e-12;
   const double scale = b.cwiseAbs().maxCoeff();
   const double error = (a - b).cwiseAbs().maxCoeff();
   if (error <= kStructureTol * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |a − b| = " << error << " > " << kStructureTol
-                                       << " × " << scale;
+  return ::testing::AssertionFailure()
+         << "max |a − b| = " << error << " > " << kStructureTol << " × " << scale;
 }
 
 template <class Matrix>
@@ -75,8 +75,8 @@ Eigen::Matrix<double, n, n> RandomSpd(std::mt19937& gen) {
   Eigen::Matrix<double, n, n> L;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) L(i, j) = z(gen);
-  return Symmetrised(Eigen::Matrix<double, n, n>(L * L.transpose() / n +
-                                                 Eigen::Matrix<double, n, n>::Identity()));
+  return Symmetrised(
+      Eigen::Matrix<double, n, n>(L * L.transpose() / n + Eigen::Matrix<double, n, n>::Identity()));
 }
 
 // A random model with the declared structure: Φ's last kC rows [0 I], H zero

@@ -7,8 +7,8 @@
 #include <random>
 #include <stdexcept>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "eigen_matrix_compare.h"
 #include "stewart/estimation/mh_ekf_filters.h"
@@ -129,16 +129,19 @@ TEST(KalmanFilterLinear, EqualsTextbookKalmanFilterStepForStep) {
   std::normal_distribution<double> n(0, 1);
   const Matrix4 Lq = Eigen::LLT<Matrix4>(p.Q).matrixL();
   const Matrix2 Lr = Eigen::LLT<Matrix2>(p.R).matrixL();
-  Vector4 x_true = p.x0 + Eigen::LLT<Matrix4>(p.P0).matrixL() * Vector4(n(gen), n(gen), n(gen), n(gen));
+  Vector4 x_true =
+      p.x0 + Eigen::LLT<Matrix4>(p.P0).matrixL() * Vector4(n(gen), n(gen), n(gen), n(gen));
   Vector2 u = Vector2::Zero();
   double max_state_scale = 0;
   for (int k = 0; k < kSteps; ++k) {
     if (k > 0) {
-      x_true = p.model.Phi * x_true + p.model.Gamma * u + Lq * Vector4(n(gen), n(gen), n(gen), n(gen));
+      x_true =
+          p.model.Phi * x_true + p.model.Gamma * u + Lq * Vector4(n(gen), n(gen), n(gen), n(gen));
       ASSERT_TRUE(ekf.Predict(u, 1e-3));
       kf.Predict(p, u);
       ASSERT_TRUE(MatrixNear(ekf.state(), kf.x, kTextbookTol, Compare::kRelative)) << "step " << k;
-      ASSERT_TRUE(MatrixNear(ekf.covariance(), kf.P, kTextbookTol, Compare::kRelative)) << "step " << k;
+      ASSERT_TRUE(MatrixNear(ekf.covariance(), kf.P, kTextbookTol, Compare::kRelative))
+          << "step " << k;
     }
     const Vector2 y = p.model.H * x_true + Lr * Vector2(n(gen), n(gen));
     const LinearEkf::UpdateResult result = ekf.Update(y);
@@ -146,14 +149,17 @@ TEST(KalmanFilterLinear, EqualsTextbookKalmanFilterStepForStep) {
     const double nis_expected = kf.Update(p, y);
     ASSERT_TRUE(result.status.ok()) << "step " << k;
     EXPECT_TRUE(MatrixNear(result.innovation, nu_expected, kTextbookTol, Compare::kRelative));
-    EXPECT_NEAR(result.nis, nis_expected, kTextbookTol * std::max(1.0, nis_expected)) << "step " << k;
+    EXPECT_NEAR(result.nis, nis_expected, kTextbookTol * std::max(1.0, nis_expected))
+        << "step " << k;
     ASSERT_TRUE(MatrixNear(ekf.state(), kf.x, kTextbookTol, Compare::kRelative)) << "step " << k;
-    ASSERT_TRUE(MatrixNear(ekf.covariance(), kf.P, kTextbookTol, Compare::kRelative)) << "step " << k;
+    ASSERT_TRUE(MatrixNear(ekf.covariance(), kf.P, kTextbookTol, Compare::kRelative))
+        << "step " << k;
 
     // P stays exactly symmetric (it is symmetrised) and positive definite.
     const Matrix4& P = ekf.covariance();
     EXPECT_TRUE(MatrixNear(P, P.transpose(), 0.0)) << "step " << k;
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix4>(P).eigenvalues().minCoeff(), 0.0) << "step " << k;
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix4>(P).eigenvalues().minCoeff(), 0.0)
+        << "step " << k;
 
     // A control input that changes every step, so that Γu is exercised.
     u = Vector2(std::sin(0.1 * k), std::cos(0.07 * k));
@@ -177,12 +183,14 @@ TEST(KalmanFilterLinear, NisIsChiSquareOnAverage) {
   std::normal_distribution<double> n(0, 1);
   const Matrix4 Lq = Eigen::LLT<Matrix4>(p.Q).matrixL();
   const Matrix2 Lr = Eigen::LLT<Matrix2>(p.R).matrixL();
-  Vector4 x_true = p.x0 + Eigen::LLT<Matrix4>(p.P0).matrixL() * Vector4(n(gen), n(gen), n(gen), n(gen));
+  Vector4 x_true =
+      p.x0 + Eigen::LLT<Matrix4>(p.P0).matrixL() * Vector4(n(gen), n(gen), n(gen), n(gen));
   const Vector2 u(0.3, -0.2);
   double nis_sum = 0;
   for (int k = 0; k < kSamples; ++k) {
     if (k > 0) {
-      x_true = p.model.Phi * x_true + p.model.Gamma * u + Lq * Vector4(n(gen), n(gen), n(gen), n(gen));
+      x_true =
+          p.model.Phi * x_true + p.model.Gamma * u + Lq * Vector4(n(gen), n(gen), n(gen), n(gen));
       ASSERT_TRUE(ekf.Predict(u, 1e-3));
     }
     const auto result = ekf.Update(p.model.H * x_true + Lr * Vector2(n(gen), n(gen)));
@@ -198,8 +206,8 @@ TEST(KalmanFilterUpdate, NonFiniteMeasurementIsRejectedAndLeavesStateUnchanged) 
   ASSERT_TRUE(ekf.Predict(Vector2(1, 2), 1e-3));
   const Vector4 x_before = ekf.state();
   const Matrix4 P_before = ekf.covariance();
-  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     const auto result = ekf.Update(Vector2(0.5, bad));
     EXPECT_FALSE(result.status.ok());
     EXPECT_TRUE(std::isnan(result.nis));

@@ -72,8 +72,8 @@ TEST(LatencyCompensation, TheFilterRunsTheDelayBehindOnTheSameNumbers) {
   const std::vector<Vector9d> y = Measurements(model, n);
   const Vector6d u0 = CalcOperatingPoint(model).u0;
   auto reference = MakeEstimator(model, options, sensors, y[0], kDt);
-  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options,
-                              d, 0.0, u0);
+  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options, d,
+                              0.0, u0);
   std::vector<Vector18d> reference_estimates;
   std::vector<Vector6d> inputs;
   for (int k = 0; k < n; ++k) {
@@ -103,8 +103,8 @@ TEST(LatencyCompensation, TheEstimateIsTheFusedOneRepredictedThroughTheHeldInput
   const int d = 3;
   const std::vector<Vector9d> y = Measurements(model, 20);
   const Vector6d u0 = CalcOperatingPoint(model).u0;
-  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options,
-                              d, 0.0, u0);
+  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options, d,
+                              0.0, u0);
   const PlatformFilterModel filter_model(model);
   std::vector<Vector6d> inputs;
   for (int k = 0; k < 20; ++k) {
@@ -114,7 +114,8 @@ TEST(LatencyCompensation, TheEstimateIsTheFusedOneRepredictedThroughTheHeldInput
     }
     ASSERT_TRUE(delayed.Update(y[std::max(0, k - d)]).status.ok());
     Vector18d x = delayed.inner().estimate();
-    for (int i = std::max(0, k - d); i < k; ++i) x = filter_model.Predict(x, inputs[i], kDt, nullptr);
+    for (int i = std::max(0, k - d); i < k; ++i)
+      x = filter_model.Predict(x, inputs[i], kDt, nullptr);
     EXPECT_EQ(delayed.estimate(), x) << k;
     // The covariance grew from the fused one by the motion over the span.
     if (k > 0) {
@@ -143,8 +144,8 @@ TEST(LatencyCompensation, StatesHeldExactlyGetNoProcessNoise) {
     yk.tail<3>() = Vector3d(0.1, 0, 0);
   }
   const Vector6d u0 = CalcOperatingPoint(model).u0;
-  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options,
-                              3, 0.0, u0);
+  LatencyCompensation delayed(MakeEstimator(model, options, sensors, y[0], kDt), model, options, 3,
+                              0.0, u0);
   for (int k = 0; k < 12; ++k) {
     if (k > 0) {
       ASSERT_TRUE(delayed.Predict(u0, kDt).ok());
@@ -162,18 +163,18 @@ TEST(LatencyCompensation, NeitherDelayNorLagIsThePlainFilter) {
   const EstimatorOptions options;
   const SensorOptions sensors;
   const Vector9d y0 = Measurements(model, 1)[0];
-  const auto plain = MakeBelievingEstimator(model, options, sensors, 0.0,
-                                            CalcOperatingPoint(model).u0, y0, kDt);
+  const auto plain =
+      MakeBelievingEstimator(model, options, sensors, 0.0, CalcOperatingPoint(model).u0, y0, kDt);
   EXPECT_EQ(dynamic_cast<const LatencyCompensation*>(plain.get()), nullptr);
   SensorOptions delayed = sensors;
   delayed.delay = 2;
-  const auto wrapped = MakeBelievingEstimator(model, options, delayed, 0.0,
-                                              CalcOperatingPoint(model).u0, y0, kDt);
+  const auto wrapped =
+      MakeBelievingEstimator(model, options, delayed, 0.0, CalcOperatingPoint(model).u0, y0, kDt);
   EXPECT_NE(dynamic_cast<const LatencyCompensation*>(wrapped.get()), nullptr);
   EstimatorOptions not_told = options;
   not_told.believed.delay = 0;  // told nothing: the plain filter again
-  const auto plain_again = MakeBelievingEstimator(model, not_told, delayed, 0.0,
-                                                  CalcOperatingPoint(model).u0, y0, kDt);
+  const auto plain_again =
+      MakeBelievingEstimator(model, not_told, delayed, 0.0, CalcOperatingPoint(model).u0, y0, kDt);
   EXPECT_EQ(dynamic_cast<const LatencyCompensation*>(plain_again.get()), nullptr);
 }
 

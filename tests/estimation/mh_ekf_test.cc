@@ -14,11 +14,11 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/model/linearization.h"
 #include "stewart/estimation/estimator.h"
 #include "stewart/estimation/mh_ekf.h"
 #include "stewart/estimation/multiple_model.h"
 #include "stewart/model/kinematics.h"
+#include "stewart/model/linearization.h"
 #include "stewart/sim/closed_loop.h"
 #include "stewart/sim/scenario.h"
 #include "stewart/sim/sensors.h"
@@ -105,8 +105,8 @@ struct TextbookImm {
 };
 
 TEST(MultipleModel, ImmMixingEqualsTheTextbookTwoModelImm) {
-  TextbookImm ref{{1.0, 0.95}, {1e-4, 0.5}, 0.04, {{0.97, 0.03}, {0.1, 0.9}}, {0.2, -0.1},
-                  {1.0, 2.0}, {0.6, 0.4}};
+  TextbookImm ref{{1.0, 0.95}, {1e-4, 0.5}, 0.04,      {{0.97, 0.03}, {0.1, 0.9}},
+                  {0.2, -0.1}, {1.0, 2.0},  {0.6, 0.4}};
   std::vector<std::unique_ptr<Hypothesis<double, double>>> bank;
   bank.push_back(std::make_unique<ScalarHypothesis>(1.0, 1e-4, 0.04, 0.2, 1.0));
   bank.push_back(std::make_unique<ScalarHypothesis>(0.95, 0.5, 0.04, -0.1, 2.0));
@@ -137,7 +137,7 @@ TEST(MultipleModel, ImmMixingEqualsTheTextbookTwoModelImm) {
 TEST(MultipleModel, ProbabilitiesStayInTheUnitIntervalUnderExtremeLikelihoods) {
   const Eigen::Vector2d log_prior(std::log(0.9999), std::log(1e-4));
   const std::vector<Eigen::Vector2d> cases = {
-      {-1e6, -1e6 - 50}, {-1e6 - 50, -1e6}, {1e300, 1e300}, {-kInf, -3.0},
+      {-1e6, -1e6 - 50}, {-1e6 - 50, -1e6},    {1e300, 1e300}, {-kInf, -3.0},
       {-3.0, -kInf},     {std::nan(""), -1e8}, {-kInf, -kInf}, {-7e5, 2e5}};
   for (const Eigen::Vector2d& log_l : cases) {
     SCOPED_TRACE(::testing::Message() << log_l.transpose());
@@ -149,13 +149,15 @@ TEST(MultipleModel, ProbabilitiesStayInTheUnitIntervalUnderExtremeLikelihoods) {
   }
   // The ratio survives where exp() of either likelihood underflows:
   // log μ0 − log μ1 = log-prior ratio + 50 exactly (to rounding).
-  const Eigen::VectorXd log_mu = PosteriorLogProbabilities(log_prior, Eigen::Vector2d(-1e6, -1e6 - 50));
+  const Eigen::VectorXd log_mu =
+      PosteriorLogProbabilities(log_prior, Eigen::Vector2d(-1e6, -1e6 - 50));
   EXPECT_NEAR(log_mu(0) - log_mu(1), log_prior(0) - log_prior(1) + 50, 1e-9);
   // Pruning: the surviving predecessor per destination, probabilities as the
   // max, never NaN with a zero transition (log 0 = −∞).
   Eigen::Matrix2d log_pi;
   log_pi << 0.0, -kInf, std::log(0.5), std::log(0.5);
-  const Interaction in = Interact(Eigen::Vector2d(std::log(0.3), std::log(0.7)), log_pi, Mixing::kPrune);
+  const Interaction in =
+      Interact(Eigen::Vector2d(std::log(0.3), std::log(0.7)), log_pi, Mixing::kPrune);
   EXPECT_EQ(in.source[0], 1);  // 0.7·0.5 > 0.3·1
   EXPECT_EQ(in.source[1], 1);
   EXPECT_NEAR(in.log_prior(0), std::log(0.35), 1e-15);
@@ -289,7 +291,7 @@ TEST(PointAxes, UnmeasuredRowsLeaveTheUpdateOfTheMeasuredOnes) {
   b.Update(FilterInput(y1, {true, false, true}));
   EXPECT_EQ(a.estimate(), b.estimate());
   EXPECT_EQ(a.covariance(), b.covariance());
-  EXPECT_EQ(a.estimate()(state::kPoint + 1), 0.0);  // the prior mean
+  EXPECT_EQ(a.estimate()(state::kPoint + 1), 0.0);                               // the prior mean
   EXPECT_DOUBLE_EQ(a.covariance()(state::kPoint + 1, state::kPoint + 1), 0.25);  // 0.5²
 }
 
@@ -304,7 +306,8 @@ class ConsistencySink : public SampleSink {
     sum_nees += e.dot(llt.solve(e));
     ++n;
     for (int a = 0; a < 3; ++a) {
-      if (!axes_[a]) max_point_var = std::max(max_point_var, s.P(state::kPoint + a, state::kPoint + a));
+      if (!axes_[a])
+        max_point_var = std::max(max_point_var, s.P(state::kPoint + a, state::kPoint + a));
     }
     finite = finite && s.x_hat.allFinite();
   }
@@ -335,7 +338,8 @@ TEST(PointAxes, RunsWithoutForceStayConsistentAndBoundedOverAMinute) {
       EXPECT_GT(mean_nees, 4.404);
       EXPECT_LT(mean_nees, 23.337);
       // The unobservable point coordinates: bounded by the prior's variance.
-      EXPECT_LE(sink.max_point_var, std::pow(config.estimator.unmeasured_point_std, 2) * (1 + 1e-12));
+      EXPECT_LE(sink.max_point_var,
+                std::pow(config.estimator.unmeasured_point_std, 2) * (1 + 1e-12));
     }
   }
 }

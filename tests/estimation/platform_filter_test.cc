@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "eigen_matrix_compare.h"
 #include "finite_difference.h"
@@ -272,8 +272,8 @@ TEST(PlatformFilterModel, PredictionAndPhiOfFreeFlightAreThoseComputedByHand) {
 TEST(PlatformFilterModel, MeasureIsLegLengthsAndPointWithFiniteDifferenceJacobian) {
   const PlatformModel model;
   std::mt19937 gen(25);
-  for (const std::array<bool, 3> axes : {std::array<bool, 3>{true, true, true},
-                                         std::array<bool, 3>{true, false, true}}) {
+  for (const std::array<bool, 3> axes :
+       {std::array<bool, 3>{true, true, true}, std::array<bool, 3>{true, false, true}}) {
     const PlatformFilterModel fm(model, 1, axes);
     const Vector18d x = RandomRealisticState(gen, model);
     Vector9d y_expected;
@@ -290,8 +290,7 @@ TEST(PlatformFilterModel, MeasureIsLegLengthsAndPointWithFiniteDifferenceJacobia
     EXPECT_TRUE(MatrixNear(H, H_fd, 1e-6, Compare::kRelative));
     for (int a = 0; a < 3; ++a) {
       if (!axes[a]) {
-        EXPECT_TRUE(
-            MatrixNear(H.row(measurement::kPoint + a), Vector18d::Zero().transpose(), 0.0));
+        EXPECT_TRUE(MatrixNear(H.row(measurement::kPoint + a), Vector18d::Zero().transpose(), 0.0));
       }
     }
   }
@@ -335,8 +334,8 @@ TEST(PlatformFilter, StaysAtHomeAtRestWithExactMeasurements) {
     }
     const auto result = ekf.Update(y);
     ASSERT_TRUE(result.status.ok()) << "step " << k;
-    EXPECT_TRUE(MatrixNear(ekf.state().segment<6>(state::kPose), truth.segment<6>(state::kPose),
-                           kPoseTol))
+    EXPECT_TRUE(
+        MatrixNear(ekf.state().segment<6>(state::kPose), truth.segment<6>(state::kPose), kPoseTol))
         << "step " << k;
   }
   const Vector18d& x = ekf.state();
@@ -370,7 +369,8 @@ TEST(PlatformFilter, EstimatesConstantExternalForceFromNoisyMeasurements) {
   std::normal_distribution<double> n(0, 1);
   auto measure = [&]() {
     Vector9d y = CalcMeasurement(model, truth);
-    for (int i = 0; i < kLegs; ++i) y(measurement::kLegLengths + i) += sensors.leg_length_std * n(gen);
+    for (int i = 0; i < kLegs; ++i)
+      y(measurement::kLegLengths + i) += sensors.leg_length_std * n(gen);
     for (int i = 0; i < 3; ++i) y(measurement::kPoint + i) += sensors.point_std * n(gen);
     return y;
   };
@@ -397,9 +397,9 @@ struct GroupField {
   double NoiseStd::*member;
 };
 constexpr GroupField kGroupFields[] = {
-    {"position", &NoiseStd::position},   {"angle", &NoiseStd::angle},
-    {"velocity", &NoiseStd::velocity},   {"angular_velocity", &NoiseStd::angular_velocity},
-    {"force", &NoiseStd::force},         {"point", &NoiseStd::point},
+    {"position", &NoiseStd::position}, {"angle", &NoiseStd::angle},
+    {"velocity", &NoiseStd::velocity}, {"angular_velocity", &NoiseStd::angular_velocity},
+    {"force", &NoiseStd::force},       {"point", &NoiseStd::point},
 };
 
 // Runs `fn` and returns the field of the InvalidParameter it throws, or
@@ -500,7 +500,8 @@ TEST(PlatformFilterFactory, InitialEstimateAndCovariancesAreAsTabulated) {
 
 TEST(PlatformFilterFactory, NoiselessSensorsAreFlooredInR) {
   const PlatformModel model;
-  const Vector9d y0 = CalcMeasurement(model, TruthAtRest(model.home(), Vector3d::Zero(), Vector3d::Zero()));
+  const Vector9d y0 =
+      CalcMeasurement(model, TruthAtRest(model.home(), Vector3d::Zero(), Vector3d::Zero()));
   const PlatformEkf ekf = MakePlatformEkf(model, {}, SensorOptions{0.0, 0.0}, y0);
   const double floor_variance = kMinFilterSensorStd * kMinFilterSensorStd;
   EXPECT_TRUE(MatrixNear(ekf.measurement_noise(), floor_variance * Matrix9d::Identity(), 0.0));
@@ -509,12 +510,15 @@ TEST(PlatformFilterFactory, NoiselessSensorsAreFlooredInR) {
 
 TEST(PlatformFilterFactory, RejectsBadInput) {
   const PlatformModel model;
-  Vector9d y0 = CalcMeasurement(model, TruthAtRest(model.home(), Vector3d::Zero(), Vector3d::Zero()));
+  Vector9d y0 =
+      CalcMeasurement(model, TruthAtRest(model.home(), Vector3d::Zero(), Vector3d::Zero()));
   EstimatorOptions bad_estimator;
   bad_estimator.process_std.force = -1;
   EXPECT_EQ(ThrownField([&] { MakePlatformEkf(model, bad_estimator, {}, y0); }),
             "estimator.process_std.force");
-  EXPECT_EQ(ThrownField([&] { MakePlatformEkf(model, {}, SensorOptions{-1, 1e-3}, y0); }),
+  EXPECT_EQ(ThrownField([&] {
+              MakePlatformEkf(model, {}, SensorOptions{-1, 1e-3}, y0);
+            }),
             "sensors.leg_length_std");
   y0(3) = kNaN;
   EXPECT_EQ(ThrownField([&] { MakePlatformEkf(model, {}, {}, y0); }), "first_measurement");

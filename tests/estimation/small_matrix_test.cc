@@ -7,8 +7,8 @@
 #include <limits>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "stewart/common/small_cholesky.h"
 #include "stewart/common/small_products.h"

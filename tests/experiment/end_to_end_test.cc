@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/sim/metrics.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/sim/metrics.h"
 
 namespace stewart {
 namespace {
@@ -47,8 +47,7 @@ TEST(PaperScenarioList, NamesTheScenarios) {
   const std::vector<std::string> names = PaperScenarios();
   ASSERT_FALSE(names.empty()) << STEWART_EXPERIMENTS_DIR "/paper-scenarios.txt";
   for (const std::string& name : names) {
-    EXPECT_TRUE(std::ifstream(std::string(STEWART_EXPERIMENTS_DIR) + "/" + name + ".yaml"))
-        << name;
+    EXPECT_TRUE(std::ifstream(std::string(STEWART_EXPERIMENTS_DIR) + "/" + name + ".yaml")) << name;
   }
 }
 
@@ -70,8 +69,8 @@ TEST_P(EndToEnd, FileMetricsEqualTheLibrarys) {
     const Metrics library = ComputeMetrics(run.config, &result);
     ASSERT_TRUE(result.status.ok()) << result.status.message;
     for (const auto& [name, value] : library.Named()) {
-      ExpectSameMetric(run.name + "/" + name,
-                       reader.ReadScalar(run.name + "/metrics/" + name), value);
+      ExpectSameMetric(run.name + "/" + name, reader.ReadScalar(run.name + "/metrics/" + name),
+                       value);
     }
     EXPECT_EQ(reader.ReadInteger(run.name + "/metrics/steps"), result.counters.steps);
     EXPECT_EQ(reader.ReadShape(run.name + "/t")[0], static_cast<std::uint64_t>(result.samples));
@@ -79,8 +78,7 @@ TEST_P(EndToEnd, FileMetricsEqualTheLibrarys) {
   std::remove(out.c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(Experiments, EndToEnd,
-                         ::testing::ValuesIn(PaperScenarios()),
+INSTANTIATE_TEST_SUITE_P(Experiments, EndToEnd, ::testing::ValuesIn(PaperScenarios()),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n) c = (c == '-') ? '_' : c;

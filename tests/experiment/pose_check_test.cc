@@ -18,17 +18,19 @@ namespace {
 // checks live: the start pose, the radii, the stroke, the monitors'
 // limits and a reference.
 std::string RandomSpec(std::mt19937& rng) {
-  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); };
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<>(lo, hi)(rng);
+  };
   std::ostringstream y;
   y << "duration: 0.02\nforce: {on: 1, off: 2}\n";
-  y << "platform: {base_radius: " << uniform(0.05, 1.5) << ", platform_radius: " << uniform(0.005, 1.2)
-    << "}\n";
+  y << "platform: {base_radius: " << uniform(0.05, 1.5)
+    << ", platform_radius: " << uniform(0.005, 1.2) << "}\n";
   y << "initial: {pose: [" << uniform(-0.5, 0.5) << ", " << uniform(-0.5, 0.5) << ", "
     << uniform(-0.2, 2.0) << ", " << uniform(-1, 1) << ", " << uniform(-1.6, 1.6) << ", "
     << uniform(-1, 1) << "], filter_from_truth: " << (uniform(0, 1) < 0.5 ? "true" : "false")
     << "}\n";
-  y << "monitor: {min_conditioning: " << uniform(0, 0.1) << ", min_joint_height: " << uniform(0, 0.5)
-    << "}\n";
+  y << "monitor: {min_conditioning: " << uniform(0, 0.1)
+    << ", min_joint_height: " << uniform(0, 0.5) << "}\n";
   if (uniform(0, 1) < 0.5) y << "actuator: {stroke_max: " << uniform(0.5, 2.5) << "}\n";
   if (uniform(0, 1) < 0.5) {
     y << "reference: {path: sinusoid, frequency: 20, amplitude: [0, 0, " << uniform(-0.5, 0.5)

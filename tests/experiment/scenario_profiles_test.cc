@@ -6,13 +6,13 @@
 #include <fstream>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
+#include "sample_recorder.h"
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/sim/closed_loop.h"
-#include "sample_recorder.h"
 #include "temp_folder_test.h"
 
 namespace stewart {
@@ -24,10 +24,9 @@ TEST(ForceEvents, EdgesAndRampsFallOnTheirSamples) {
   ScenarioConfig c;
   c.duration = 2.5;
   c.force.ramp = 0.1;  // 100 samples
-  c.force.events = {
-      ForceEvent{Vector3d(0, 0, 5), 0.5, 1.0, true, Vector3d(0.1, 0, 0)},
-      ForceEvent{Vector3d(2, 0, 0), 1.2, 1.5, true, Vector3d(0, 0.2, 0), 0.05},
-      ForceEvent{Vector3d(0, -1, 0), 1.8, 2.0, true, Vector3d(0, 0, 0.1), 0.0}};
+  c.force.events = {ForceEvent{Vector3d(0, 0, 5), 0.5, 1.0, true, Vector3d(0.1, 0, 0)},
+                    ForceEvent{Vector3d(2, 0, 0), 1.2, 1.5, true, Vector3d(0, 0.2, 0), 0.05},
+                    ForceEvent{Vector3d(0, -1, 0), 1.8, 2.0, true, Vector3d(0, 0, 0.1), 0.0}};
   const std::vector<Sample> s = RunAndRecord(c);
   ASSERT_EQ(s.size(), 2501u);
   // Event 0: on at k = 500, up by 5 N/100 samples until 600, flat, down from
@@ -226,12 +225,12 @@ TEST_F(ScenarioFiles, EventsRoundTripThroughTheResolvedYaml) {
 
 struct BadCase {
   std::string what;
-  std::string spec;                // spec.yaml
-  std::string csv;                 // written to data.csv when not empty
-  std::string file;                // "spec.yaml" or "data.csv" (in the folder)
-  int line;                        // expected line
-  std::string key;                 // expected key
-  std::string message;             // expected part of the message
+  std::string spec;     // spec.yaml
+  std::string csv;      // written to data.csv when not empty
+  std::string file;     // "spec.yaml" or "data.csv" (in the folder)
+  int line;             // expected line
+  std::string key;      // expected key
+  std::string message;  // expected part of the message
 };
 
 TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
@@ -249,8 +248,8 @@ TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
        "spec.yaml", 3, "force.events.0.off", "later than on"},
       {"event without a vector", "force:\n  events:\n    - {on: 1, off: 2}\n", "", "spec.yaml", 3,
        "force.events.0.vector", "needs a vector"},
-      {"unknown event key", "force:\n  events:\n    - {vector: [0, 0, 1], on: 1, strength: 2}\n", "",
-       "spec.yaml", 3, "force.events.0.strength", "unknown key"},
+      {"unknown event key", "force:\n  events:\n    - {vector: [0, 0, 1], on: 1, strength: 2}\n",
+       "", "spec.yaml", 3, "force.events.0.strength", "unknown key"},
       {"event not a map", "force:\n  events: [3]\n", "", "spec.yaml", 2, "force.events.0",
        "expected a map"},
       {"events not a sequence", "force:\n  events: {on: 1}\n", "", "spec.yaml", 2, "force.events",
@@ -268,9 +267,8 @@ TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
        "force.oscillation.frequency", "positive"},
       {"oscillation amplitude of two numbers", "force:\n  oscillation: {amplitude: [0, 1]}\n", "",
        "spec.yaml", 2, "force.oscillation.amplitude", "3 numbers"},
-      {"step keys beside events",
-       "force:\n  on: 1\n  events:\n    - {vector: [0, 0, 1], on: 1}\n", "", "spec.yaml", 2,
-       "force.on", "not used with force.events"},
+      {"step keys beside events", "force:\n  on: 1\n  events:\n    - {vector: [0, 0, 1], on: 1}\n",
+       "", "spec.yaml", 2, "force.on", "not used with force.events"},
       {"step keys beside a profile", "force:\n  vector: [0, 0, 1]\n  profile: data.csv\n",
        force_csv + "0,0,0,0,0,0,0\n1,0,0,1,0,0,0\n", "spec.yaml", 2, "force.vector",
        "not used with force.profile"},
@@ -282,16 +280,17 @@ TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
        "t,fx,fy,fz,rx,ry\n0,0,0,0,0,0\n1,0,0,0,0,0\n", "data.csv", 1, "force.profile",
        "column rz: missing from the header"},
       {"profile unknown column", "force: {profile: data.csv}\n",
-       "t,fx,fy,fz,rx,ry,rz,w\n0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n", "data.csv", 1,
-       "force.profile", "unknown column 'w'"},
+       "t,fx,fy,fz,rx,ry,rz,w\n0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n", "data.csv", 1, "force.profile",
+       "unknown column 'w'"},
       {"profile non-number", "force: {profile: data.csv}\n",
        force_csv + "0,0,0,0,0,0,0\n1,0,abc,0,0,0,0\n", "data.csv", 3, "force.profile",
        "column fy: expected a number, got 'abc'"},
-      {"profile NaN", "force: {profile: data.csv}\n", force_csv + "0,0,0,nan,0,0,0\n1,0,0,0,0,0,0\n",
-       "data.csv", 2, "force.profile", "column fz: must be finite"},
+      {"profile NaN", "force: {profile: data.csv}\n",
+       force_csv + "0,0,0,nan,0,0,0\n1,0,0,0,0,0,0\n", "data.csv", 2, "force.profile",
+       "column fz: must be finite"},
       {"profile t not increasing", "force: {profile: data.csv}\n",
-       force_csv + "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n1,0,0,0,0,0,0\n", "data.csv", 4,
-       "force.profile", "column t: must increase strictly"},
+       force_csv + "0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n1,0,0,0,0,0,0\n", "data.csv", 4, "force.profile",
+       "column t: must increase strictly"},
       {"profile row too short", "force: {profile: data.csv}\n",
        force_csv + "0,0,0,0,0,0,0\n1,0,0,0\n", "data.csv", 3, "force.profile", "expected 7 fields"},
       {"profile of one row", "force: {profile: data.csv}\n", force_csv + "0,0,0,0,0,0,0\n",
@@ -304,15 +303,13 @@ TEST_F(ScenarioFiles, CatalogueOfBadInputsNamesFileLineColumnAndKey) {
        "initial.twist[2]", "expected a number"},
       {"unknown reference path", "reference: {path: circle}\n", "", "spec.yaml", 1,
        "reference.path", "expected one of: hold, sinusoid, profile"},
-      {"non-positive reference frequency",
-       "reference:\n  path: sinusoid\n  frequency: -1\n", "", "spec.yaml", 3,
-       "reference.frequency", "positive"},
-      {"sinusoid keys on hold", "reference:\n  amplitude: [0, 0, 0.01, 0, 0, 0]\n", "",
-       "spec.yaml", 2, "reference.amplitude", "applies only to reference.path: sinusoid"},
+      {"non-positive reference frequency", "reference:\n  path: sinusoid\n  frequency: -1\n", "",
+       "spec.yaml", 3, "reference.frequency", "positive"},
+      {"sinusoid keys on hold", "reference:\n  amplitude: [0, 0, 0.01, 0, 0, 0]\n", "", "spec.yaml",
+       2, "reference.amplitude", "applies only to reference.path: sinusoid"},
       {"reference profile path without file", "reference: {path: profile}\n", "", "spec.yaml", 1,
        "reference.path", "needs reference.profile"},
-      {"reference profile missing a column",
-       "reference: {path: profile, profile: data.csv}\n",
+      {"reference profile missing a column", "reference: {path: profile, profile: data.csv}\n",
        "t,x,y,z,theta_x,theta_y\n0,0,0,1,0,0\n1,0,0,1,0,0\n", "data.csv", 1, "reference.profile",
        "column theta_z: missing"},
       {"reference feedforward not a bool", "controller: {reference_feedforward: yes}\n", "",
@@ -350,8 +347,9 @@ TEST_F(ScenarioFiles, CsvErrorsPointAtTheField) {
     EXPECT_EQ(e.column(), 8) << e.what();  // the x, after "1,0,0, "
   }
   try {
-    Load("force:\n  events:\n    - {vector: [0, 0, 1], on: 1, off: 3}\n"
-         "    - {vector: [0, 0, 1], on: 2, off: 4}\n");
+    Load(
+        "force:\n  events:\n    - {vector: [0, 0, 1], on: 1, off: 3}\n"
+        "    - {vector: [0, 0, 1], on: 2, off: 4}\n");
     FAIL() << "no SpecError";
   } catch (const SpecError& e) {
     EXPECT_EQ(e.column(), 31) << e.what();  // the 2 of the second event's on

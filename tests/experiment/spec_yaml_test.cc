@@ -138,8 +138,8 @@ TEST(SpecDefaults, EmptySpecIsOneRunOfTheStructDefaults) {
 // The reference keys of the sinusoid and profile paths: like the circle's
 // point keys, left out while the reference holds (the default).
 bool IsSinusoidOrProfileKey(const std::string& key) {
-  return key == "reference.amplitude" || key == "reference.phase" ||
-         key == "reference.frequency" || key == "reference.profile";
+  return key == "reference.amplitude" || key == "reference.phase" || key == "reference.frequency" ||
+         key == "reference.profile";
 }
 
 TEST(SpecDefaults, DocumentedKeysAreCompleteAndTheirDefaultsAreTheStructs) {
@@ -643,7 +643,12 @@ const std::vector<BadInput> kKeyErrors = {
      3,
      "controller.poles",
      "duplicate key"},
-    {"unknown design key", "design:\n  mas: 1.6\n", {}, "spec.yaml", 2, "design.mas",
+    {"unknown design key",
+     "design:\n  mas: 1.6\n",
+     {},
+     "spec.yaml",
+     2,
+     "design.mas",
      "did you mean 'design.mass'?"},
     {"position with circle",
      "force:\n  point:\n    path: circle\n    position: [0, 0, 0]\n",
@@ -749,17 +754,40 @@ const std::vector<BadInput> kTypeErrors = {
      3,
      "force.point.path",
      "expected one of: fixed, circle"},
-    {"design inertia of 2", "design:\n  inertia: [1, 2]\n", {}, "spec.yaml", 2,
-     "design.inertia", "expected a sequence of 3 numbers, got 2 elements"},
-    {"non-integer delay", "sensors:\n  delay: 1.5\n", {}, "spec.yaml", 2, "sensors.delay",
+    {"design inertia of 2",
+     "design:\n  inertia: [1, 2]\n",
+     {},
+     "spec.yaml",
+     2,
+     "design.inertia",
+     "expected a sequence of 3 numbers, got 2 elements"},
+    {"non-integer delay",
+     "sensors:\n  delay: 1.5\n",
+     {},
+     "spec.yaml",
+     2,
+     "sensors.delay",
      "expected an integer"},
-    {"unknown controller kind", "controller:\n  kind: pid\n", {}, "spec.yaml", 2,
-     "controller.kind", "expected one of: pole-placement, lqr"},
-    {"state weights of 6", "controller:\n  lqr:\n    state_weights: [1, 1, 1, 1, 1, 1]\n", {},
-     "spec.yaml", 3, "controller.lqr.state_weights",
+    {"unknown controller kind",
+     "controller:\n  kind: pid\n",
+     {},
+     "spec.yaml",
+     2,
+     "controller.kind",
+     "expected one of: pole-placement, lqr"},
+    {"state weights of 6",
+     "controller:\n  lqr:\n    state_weights: [1, 1, 1, 1, 1, 1]\n",
+     {},
+     "spec.yaml",
+     3,
+     "controller.lqr.state_weights",
      "expected a sequence of 12 numbers, got 6 elements"},
-    {"input weights of 7", "controller:\n  lqr:\n    input_weights: [1, 1, 1, 1, 1, 1, 1]\n",
-     {}, "spec.yaml", 3, "controller.lqr.input_weights",
+    {"input weights of 7",
+     "controller:\n  lqr:\n    input_weights: [1, 1, 1, 1, 1, 1, 1]\n",
+     {},
+     "spec.yaml",
+     3,
+     "controller.lqr.input_weights",
      "expected a sequence of 6 numbers, got 7 elements"},
     {"unknown estimator kind",
      "estimator:\n  kind: ukf\n",
@@ -909,24 +937,62 @@ const std::vector<BadInput> kValueErrors = {
      2,
      "force.point.period",
      "positive"},
-    {"negative design mass", "design:\n  mass: -1\n", {}, "spec.yaml", 2, "design.mass",
+    {"negative design mass",
+     "design:\n  mass: -1\n",
+     {},
+     "spec.yaml",
+     2,
+     "design.mass",
      "positive"},
-    {"design inertia against the triangle inequality", "design:\n  inertia: [0.1, 0.1, 0.5]\n",
-     {}, "spec.yaml", 2, "design.inertia", "triangle inequality"},
-    {"negative resolution", "sensors:\n  leg_length_resolution: -1e-6\n", {}, "spec.yaml", 2,
-     "sensors.leg_length_resolution", ">= 0"},
-    {"negative delay", "sensors:\n  delay: -2\n", {}, "spec.yaml", 2, "sensors.delay",
+    {"design inertia against the triangle inequality",
+     "design:\n  inertia: [0.1, 0.1, 0.5]\n",
+     {},
+     "spec.yaml",
+     2,
+     "design.inertia",
+     "triangle inequality"},
+    {"negative resolution",
+     "sensors:\n  leg_length_resolution: -1e-6\n",
+     {},
+     "spec.yaml",
+     2,
+     "sensors.leg_length_resolution",
+     ">= 0"},
+    {"negative delay",
+     "sensors:\n  delay: -2\n",
+     {},
+     "spec.yaml",
+     2,
+     "sensors.delay",
      "whole number of samples >= 0"},
-    {"negative time constant", "actuator:\n  time_constant: -0.01\n", {}, "spec.yaml", 2,
-     "actuator.time_constant", ">= 0"},
+    {"negative time constant",
+     "actuator:\n  time_constant: -0.01\n",
+     {},
+     "spec.yaml",
+     2,
+     "actuator.time_constant",
+     ">= 0"},
     {"negative state weight",
      "controller:\n  kind: lqr\n  lqr:\n    state_weights: [1, 1, 1, 1, 1, 1, -1, 1, 1, 1, 1, 1]\n",
-     {}, "spec.yaml", 4, "controller.lqr.state_weights[6]", "finite and >= 0"},
+     {},
+     "spec.yaml",
+     4,
+     "controller.lqr.state_weights[6]",
+     "finite and >= 0"},
     {"zero pose weight",
      "controller:\n  kind: lqr\n  lqr:\n    state_weights: [1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n",
-     {}, "spec.yaml", 4, "controller.lqr.state_weights[1]", "finite and > 0"},
-    {"zero input weight", "controller:\n  kind: lqr\n  lqr:\n    input_weights: [1, 1, 1, 0, 1, 1]\n",
-     {}, "spec.yaml", 4, "controller.lqr.input_weights[3]", "finite and > 0"},
+     {},
+     "spec.yaml",
+     4,
+     "controller.lqr.state_weights[1]",
+     "finite and > 0"},
+    {"zero input weight",
+     "controller:\n  kind: lqr\n  lqr:\n    input_weights: [1, 1, 1, 0, 1, 1]\n",
+     {},
+     "spec.yaml",
+     4,
+     "controller.lqr.input_weights[3]",
+     "finite and > 0"},
     {"negative switching rate",
      "estimator:\n  kind: mh-ekf\n  mh: {onset_rate: -0.1}\n",
      {},
@@ -1242,7 +1308,8 @@ INSTANTIATE_TEST_SUITE_P(Types, SpecErrorCatalogue, testing::ValuesIn(kTypeError
 INSTANTIATE_TEST_SUITE_P(Values, SpecErrorCatalogue, testing::ValuesIn(kValueErrors), CaseName);
 INSTANTIATE_TEST_SUITE_P(Runs, SpecErrorCatalogue, testing::ValuesIn(kRunErrors), CaseName);
 INSTANTIATE_TEST_SUITE_P(Sweeps, SpecErrorCatalogue, testing::ValuesIn(kSweepErrors), CaseName);
-INSTANTIATE_TEST_SUITE_P(Overrides, SpecErrorCatalogue, testing::ValuesIn(kOverrideErrors), CaseName);
+INSTANTIATE_TEST_SUITE_P(Overrides, SpecErrorCatalogue, testing::ValuesIn(kOverrideErrors),
+                         CaseName);
 INSTANTIATE_TEST_SUITE_P(Poses, SpecErrorCatalogue, testing::ValuesIn(kPoseErrors), CaseName);
 
 TEST(SpecErrors, ColumnsPointAtTheValue) {
@@ -1300,7 +1367,8 @@ TEST(SpecLoad, ReadsAFileAndNamesItInErrors) {
     ADD_FAILURE() << "no SpecError";
   } catch (const SpecError& e) {
     EXPECT_EQ(e.line(), 0);
-    EXPECT_EQ(std::string(e.what()).rfind(missing + ": cannot read", 0), 0u) << e.what();  // no :0:0
+    EXPECT_EQ(std::string(e.what()).rfind(missing + ": cannot read", 0), 0u)
+        << e.what();  // no :0:0
   }
   try {
     LoadExperimentSpec(dir.string());
@@ -1327,8 +1395,9 @@ TEST(SpecLoad, ProfileTimeNotIncreasingNamesThePreviousTime) {
     ADD_FAILURE() << "no SpecError";
   } catch (const SpecError& e) {
     EXPECT_EQ(std::string(e.what()),
-              csv + ":4:1: force.profile: column t: must increase strictly from row to row "
-                    "(previous 0.25)");  // not "0.250000"
+              csv +
+                  ":4:1: force.profile: column t: must increase strictly from row to row "
+                  "(previous 0.25)");  // not "0.250000"
   }
   std::filesystem::remove_all(dir);
 }

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "stewart/experiment/merge.h"
-#include "stewart/sim/metrics.h"
 #include "stewart/experiment/runner.h"
 #include "stewart/experiment/spec.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/sim/metrics.h"
 #include "temp_folder_test.h"
 
 namespace stewart {
@@ -54,11 +54,13 @@ const char* const kShardMarks[] = {root_attribute::kShardIndex, root_attribute::
 // Bit for bit (NaN == NaN when its bits are equal).
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-void ExpectSameMatrix(const std::string& where, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+void ExpectSameMatrix(const std::string& where, const Eigen::MatrixXd& a,
+                      const Eigen::MatrixXd& b) {
   ASSERT_EQ(a.rows(), b.rows()) << where;
   ASSERT_EQ(a.cols(), b.cols()) << where;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
-    ASSERT_TRUE(SameBits(a(i), b(i))) << where << " element " << i << ": " << a(i) << " vs " << b(i);
+    ASSERT_TRUE(SameBits(a(i), b(i)))
+        << where << " element " << i << ": " << a(i) << " vs " << b(i);
   }
 }
 
@@ -111,7 +113,6 @@ void ExpectSameFiles(const std::string& path_a, const std::string& path_b) {
 
 class SweepTest : public TempFolderTest {
  protected:
-
   // Runs `spec` into the file `name` of the test folder.
   ExperimentOutcome Run(const ExperimentSpec& spec, const std::string& name, int jobs,
                         std::optional<Shard> shard = std::nullopt) {
@@ -140,7 +141,8 @@ class SweepTest : public TempFolderTest {
       MergeShards(Path("out.h5"), paths, false);
       ADD_FAILURE() << "merge accepted the shards";
     } catch (const MergeError& e) {
-      for (const std::string& needle : needles) EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      for (const std::string& needle : needles)
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
     EXPECT_FALSE(fs::exists(Path("out.h5")));
   }
@@ -166,12 +168,13 @@ TEST_F(SweepTest, JobsDoNotChangeOneBit) {
   const TraceReader reader(Path("j2.h5"));
   const SummaryTable summary = reader.ReadSummary();
   EXPECT_EQ(summary.string_columns, (std::vector<std::string>{"run", "base_run"}));
-  std::vector<std::string> order = {"run", "base_run", "sensors.point_std", "seed", "sweep_index",
-                                    "status_ok"};
+  std::vector<std::string> order = {"run",  "base_run",    "sensors.point_std",
+                                    "seed", "sweep_index", "status_ok"};
   for (const auto& [name, value] : Metrics{}.Named()) order.push_back(name);
   for (const auto& [name, value] : IntegratorCounters{}.Named()) order.push_back(name);
   EXPECT_EQ(summary.order, order);
-  ASSERT_EQ(summary.number_columns.size(), 1 + Metrics{}.Named().size() - 1);  // saturated_samples: int
+  ASSERT_EQ(summary.number_columns.size(),
+            1 + Metrics{}.Named().size() - 1);  // saturated_samples: int
   EXPECT_EQ(summary.number_columns[0], "sensors.point_std");
   ASSERT_GE(summary.integer_columns.size(), 4u);
   EXPECT_EQ(summary.integer_columns[0], "seed");
@@ -180,7 +183,7 @@ TEST_F(SweepTest, JobsDoNotChangeOneBit) {
   EXPECT_EQ(summary.integer_columns[3], "saturated_samples");
   // A unit per column: the swept key's, each metric's as in its dataset, 1 for counts.
   ASSERT_EQ(summary.units.size(), order.size());
-  EXPECT_EQ(summary.units[0], "");  // run
+  EXPECT_EQ(summary.units[0], "");   // run
   EXPECT_EQ(summary.units[2], "m");  // sensors.point_std
   EXPECT_EQ(summary.units[3], "1");  // seed
   for (std::size_t c = 4; c < order.size(); ++c) {
@@ -261,9 +264,11 @@ TEST_F(SweepTest, RunsWithoutSweepShardByPosition) {
 TEST_F(SweepTest, MergeRefusesShardsThatDoNotFit) {
   WriteShards();
   ExpectMergeRefused({"s0.h5"}, {"2 of 4 points in no shard", "sw/1", "sw/3"});
-  ExpectMergeRefused({"s0.h5", "s1.h5", "s0.h5"}, {"2 points in more than one shard", "sw/0", "sw/2"});
+  ExpectMergeRefused({"s0.h5", "s1.h5", "s0.h5"},
+                     {"2 points in more than one shard", "sw/0", "sw/2"});
   // Shard 1/2 of another experiment (one value differs).
-  const ExperimentSpec other = ParseExperimentSpec(kSweep, "sweep.yaml", {"sensors.leg_length_std=2e-5"});
+  const ExperimentSpec other =
+      ParseExperimentSpec(kSweep, "sweep.yaml", {"sensors.leg_length_std=2e-5"});
   EXPECT_NE(ExperimentHash(other), ExperimentHash(ParseExperimentSpec(kSweep, "sweep.yaml")));
   ASSERT_TRUE(Run(other, "other1.h5", 1, Shard{1, 2}).committed);
   ExpectMergeRefused({"s0.h5", "other1.h5"}, {"different experiments", "spec_hash"});
@@ -288,8 +293,8 @@ TEST_F(SweepTest, FailedPointIsMarkedAndTheOthersRun) {
     EXPECT_EQ(outcome.runs[i].status.ok(), ok) << run.name;
     EXPECT_EQ(reader.ReadStringAttribute(run.name, "status"), ok ? "ok" : "failed");
     EXPECT_EQ(summary.integer_columns[0], "plant.max_steps");
-    EXPECT_EQ(summary.integers[i][3], ok ? 1 : 0);  // status_ok (after max_steps, seed, index)
-    EXPECT_EQ(summary.integers[i][0], ok ? 100000 : 1);      // the swept value, an integer
+    EXPECT_EQ(summary.integers[i][3], ok ? 1 : 0);       // status_ok (after max_steps, seed, index)
+    EXPECT_EQ(summary.integers[i][0], ok ? 100000 : 1);  // the swept value, an integer
     if (ok) {
       // The good points are exactly what the library computes for them alone.
       ClosedLoopResult alone;
@@ -328,7 +333,8 @@ TEST_F(SweepTest, WithoutSweepAFailedRunIsKeptAndTheOthersCarryOn) {
   EXPECT_NE(reader.ReadStringAttribute("b", "message").find("CV_TOO_MUCH_WORK"), std::string::npos);
   EXPECT_EQ(reader.ReadShape("a/t")[0], 301u);
   EXPECT_EQ(reader.ReadShape("b/t")[0], 1u);  // the trace up to the failure: sample 0
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // no temporary
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()),
+            1);  // no temporary
 }
 
 TEST(ShardTest, ParsesIOfNAndSelectsByIndex) {

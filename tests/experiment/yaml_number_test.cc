@@ -6,8 +6,8 @@
 #include "stewart/experiment/spec/yaml_number.h"
 
 #include <charconv>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <regex>
 #include <string>

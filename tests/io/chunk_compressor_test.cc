@@ -293,9 +293,8 @@ TEST(ChunkCompressor, StreamInflatesToTheChunk) {
         // or deflated: both ways of ending the stream are tried.
         std::vector<unsigned char> shuffled(values.size() * sizeof(double));
         ShuffleBytes(values.data(), values.size(), shuffled.data());
-        const bool deflated =
-            PlaneWorthDeflating(shuffled.data() + 7 * values.size(), values.size(),
-                                settings.stored_entropy_fraction);
+        const bool deflated = PlaneWorthDeflating(shuffled.data() + 7 * values.size(),
+                                                  values.size(), settings.stored_entropy_fraction);
         ++(deflated ? last_plane_deflated : last_plane_stored);
       }
     }
@@ -371,8 +370,7 @@ TEST(ChunkCompressor, PaddingIsJudgedApartAndInflatesBack) {
   compressor.Compress(chunk.data(), kCount, &whole);
   compressor.Compress(chunk.data(), kCount, kCount, &out);
   EXPECT_EQ(out, whole);
-  EXPECT_THROW(compressor.Compress(chunk.data(), kCount, kCount + 1, &out),
-               std::invalid_argument);
+  EXPECT_THROW(compressor.Compress(chunk.data(), kCount, kCount + 1, &out), std::invalid_argument);
 }
 
 }  // namespace

@@ -352,8 +352,10 @@ TEST_F(Hdf5Test, ReadableByH5py) {
   ASSERT_EQ(WEXITSTATUS(status), 0) << command << "\n" << ReadText(errors);
   const std::string out = ReadText(json);
 
-  EXPECT_THAT(out, HasSubstr(R"("/hover/t": {"chunks": [1024], "compression": "gzip", )"
-                             R"("compression_opts": 1, "dtype": "float64", "shape": [2500], "units": "s"})"));
+  EXPECT_THAT(
+      out,
+      HasSubstr(R"("/hover/t": {"chunks": [1024], "compression": "gzip", )"
+                R"("compression_opts": 1, "dtype": "float64", "shape": [2500], "units": "s"})"));
   EXPECT_THAT(out, HasSubstr(R"("/hover/q": {"chunks": [1024, 6], "compression": "gzip", )"
                              R"("compression_opts": 1, "dtype": "float64", "shape": [2500, 6], )"
                              R"("units": "m, m, m, rad, rad, rad"})"));
@@ -364,18 +366,22 @@ TEST_F(Hdf5Test, ReadableByH5py) {
   EXPECT_THAT(out, HasSubstr(R"("/circle/3/qdot": {"chunks": [5, 6], "compression": "gzip", )"
                              R"("compression_opts": 1, "dtype": "float64", "shape": [5, 6], )"
                              R"("units": "m/s, m/s, m/s, rad/s, rad/s, rad/s"})"));
-  EXPECT_THAT(out, HasSubstr(R"("/hover/metrics/steps": {"chunks": null, "compression": null, )"
-                             R"("compression_opts": null, "dtype": "int64", "shape": [], "units": "1"})"));
-  EXPECT_THAT(out, HasSubstr(R"("/hover/metrics/peak_z": {"chunks": null, "compression": null, )"
-                             R"("compression_opts": null, "dtype": "float64", "shape": [], "units": "m"})"));
+  EXPECT_THAT(
+      out, HasSubstr(R"("/hover/metrics/steps": {"chunks": null, "compression": null, )"
+                     R"("compression_opts": null, "dtype": "int64", "shape": [], "units": "1"})"));
+  EXPECT_THAT(
+      out,
+      HasSubstr(R"("/hover/metrics/peak_z": {"chunks": null, "compression": null, )"
+                R"("compression_opts": null, "dtype": "float64", "shape": [], "units": "m"})"));
   // Attributes arrive as Python str and int.
   EXPECT_THAT(out, HasSubstr(R"("seed": {"type": "int", "value": 42})"));
   EXPECT_THAT(out, HasSubstr(R"("status": {"type": "str", "value": "ok"})"));
   EXPECT_THAT(out, HasSubstr(R"("spec_name": {"type": "str", "value": "h5py-check"})"));
   EXPECT_THAT(out, HasSubstr(R"("version": {"type": "str", "value": "0.1.0-test"})"));
   // /summary as a structured array.
-  EXPECT_THAT(out, HasSubstr(R"("summary": {"names": ["run", "sensors.point_std", "peak_z"], )"
-                             R"("rows": [["sweep/0", "0.01", 0.001], ["sweep/1", "0.05", 0.0025]]})"));
+  EXPECT_THAT(out,
+              HasSubstr(R"("summary": {"names": ["run", "sensors.point_std", "peak_z"], )"
+                        R"("rows": [["sweep/0", "0.01", 0.001], ["sweep/1", "0.05", 0.0025]]})"));
 }
 
 }  // namespace

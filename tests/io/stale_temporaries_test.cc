@@ -20,10 +20,10 @@
 namespace stewart::trace_test {
 namespace {
 
-using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 using io_detail::ProcessStartTime;
 using io_detail::ThisProcess;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
 
 // A child that lives until killed; its PID.
 pid_t StartSleeper() {
@@ -59,10 +59,11 @@ TEST_F(TemporariesTest, NameCarriesHostPidAndStartTime) {
   const std::string name = std::filesystem::path(file.temporary_path()).filename().string();
   const auto start = ProcessStartTime(::getpid());
   ASSERT_TRUE(start.has_value());
-  EXPECT_THAT(name, ::testing::StartsWith(".trace.h5.tmp." + ThisProcess().host + "." +
-                                          std::to_string(::getpid()) + "." +
-                                          std::to_string(*start) + "."));
-  const auto owner = io_detail::ParseTemporarySuffix(name.substr(std::string(".trace.h5.tmp.").size()));
+  EXPECT_THAT(
+      name, ::testing::StartsWith(".trace.h5.tmp." + ThisProcess().host + "." +
+                                  std::to_string(::getpid()) + "." + std::to_string(*start) + "."));
+  const auto owner =
+      io_detail::ParseTemporarySuffix(name.substr(std::string(".trace.h5.tmp.").size()));
   EXPECT_EQ(owner.form, io_detail::TemporaryOwner::Form::kNew);
   EXPECT_EQ(owner.process.pid, ::getpid());
   EXPECT_EQ(owner.process.start, *start);
@@ -70,8 +71,7 @@ TEST_F(TemporariesTest, NameCarriesHostPidAndStartTime) {
   char ns[64] = {};
   ASSERT_GT(::readlink("/proc/self/ns/pid", ns, sizeof ns - 1), 0);
   const std::string inode(ns);  // "pid:[4026531836]"
-  EXPECT_THAT(ThisProcess().host,
-              ::testing::EndsWith("~" + inode.substr(5, inode.size() - 6)));
+  EXPECT_THAT(ThisProcess().host, ::testing::EndsWith("~" + inode.substr(5, inode.size() - 6)));
   // A host name with dots parses from the right.
   const auto dotted = io_detail::ParseTemporarySuffix("node1.cluster.org.12.345.6");
   EXPECT_EQ(dotted.process.host, "node1.cluster.org");
@@ -127,12 +127,13 @@ TEST_F(TemporariesTest, LiveProcessesAndOtherHostsAreNeverTouched) {
   const std::string live = Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start));
   // The same PID with another start time: a process that died, its PID reused.
   const std::string reused = Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1));
-  const std::string foreign = Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, "other-host"));
+  const std::string foreign =
+      Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, "other-host"));
   // This host's name in another PID namespace (a container on the host's
   // network): its PIDs are not ours to judge.
   const std::string& me = ThisProcess().host;
-  const std::string other_namespace =
-      Touch(".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, me.substr(0, me.find('~')) + "~1"));
+  const std::string other_namespace = Touch(
+      ".trace.h5.tmp." + Tail(sleeper, *sleeper_start + 1, me.substr(0, me.find('~')) + "~1"));
   const std::string old_form = Touch(".trace.h5.tmp.999999.0");
   const std::string other_output = Touch(".other.h5.tmp." + Tail(sleeper, *sleeper_start + 1));
   const TemporaryCleanup cleanup = RemoveDeadTemporaries(path);
@@ -147,7 +148,8 @@ TEST_F(TemporariesTest, LiveProcessesAndOtherHostsAreNeverTouched) {
   EXPECT_TRUE(Exists(other_namespace));
   EXPECT_TRUE(Exists(old_form));
   EXPECT_TRUE(Exists(other_output));
-  EXPECT_THAT(DescribeCleanup(cleanup), HasSubstr("kept 1 temporary named by an older stewart-run"));
+  EXPECT_THAT(DescribeCleanup(cleanup),
+              HasSubstr("kept 1 temporary named by an older stewart-run"));
 }
 
 // A --resume folder: the partial point files of any point.

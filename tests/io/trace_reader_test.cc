@@ -33,7 +33,7 @@ TEST_F(Hdf5Test, ReaderLooksUpObjectsAndAttributes) {
   EXPECT_EQ(reader.ListRuns(), (std::vector<std::string>{"a/b"}));
   EXPECT_EQ(reader.ReadNumberAttribute("a/b", "seed"), 42.0);
   EXPECT_EQ(reader.ReadDataset("a/b/metrics/steps")(0, 0), 5e9);  // int64 through float64
-  EXPECT_THROW(reader.ListChildren("a/b/t"), OutputError);  // a dataset
+  EXPECT_THROW(reader.ListChildren("a/b/t"), OutputError);        // a dataset
 }
 
 TEST_F(Hdf5Test, ReaderErrorsNameThePathAndPrintNothing) {
@@ -53,7 +53,8 @@ TEST_F(Hdf5Test, ReaderErrorsNameThePathAndPrintNothing) {
   TraceReader reader(path);
   const std::string missing_dataset = message([&] { reader.ReadDataset("hover/zzz"); });
   const std::string group_as_dataset = message([&] { reader.ReadDataset("hover"); });
-  const std::string missing_attribute = message([&] { reader.ReadStringAttribute("hover", "zzz"); });
+  const std::string missing_attribute =
+      message([&] { reader.ReadStringAttribute("hover", "zzz"); });
   const std::string wrong_type = message([&] { reader.ReadStringAttribute("hover", "seed"); });
   const std::string not_number = message([&] { reader.ReadNumberAttribute("hover", "status"); });
   const std::string not_uint = message([&] { reader.ReadUint64Attribute("hover", "status_time"); });
@@ -77,8 +78,8 @@ TEST_F(Hdf5Test, ReaderErrorsNameThePathAndPrintNothing) {
   EXPECT_THAT(wrong_type, HasSubstr("'seed' of '/hover' of '" + path + "' is not a string"));
   EXPECT_THAT(not_number, HasSubstr("is not a numeric scalar"));
   EXPECT_THAT(not_uint, HasSubstr("is not an integer scalar"));
-  EXPECT_THAT(not_integer, HasSubstr("'/hover/metrics/peak_z' of '" + path +
-                                     "' is not an integer scalar"));
+  EXPECT_THAT(not_integer,
+              HasSubstr("'/hover/metrics/peak_z' of '" + path + "' is not an integer scalar"));
   EXPECT_THAT(not_scalar, HasSubstr("is not a numeric scalar"));
   EXPECT_THAT(not_string, HasSubstr("is not a scalar string"));
   EXPECT_THAT(not_table, HasSubstr("not a table"));

@@ -43,10 +43,12 @@ TEST(TraceSize, CompressedChunksStayWithinTheirBound) {
   for (std::size_t count : {1u, 7u, 1024u, 1024u * 18u}) {
     for (int kind = 0; kind < 5; ++kind) {
       std::vector<double> v(count);
-      if (kind == 0) for (double& x : v) x = noise(rng);              // stored planes
-      if (kind == 1) v = FewSymbols(count, 32, &rng);                 // deflated, few matches
-      if (kind == 2) v = FewSymbols(count, 2, &rng);                  // deflated, many matches
-      if (kind == 3) for (std::size_t i = 0; i < count; ++i) v[i] = std::sin(1e-3 * i);
+      if (kind == 0)
+        for (double& x : v) x = noise(rng);            // stored planes
+      if (kind == 1) v = FewSymbols(count, 32, &rng);  // deflated, few matches
+      if (kind == 2) v = FewSymbols(count, 2, &rng);   // deflated, many matches
+      if (kind == 3)
+        for (std::size_t i = 0; i < count; ++i) v[i] = std::sin(1e-3 * i);
       // kind 4: zeros
       for (std::size_t filled : {count, count / 2, std::size_t{1}}) {
         std::fill(v.begin() + static_cast<std::ptrdiff_t>(filled), v.end(), 0.0);
@@ -98,13 +100,14 @@ class TraceSizeTest : public Hdf5Test {
 TEST_F(TraceSizeTest, FilesOfNoiseStayWithinTheBound) {
   for (long rows : {1L, 5L, 1023L, 1025L, 3000L}) {
     std::uint64_t bound = 0;
-    const std::uintmax_t size = WriteNoise("rows" + std::to_string(rows) + ".h5", 2, rows, 300, &bound);
+    const std::uintmax_t size =
+        WriteNoise("rows" + std::to_string(rows) + ".h5", 2, rows, 300, &bound);
     EXPECT_LE(size, bound) << rows << " rows";
     EXPECT_GT(size, bound / 3) << rows << " rows";
   }
   std::uint64_t bound = 0;
-  EXPECT_LE(WriteNoise("many.h5", 60, 3, 2000, &bound), bound);            // many small groups
-  EXPECT_LE(WriteNoise("spec.h5", 1, 10, 300000, &bound), bound);          // a spec in dense storage
+  EXPECT_LE(WriteNoise("many.h5", 60, 3, 2000, &bound), bound);    // many small groups
+  EXPECT_LE(WriteNoise("spec.h5", 1, 10, 300000, &bound), bound);  // a spec in dense storage
 }
 
 TEST_F(TraceSizeTest, BoundGrowsWithTheRows) {

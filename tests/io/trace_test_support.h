@@ -40,7 +40,8 @@ inline Sample MakeSample(long k) {
   for (int i = 0; i < 9; ++i) s.y(i) = 0.5 + std::cos(a * (i + 1));
   for (int i = 0; i < 18; ++i) s.x_hat(i) = std::sin(2 * a + 0.1 * i) + i;
   for (int i = 0; i < 18; ++i) {
-    for (int j = 0; j < 18; ++j) s.P(i, j) = (i == j) ? 1e-6 * (i + 1) + a : 1e3 + i - j;  // off-diagonal must not leak
+    for (int j = 0; j < 18; ++j)
+      s.P(i, j) = (i == j) ? 1e-6 * (i + 1) + a : 1e3 + i - j;  // off-diagonal must not leak
   }
   s.nis = 0.25 * static_cast<double>(k);
   for (int i = 0; i < 6; ++i) s.u(i) = 100 * std::sin(a + 3 * i);
@@ -116,8 +117,8 @@ inline void WriteRun(TraceFile* file, const std::string& group, long samples, in
 
 // The datasets CheckRun compares, and the values of sample `s` in a row of
 // dataset `name`.
-const char* const kDatasets[] = {"t", "q", "qdot", "x_hat", "P_diag", "y",
-                                 "u", "u_ff", "f", "r", "nis", "q_ref"};
+const char* const kDatasets[] = {"t", "q",    "qdot", "x_hat", "P_diag", "y",
+                                 "u", "u_ff", "f",    "r",     "nis",    "q_ref"};
 
 inline Eigen::VectorXd RowOf(const std::string& name, const Sample& s) {
   if (name == "t") return Eigen::VectorXd::Constant(1, s.t);
@@ -156,7 +157,8 @@ inline void CheckRun(const TraceReader& reader, const std::string& group, long s
     if (rank1) {
       EXPECT_EQ(shape, (std::vector<std::uint64_t>{rows})) << path;
     } else {
-      EXPECT_EQ(shape, (std::vector<std::uint64_t>{rows, static_cast<std::uint64_t>(expected.cols())}))
+      EXPECT_EQ(shape,
+                (std::vector<std::uint64_t>{rows, static_cast<std::uint64_t>(expected.cols())}))
           << path;
     }
     const Eigen::MatrixXd actual = reader.ReadDataset(path);

@@ -59,10 +59,9 @@ Matrix12x18d AutoDiffJ_chidot_x(const PlatformModel& model, const Vector18d& x, 
   using T = Eigen::AutoDiffScalar<Vector18d>;
   Vec<T, 18> x_ad;
   for (int k = 0; k < 18; ++k) x_ad(k) = T(x(k), 18, k);
-  const Vec<T, 12> chi_dot =
-      CalcStateDerivative<T>(model, Vec<T, 12>(x_ad.head<12>()), Vec<T, 6>(u.cast<T>()),
-                             Vec<T, 3>(x_ad.segment<3>(state::kForce)),
-                             Vec<T, 3>(x_ad.segment<3>(state::kPoint)));
+  const Vec<T, 12> chi_dot = CalcStateDerivative<T>(
+      model, Vec<T, 12>(x_ad.head<12>()), Vec<T, 6>(u.cast<T>()),
+      Vec<T, 3>(x_ad.segment<3>(state::kForce)), Vec<T, 3>(x_ad.segment<3>(state::kPoint)));
   Matrix12x18d J;
   for (int i = 0; i < 12; ++i) J.row(i) = chi_dot(i).derivatives().transpose();
   return J;
@@ -134,8 +133,7 @@ TEST(AugmentedModel, KineticEnergyRateIsThePowerOfTheForces) {
     double power = s.f.dot(s.v + s.w.cross(s.r)) - model.mass() * model.gravity() * s.v.z();
     double scale = std::abs(power);
     for (int i = 0; i < kLegs; ++i) {
-      const double leg_power =
-          s.u(i) * s.legs[i].s_W.dot(s.v + s.w.cross(s.legs[i].p_PoPi_W));
+      const double leg_power = s.u(i) * s.legs[i].s_W.dot(s.v + s.w.cross(s.legs[i].p_PoPi_W));
       power += leg_power;
       scale += std::abs(leg_power);
     }
@@ -165,8 +163,8 @@ TEST(AugmentedModel, ClosedFormJacobianMatchesFiniteDifferencesAndAutoDiff) {
     const Vector3d f = x.segment<3>(state::kForce), r = x.segment<3>(state::kPoint);
     const Matrix12x18d J_chidot_x = CalcClosedFormJ_chidot_x(model, x.head<12>(), u, f, r);
     EXPECT_TRUE(MatrixNear(J_chidot_x, J_xdot_x.topRows<12>(), 0.0));
-    EXPECT_TRUE(MatrixNear(J_chidot_x, AutoDiffJ_chidot_x(model, x, u), kExactTol,
-                           Compare::kRelative));
+    EXPECT_TRUE(
+        MatrixNear(J_chidot_x, AutoDiffJ_chidot_x(model, x, u), kExactTol, Compare::kRelative));
     // And the library's AutoDiff of the linearisation agrees on ∂χ̇/∂χ.
     const PlantJacobians J_ad = CalcAutoDiffJ_chidot_chi_u(model, x.head<12>(), u, f, r);
     EXPECT_TRUE(MatrixNear(J_chidot_x.leftCols<12>(), J_ad.A, kExactTol, Compare::kRelative));
@@ -184,8 +182,7 @@ TEST(AugmentedModel, MeasurementIsLegLengthsAndPointWithFiniteDifferenceJacobian
     EXPECT_TRUE(MatrixNear(CalcMeasurement(model, x), y_expected, 1e-15, Compare::kRelative));
     const Matrix9x18d H = CalcMeasurementJacobian(model, x);
     const Matrix9x18d H_fd = CentralDifferenceJacobian(
-        [&](const Vector18d& xk) { return CalcMeasurement(model, xk); }, x,
-        kCentralDifferenceStep);
+        [&](const Vector18d& xk) { return CalcMeasurement(model, xk); }, x, kCentralDifferenceStep);
     EXPECT_TRUE(MatrixNear(H, H_fd, kCentralDifferenceTol, Compare::kRelative));
   }
 }

@@ -46,9 +46,9 @@ TEST(Dynamics, ExternalForceGivesNewtonEulerAcceleration) {
   const Matrix3d R = CalcRotation<double>(chi.segment<3>(state::kAngle));
   const Vector12d d0 = CalcStateDerivative(model, chi, Vector6d::Zero(), Vector3d::Zero(), r);
   const Vector12d d1 = CalcStateDerivative(model, chi, Vector6d::Zero(), f, r);
-  EXPECT_TRUE(MatrixNear(d1.segment<3>(state::kAngularVelocity) -
-                             d0.segment<3>(state::kAngularVelocity),
-                         R * model.I_P().inverse() * R.transpose() * r.cross(f), kTol));
+  EXPECT_TRUE(
+      MatrixNear(d1.segment<3>(state::kAngularVelocity) - d0.segment<3>(state::kAngularVelocity),
+                 R * model.I_P().inverse() * R.transpose() * r.cross(f), kTol));
 }
 
 TEST(Dynamics, GyroscopicTermConservesEnergyRateAtZeroInput) {
@@ -60,8 +60,8 @@ TEST(Dynamics, GyroscopicTermConservesEnergyRateAtZeroInput) {
   Vector12d chi = HomeAtRest(model);
   chi.segment<3>(state::kAngle) = Vector3d(0.3, 0.2, -0.4);
   chi.segment<3>(state::kAngularVelocity) = Vector3d(1.0, -2.0, 0.5);
-  const Vector12d d = CalcStateDerivative(model, chi, Vector6d::Zero(), Vector3d::Zero(),
-                                          Vector3d::Zero());
+  const Vector12d d =
+      CalcStateDerivative(model, chi, Vector6d::Zero(), Vector3d::Zero(), Vector3d::Zero());
   // dL/dt = 0 in W for torque-free motion: L = I'ω, L̇ = I'ω̇ + ω × I'ω = 0.
   const Matrix3d R = CalcRotation<double>(chi.segment<3>(state::kAngle));
   const Matrix3d I_W = R * model.I_P() * R.transpose();
@@ -81,8 +81,8 @@ struct RandomRhsPoint {
 RandomRhsPoint DrawRhsPoint(const PlatformModel& model, std::mt19937& gen) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   RandomRhsPoint p;
-  p.chi.segment<3>(state::kPosition) = model.home().head<3>() + 0.3 * Vector3d::NullaryExpr(
-                                                                        [&] { return unit(gen); });
+  p.chi.segment<3>(state::kPosition) =
+      model.home().head<3>() + 0.3 * Vector3d::NullaryExpr([&] { return unit(gen); });
   p.chi.segment<3>(state::kAngle) << M_PI * unit(gen), 1.45 * unit(gen), M_PI * unit(gen);
   p.chi.segment<3>(state::kVelocity) = 2 * Vector3d::NullaryExpr([&] { return unit(gen); });
   p.chi.segment<3>(state::kAngularVelocity) = 5 * Vector3d::NullaryExpr([&] { return unit(gen); });

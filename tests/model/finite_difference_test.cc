@@ -27,7 +27,7 @@ TEST(FiniteDifference, CentralDifferencesWithAStepPerCoordinate) {
   const Eigen::Matrix3d J = CentralDifferenceJacobian(F, x, steps);
   Eigen::Matrix3d expected;
   expected << 3 * x(0) * x(0) + steps(0) * steps(0), 0, 0,  //
-      x(1), x(0), 0,                                       //
+      x(1), x(0), 0,                                        //
       0, 0, std::cos(x(2));
   // Rounding eps·|f|/h ≤ 2e-16 · 1 / 1e-4 = 2e-12 for the sine column; the
   // sine's own truncation h²/6 ≈ 2e-9 at h = 1e-4 sets the bound.

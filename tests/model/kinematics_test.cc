@@ -3,12 +3,12 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "eigen_matrix_compare.h"
-#include "stewart/model/dynamics.h"
 #include "finite_difference.h"
+#include "stewart/model/dynamics.h"
 
 namespace stewart {
 namespace {
@@ -36,10 +36,10 @@ TEST(Rotation, OrthonormalWithUnitDeterminantAndEqualsZYXProduct) {
     const Matrix3d R = CalcRotation<double>(th);
     EXPECT_TRUE(MatrixNear(R * R.transpose(), Matrix3d::Identity(), kRoundoff));
     EXPECT_NEAR(R.determinant(), 1.0, kRoundoff);
-    const Matrix3d expected = (Eigen::AngleAxisd(th(2), Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(th(1), Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(th(0), Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Matrix3d expected =
+        (Eigen::AngleAxisd(th(2), Vector3d::UnitZ()) * Eigen::AngleAxisd(th(1), Vector3d::UnitY()) *
+         Eigen::AngleAxisd(th(0), Vector3d::UnitX()))
+            .toRotationMatrix();
     EXPECT_TRUE(MatrixNear(R, expected, kRoundoff));
   }
 }
@@ -140,8 +140,7 @@ TEST(LegRows, MatchLegGeometryAtRandomPosesAndLargeAngles) {
     EXPECT_TRUE(MatrixNear(legs.length, g.length, kRoundoff));
     EXPECT_TRUE(MatrixNear(CalcLegLengths(model, q), g.length, kRoundoff));
     EXPECT_TRUE(MatrixNear(CalcInputMatrix(model, q), g.B, kRoundoff));
-    EXPECT_TRUE(
-        MatrixNear(CalcLegWrench(legs, u), g.B * u, kRoundoff * u.cwiseAbs().sum()));
+    EXPECT_TRUE(MatrixNear(CalcLegWrench(legs, u), g.B * u, kRoundoff * u.cwiseAbs().sum()));
   }
 }
 

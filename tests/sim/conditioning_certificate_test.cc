@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
 #include "stewart/model/kinematics.h"
 #include "stewart/sim/scenario.h"
@@ -99,8 +99,9 @@ TEST(ConditioningCertificate, NearTheThresholdTheEigenvaluesDecide) {
   EXPECT_FALSE(ConditioningCertified(Gram(model, past), c));
   const Status s = CheckTrueValidity(model, OnlySingular(c), past, 0.5);
   EXPECT_EQ(s.reason, StopReason::kSingular);
-  EXPECT_EQ(s.message, "B(q) has σ_min/σ_max = 0.01, below monitor.min_conditioning = 0.01 "
-                       "(near a singular configuration of the legs)");
+  EXPECT_EQ(s.message,
+            "B(q) has σ_min/σ_max = 0.01, below monitor.min_conditioning = 0.01 "
+            "(near a singular configuration of the legs)");
   // The certificate's own edge, σ_min² = (c² + δ)·Σσ² (δ = 1e-12), lies
   // between: a per cent of σ_min²/Σσ² either side of it decides.
   const auto share = [&](const Vector6d& q) { return SmallestShare(model, q); };
@@ -112,7 +113,6 @@ TEST(ConditioningCertificate, NearTheThresholdTheEigenvaluesDecide) {
   EXPECT_TRUE(CheckTrueValidity(model, OnlySingular(c), Pose(0, 0, 1.0, 0, 0, tz_out), 0).ok());
   EXPECT_LT(tz_in, tz_out);
   EXPECT_LT(tz_out, tz);  // the eigenvalues still pass it: σ_min/σ_max > c there
-
 }
 
 TEST(ConditioningCertificate, DecidesAsTheEigenvaluesOnRandomPoses) {
@@ -126,10 +126,10 @@ TEST(ConditioningCertificate, DecidesAsTheEigenvaluesOnRandomPoses) {
   int certified = 0, decided_by_eigenvalues = 0, failed = 0;
   for (int k = 0; k < 20000; ++k) {
     const bool near_singular = k % 2 == 1;
-    const double tz = near_singular ? std::copysign(1.50 + 0.09 * std::fabs(u(rng)), u(rng))
-                                    : 1.6 * u(rng);
-    const Vector6d q = Pose(0.2 * u(rng), 0.2 * u(rng), 1.0 + 0.3 * u(rng), 0.4 * u(rng),
-                            0.4 * u(rng), tz);
+    const double tz =
+        near_singular ? std::copysign(1.50 + 0.09 * std::fabs(u(rng)), u(rng)) : 1.6 * u(rng);
+    const Vector6d q =
+        Pose(0.2 * u(rng), 0.2 * u(rng), 1.0 + 0.3 * u(rng), 0.4 * u(rng), 0.4 * u(rng), tz);
     const double c = k % 5 == 0 ? 0.1 : (k % 5 == 1 ? 0.3 : 0.01);
     const Matrix6d G = Gram(model, q);
     const bool expected = InputMatrixConditioning(model, q) >= c;

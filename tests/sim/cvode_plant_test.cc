@@ -5,8 +5,8 @@
 #include <limits>
 #include <string>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "eigen_matrix_compare.h"
 #include "stewart/model/dynamics.h"
@@ -55,7 +55,8 @@ ExternalLoad ConstantLoad(const Vector3d& f, const Vector3d& r) {
 ExternalLoad MovingLoad() {
   return ExternalLoad{
       [](double t) { return Vector3d(0.5 * std::sin(3 * t), 0.3 * std::cos(2 * t), 1 + 0.2 * t); },
-      [](double t) { return Vector3d(0.1 * std::cos(t), 0.1 * std::sin(t), 0.02); }, {}};
+      [](double t) { return Vector3d(0.1 * std::cos(t), 0.1 * std::sin(t), 0.02); },
+      {}};
 }
 
 // u₀ plus a smooth perturbation of ±0.5 N, different in every leg, sampled at t.
@@ -138,14 +139,15 @@ TEST(PlantHover, StaysAtHomeForTenSeconds) {
   // after that the plant must add no drift of its own: it stays within the
   // envelope. kEnvelopeSafety = 10 covers the projection of r on the
   // unstable mode (the measured ratio to the envelope is ≈ 0.2).
-  constexpr double kPoseTol = 1e-9;    // m and rad, for t ≤ kHoldTime
-  constexpr double kHoldTime = 5.0;    // s
+  constexpr double kPoseTol = 1e-9;  // m and rad, for t ≤ kHoldTime
+  constexpr double kHoldTime = 5.0;  // s
   constexpr double kEnvelopeSafety = 10;
   const PlatformModel model;
   const Vector6d u0 = CalcHoverForces(model, model.home());
   const Vector12d home = HomeAtRest(model);
-  const double residual =
-      CalcStateDerivative(model, home, u0, Vector3d::Zero(), Vector3d::Zero()).cwiseAbs().maxCoeff();
+  const double residual = CalcStateDerivative(model, home, u0, Vector3d::Zero(), Vector3d::Zero())
+                              .cwiseAbs()
+                              .maxCoeff();
   const double lambda = LargestGrowthRate(model, home, u0);
   ASSERT_GT(lambda, 1.0);  // the saddle this test is written around
   ASSERT_LT(lambda, 5.0);
@@ -174,7 +176,7 @@ TEST(PlantForce, InitialAccelerationIsNewtonEuler) {
   // the gyroscopic term is O(ω²) = O(h²), so the true error is smaller).
   // 10·h with accelerations of a few m/s² covers the constant generously;
   // the integrator's error (atol 1e-12 on velocities) divided by h is ~1e-8.
-  constexpr double kH = 1e-4;                // s
+  constexpr double kH = 1e-4;                 // s
   constexpr double kDifferenceTol = 10 * kH;  // m/s², rad/s²
   for (Method method : {Method::kBdf, Method::kAdams}) {
     const PlatformModel model;
@@ -221,8 +223,9 @@ TEST(PlantConservation, FreeRigidBodyKeepsEnergyAndAngularMomentum) {
       const Vector12d& chi = plant.state();
       max_energy_drift =
           std::max(max_energy_drift, std::abs(CalcKineticEnergy(model, chi) - energy0) / energy0);
-      max_momentum_drift = std::max(
-          max_momentum_drift, (CalcAngularMomentum(model, chi) - momentum0).norm() / momentum0.norm());
+      max_momentum_drift =
+          std::max(max_momentum_drift,
+                   (CalcAngularMomentum(model, chi) - momentum0).norm() / momentum0.norm());
       max_pitch = std::max(max_pitch, std::abs(chi(state::kAngle + 1)));
       max_wobble = std::max(max_wobble, std::abs(chi(state::kAngle)));
     }
@@ -318,7 +321,8 @@ TEST(PlantDiscontinuity, SplitsAtAJumpInsideTheInterval) {
 
     // A piece ending at the jump never sees the value after it.
     CvodePlant before(model, TightOptions(method), HomeAtRest(model), 0);
-    ASSERT_TRUE(before.Advance(kJump, u0, ConstantLoad(Vector3d::Zero(), Vector3d(0.1, 0, 0))).ok());
+    ASSERT_TRUE(
+        before.Advance(kJump, u0, ConstantLoad(Vector3d::Zero(), Vector3d(0.1, 0, 0))).ok());
     constexpr double kIdenticalTol = 0;  // the same arithmetic on the same values
     CvodePlant stepped(model, TightOptions(method), HomeAtRest(model), 0);
     ASSERT_TRUE(stepped.Advance(kJump, u0, load).ok());

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "stewart/sim/metrics.h"
 #include "stewart/sim/closed_loop.h"
+#include "stewart/sim/metrics.h"
 
 namespace stewart {
 namespace {
@@ -74,8 +74,7 @@ TEST(Failure, AnEstimateThatLosesThePoseIsFilterDivergence) {
   c.monitor.nis_limit = 2788;
   c.monitor.nis_window = 0.1;
   const ClosedLoopResult strict = RunClosedLoop(c, nullptr);
-  EXPECT_NE(strict.status.message.find("inconsistent"), std::string::npos)
-      << strict.status.message;
+  EXPECT_NE(strict.status.message.find("inconsistent"), std::string::npos) << strict.status.message;
   EXPECT_LT(strict.status.time, r.status.time);
 }
 

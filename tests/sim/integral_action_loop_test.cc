@@ -67,12 +67,13 @@ TEST(IntegralActionLoop, ConditionalIntegrationPreventsWindUp) {
   const PushOutcome without = RunPush(false);
   ASSERT_TRUE(with.ok);
   ASSERT_TRUE(without.ok);
-  std::printf("with the scheme: %ld clipped samples, sag %.1f mm, overshoot %.2f mm, peak ξz %.4f"
-              " m·s (end %.4f)\nwithout:         %ld clipped samples, sag %.1f mm, overshoot %.2f"
-              " mm, peak ξz %.4f m·s (end %.4f)\n",
-              with.saturated, 1e3 * with.sag, 1e3 * with.overshoot, with.peak_xi_z,
-              with.final_xi_z, without.saturated, 1e3 * without.sag, 1e3 * without.overshoot,
-              without.peak_xi_z, without.final_xi_z);
+  std::printf(
+      "with the scheme: %ld clipped samples, sag %.1f mm, overshoot %.2f mm, peak ξz %.4f"
+      " m·s (end %.4f)\nwithout:         %ld clipped samples, sag %.1f mm, overshoot %.2f"
+      " mm, peak ξz %.4f m·s (end %.4f)\n",
+      with.saturated, 1e3 * with.sag, 1e3 * with.overshoot, with.peak_xi_z, with.final_xi_z,
+      without.saturated, 1e3 * without.sag, 1e3 * without.overshoot, without.peak_xi_z,
+      without.final_xi_z);
   // The limit binds for a long stretch in both runs (the sag is its doing).
   EXPECT_GT(with.saturated, 300);
   EXPECT_GT(with.sag, 0.05);
@@ -131,10 +132,11 @@ TEST(IntegralActionLoop, RemovesTheSteadyErrorOfAMassError) {
   const SteadyErrors with = RunMassError(true);
   ASSERT_TRUE(without.ok);
   ASSERT_TRUE(with.ok);
-  std::printf("steady errors without integral action: q̂ %.3g m, %.3g rad; true %.3g m\n"
-              "with:                                  q̂ %.3g m, %.3g rad; true %.3g m\n",
-              without.estimate_position, without.estimate_angle, without.true_position,
-              with.estimate_position, with.estimate_angle, with.true_position);
+  std::printf(
+      "steady errors without integral action: q̂ %.3g m, %.3g rad; true %.3g m\n"
+      "with:                                  q̂ %.3g m, %.3g rad; true %.3g m\n",
+      without.estimate_position, without.estimate_angle, without.true_position,
+      with.estimate_position, with.estimate_angle, with.true_position);
   // Without it the platform rises by (m_d − m_t) g / (λ₁ λ₂ m_d) = 47.6 mm
   // in the linear regime (measured 48.5 mm: B(q) changes over 5 cm).
   const double rise = 0.03 * 1.5 * 9.81 / (6 * 1.03 * 1.5);

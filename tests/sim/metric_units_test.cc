@@ -19,8 +19,8 @@ TEST(MetricUnits, EveryNamedMetricHasAUnit) {
   for (const auto& [name, value] : Metrics{}.Named()) {
     SCOPED_TRACE(name);
     std::string unit;
-    EXPECT_NO_THROW(unit = MetricUnit(name)) << "add the unit of '" << name
-                                            << "' to sim/metric_units.cc";
+    EXPECT_NO_THROW(unit = MetricUnit(name))
+        << "add the unit of '" << name << "' to sim/metric_units.cc";
     EXPECT_TRUE(known.count(unit)) << "unit '" << unit << "'";
   }
 }

@@ -4,20 +4,20 @@
 // reference, the plant's own dynamics, and the closed loop's transfer
 // function E/Q_ref = s² / (s² − (λ₁+λ₂) s + λ₁λ₂) in the linear regime.
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <cstdio>
-#include <complex>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "stewart/control/controller.h"
-#include "stewart/model/linearization.h"
 #include "stewart/control/reference_feedforward.h"
-#include "stewart/sim/metrics.h"
 #include "stewart/model/dynamics.h"
+#include "stewart/model/linearization.h"
 #include "stewart/sim/closed_loop.h"
+#include "stewart/sim/metrics.h"
 #include "stewart/sim/reference.h"
 
 #include "sample_recorder.h"
@@ -67,12 +67,14 @@ TEST(Reference, SinusoidDerivativesAreThoseOfItsPose) {
   // poses), the acceleration is d(twist)/dt. O(h²) ≈ 1e-10 relative.
   const Vector6d q_dot = (b.q - a.q) / (2 * h);
   EXPECT_LT((p.twist.head<3>() - q_dot.head<3>()).norm(), 1e-8);
-  EXPECT_LT((p.twist.tail<3>() -
-             CalcAngularVelocityMap<double>(p.q.tail<3>()) * q_dot.tail<3>()).norm(), 1e-8);
+  EXPECT_LT(
+      (p.twist.tail<3>() - CalcAngularVelocityMap<double>(p.q.tail<3>()) * q_dot.tail<3>()).norm(),
+      1e-8);
   EXPECT_LT((p.acceleration - (b.twist - a.twist) / (2 * h)).norm(), 1e-7);
-  EXPECT_LT((p.q - home - o.amplitude.cwiseProduct(
-                              (2 * kPi * o.frequency * t + o.phase.array()).sin().matrix()))
-                .norm(), 1e-15);
+  EXPECT_LT((p.q - home -
+             o.amplitude.cwiseProduct((2 * kPi * o.frequency * t + o.phase.array()).sin().matrix()))
+                .norm(),
+            1e-15);
 }
 
 TEST(Reference, ProfilePassesThroughItsKnotsWithContinuousVelocity) {
@@ -101,8 +103,9 @@ TEST(Reference, ProfilePassesThroughItsKnotsWithContinuousVelocity) {
   EXPECT_LT(ref.At(2.0 - eps).twist.norm(), 1e-6);
   // Velocity is the derivative of the interpolated pose.
   const double t = 0.9, h = 1e-6;
-  EXPECT_LT((ref.At(t).twist.head<3>() - (ref.At(t + h).q - ref.At(t - h).q).head<3>() / (2 * h))
-                .norm(), 1e-8);
+  EXPECT_LT(
+      (ref.At(t).twist.head<3>() - (ref.At(t + h).q - ref.At(t - h).q).head<3>() / (2 * h)).norm(),
+      1e-8);
 }
 
 TEST(ReferenceFeedforward, ThePlantThenAcceleratesAsTheReference) {
@@ -122,8 +125,9 @@ TEST(ReferenceFeedforward, ThePlantThenAcceleratesAsTheReference) {
   EXPECT_LT((chi_dot.tail<6>() - acc).norm(), 1e-10);
   EXPECT_LT((chi_dot.head<3>() - twist.head<3>()).norm(), 1e-15);
   // At home at rest it is zero: the hover forces already hold the platform.
-  EXPECT_LT(CalcReferenceFeedforward(model, u0, model.home(), Vector6d::Zero(), Vector6d::Zero())
-                .norm(), 1e-12);
+  EXPECT_LT(
+      CalcReferenceFeedforward(model, u0, model.home(), Vector6d::Zero(), Vector6d::Zero()).norm(),
+      1e-12);
 }
 
 // The tracking error of the linearised closed loop at s = jω for a unit
@@ -142,7 +146,8 @@ std::complex<double> LinearError(const ScenarioConfig& c, int axis, double w) {
   Cvec chi_ref = Cvec::Zero();
   chi_ref(axis) = 1;
   chi_ref(6 + axis) = s;
-  const Cvec e = (s * I - closed).partialPivLu().solve((s * I - jac.A.cast<std::complex<double>>()) * chi_ref);
+  const Cvec e =
+      (s * I - closed).partialPivLu().solve((s * I - jac.A.cast<std::complex<double>>()) * chi_ref);
   return e(axis);
 }
 
@@ -169,10 +174,12 @@ TEST(ReferenceTracking, ErrorAmplitudeIsTheClosedLoopsTransferFunction) {
     const std::complex<double> s(0, w);
     const double gain = std::abs(s * s / (s * s - (l1 + l2) * s + l1 * l2));
     // After 3 s the transients (e^{−2t}) are below 0.3 % of the start.
-    const double ez = FitAmplitude(trace.samples, 3.0, w,
-                                   [](const Sample& x) { return x.q_ref(2) - x.chi(2); }) / 1e-3;
-    const double ex = FitAmplitude(trace.samples, 3.0, w,
-                                   [](const Sample& x) { return x.q_ref(3) - x.chi(3); }) / 1e-3;
+    const double ez =
+        FitAmplitude(trace.samples, 3.0, w, [](const Sample& x) { return x.q_ref(2) - x.chi(2); }) /
+        1e-3;
+    const double ex =
+        FitAmplitude(trace.samples, 3.0, w, [](const Sample& x) { return x.q_ref(3) - x.chi(3); }) /
+        1e-3;
     const double linear_z = std::abs(LinearError(c, 2, w));
     const double linear_x = std::abs(LinearError(c, 3, w));
     EXPECT_NEAR(ez, linear_z, 0.03 * linear_z);

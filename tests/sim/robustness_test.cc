@@ -55,18 +55,16 @@ TEST(DesignModel, SteadyForceEstimateIsTheMassErrorTimesGravity) {
   for (double ratio : {0.95, 1.05}) {
     ScenarioConfig c;
     const std::vector<Sample> s = RunMassError(ratio, true, &c);
-    const Vector3d f_hat = MeanFrom(s, 6.0, [](const Sample& x) {
-      return Eigen::VectorXd(x.x_hat.segment<3>(state::kForce));
-    });
+    const Vector3d f_hat = MeanFrom(
+        s, 6.0, [](const Sample& x) { return Eigen::VectorXd(x.x_hat.segment<3>(state::kForce)); });
     // The filter's model needs m_design g from the legs to hover, the legs
     // give m_true g: the difference is an upward load (m_d − m_t) g e_z.
     const double expected = (c.design->mass - c.platform.mass) * c.platform.gravity;
     EXPECT_NEAR(f_hat.z(), expected, 0.02 * std::abs(expected)) << "ratio " << ratio;
     EXPECT_LE(f_hat.head<2>().norm(), 0.02 * std::abs(expected));
     // Feedforward cancels it: no static sag (within the noise, 1e-5 m legs).
-    const Vector6d pose = MeanFrom(s, 6.0, [](const Sample& x) {
-      return Eigen::VectorXd(x.chi.head<6>());
-    });
+    const Vector6d pose =
+        MeanFrom(s, 6.0, [](const Sample& x) { return Eigen::VectorXd(x.chi.head<6>()); });
     const Vector6d home = PlatformModel(c.platform).home();
     EXPECT_LE((pose - home).norm(), 1e-4) << "ratio " << ratio;
   }
@@ -76,15 +74,14 @@ TEST(DesignModel, StaticSagWithoutFeedforwardMatchesTheLinearGain) {
   for (double ratio : {0.98, 1.02}) {
     ScenarioConfig c;
     const std::vector<Sample> s = RunMassError(ratio, false, &c);
-    const double z = MeanFrom(s, 6.0, [](const Sample& x) {
-      return Eigen::VectorXd::Constant(1, x.chi(2));
-    })(0);
+    const double z =
+        MeanFrom(s, 6.0, [](const Sample& x) { return Eigen::VectorXd::Constant(1, x.chi(2)); })(0);
     // Per axis the design closed loop is m_d (q̈ − (λ₁+λ₂) q̇ + λ₁λ₂ q) =
     // wrench error; at rest the legs' K δz must supply (m_d − m_t) g less
     // than u₀: sag = (m_t − m_d) g / (λ₁ λ₂ m_d). Linear regime (≈ 3 cm).
     const double l1l2 = c.controller.poles[0] * c.controller.poles[1];
-    const double sag = (c.platform.mass - c.design->mass) * c.platform.gravity /
-                       (l1l2 * c.design->mass);
+    const double sag =
+        (c.platform.mass - c.design->mass) * c.platform.gravity / (l1l2 * c.design->mass);
     const double measured_sag = c.platform.home[2] - z;
     EXPECT_NEAR(measured_sag, sag, 0.05 * std::abs(sag)) << "ratio " << ratio;
   }

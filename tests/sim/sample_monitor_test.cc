@@ -87,8 +87,7 @@ TEST(SampleMonitor, TruthChecksThePoseBeforeItsValidity) {
   Vector6d q = model.home();
   q(4) = kPi / 2 - 0.1;
   ScenarioConfig config;
-  EXPECT_EQ(SampleMonitor(model, config).CheckTruth(AtPose(q)).reason,
-            StopReason::kAngleChart);
+  EXPECT_EQ(SampleMonitor(model, config).CheckTruth(AtPose(q)).reason, StopReason::kAngleChart);
   config.actuator.stroke_max = CalcLegLengths(model, q).maxCoeff() / 2;
   EXPECT_EQ(SampleMonitor(model, config).CheckTruth(AtPose(q)).reason, StopReason::kStroke);
 }

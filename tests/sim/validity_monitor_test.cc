@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
 #include "stewart/model/kinematics.h"
 #include "stewart/sim/scenario.h"
@@ -28,10 +28,11 @@ Vector6d Pose(double z, double tx, double ty, double tz) {
 
 TEST(ValidityMonitor, ChartDistanceIsTheDistanceToTheNearestOddHalfTurn) {
   // min over k of |θy − (π/2 + kπ)|, by brute force over k.
-  for (const double theta : {0.0, 0.3, -0.3, 1.5, -1.5, kPi / 2, -kPi / 2, 1.7, kPi, 4.6, -4.6,
-                             14.2, -14.2}) {
+  for (const double theta :
+       {0.0, 0.3, -0.3, 1.5, -1.5, kPi / 2, -kPi / 2, 1.7, kPi, 4.6, -4.6, 14.2, -14.2}) {
     double expected = std::numeric_limits<double>::infinity();
-    for (int k = -10; k <= 10; ++k) expected = std::min(expected, std::fabs(theta - (kPi / 2 + k * kPi)));
+    for (int k = -10; k <= 10; ++k)
+      expected = std::min(expected, std::fabs(theta - (kPi / 2 + k * kPi)));
     EXPECT_NEAR(AngleChartDistance(theta), expected, 1e-12) << theta;  // rounding of π only
   }
 }
@@ -80,8 +81,10 @@ TEST(ValidityMonitor, ConditioningIsTheRatioOfBsExtremeSingularValues) {
   }
   // The reference platform's twist singularity (θz ≈ ±90°) lies below the
   // default threshold, its home far above it.
-  EXPECT_LT(InputMatrixConditioning(model, Pose(1.0, 0, 0, 1.55)), FailureMonitor{}.min_conditioning);
-  EXPECT_GT(InputMatrixConditioning(model, Pose(1.0, 0, 0, 0)), 10 * FailureMonitor{}.min_conditioning);
+  EXPECT_LT(InputMatrixConditioning(model, Pose(1.0, 0, 0, 1.55)),
+            FailureMonitor{}.min_conditioning);
+  EXPECT_GT(InputMatrixConditioning(model, Pose(1.0, 0, 0, 0)),
+            10 * FailureMonitor{}.min_conditioning);
 }
 
 TEST(ValidityMonitor, EachCheckNamesItsQuantity) {
@@ -113,8 +116,8 @@ TEST(ValidityMonitor, EachCheckNamesItsQuantity) {
   off.angle_chart_margin = 0;
   off.min_joint_height = -std::numeric_limits<double>::infinity();
   off.min_conditioning = 0;
-  for (const Vector6d& q : {Pose(1.0, 0, kPi / 2 - 1e-9, 0), Pose(-5.0, 0.3, 0, 0),
-                            Pose(1.0, 0, 0, kPi / 2)}) {
+  for (const Vector6d& q :
+       {Pose(1.0, 0, kPi / 2 - 1e-9, 0), Pose(-5.0, 0.3, 0, 0), Pose(1.0, 0, 0, kPi / 2)}) {
     EXPECT_TRUE(CheckTrueValidity(model, off, q, 0).ok()) << q.transpose();
   }
   EXPECT_TRUE(CheckEstimateValidity(off, x_hat, 0).ok());
@@ -132,22 +135,33 @@ TEST(ValidityMonitor, ThresholdsAreValidated) {
     }
   };
   EXPECT_EQ(rejected([](FailureMonitor& m) { m.angle_chart_margin = -0.1; },
-                     "monitor.angle_chart_margin"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) { m.angle_chart_margin = 1.6; },
-                     "monitor.angle_chart_margin"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) {
-              m.angle_chart_margin = std::numeric_limits<double>::quiet_NaN();
-            }, "monitor.angle_chart_margin"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) {
-              m.min_joint_height = std::numeric_limits<double>::infinity();
-            }, "monitor.min_joint_height"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) {
-              m.min_joint_height = std::numeric_limits<double>::quiet_NaN();
-            }, "monitor.min_joint_height"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) { m.min_conditioning = 1.0; },
-                     "monitor.min_conditioning"), "ok");
-  EXPECT_EQ(rejected([](FailureMonitor& m) { m.min_conditioning = -0.01; },
-                     "monitor.min_conditioning"), "ok");
+                     "monitor.angle_chart_margin"),
+            "ok");
+  EXPECT_EQ(
+      rejected([](FailureMonitor& m) { m.angle_chart_margin = 1.6; }, "monitor.angle_chart_margin"),
+      "ok");
+  EXPECT_EQ(rejected(
+                [](FailureMonitor& m) {
+                  m.angle_chart_margin = std::numeric_limits<double>::quiet_NaN();
+                },
+                "monitor.angle_chart_margin"),
+            "ok");
+  EXPECT_EQ(
+      rejected(
+          [](FailureMonitor& m) { m.min_joint_height = std::numeric_limits<double>::infinity(); },
+          "monitor.min_joint_height"),
+      "ok");
+  EXPECT_EQ(
+      rejected(
+          [](FailureMonitor& m) { m.min_joint_height = std::numeric_limits<double>::quiet_NaN(); },
+          "monitor.min_joint_height"),
+      "ok");
+  EXPECT_EQ(
+      rejected([](FailureMonitor& m) { m.min_conditioning = 1.0; }, "monitor.min_conditioning"),
+      "ok");
+  EXPECT_EQ(
+      rejected([](FailureMonitor& m) { m.min_conditioning = -0.01; }, "monitor.min_conditioning"),
+      "ok");
 }
 
 }  // namespace

@@ -46,8 +46,8 @@ void AddLowerProduct(const Eigen::Matrix<double, r, c>& U, const Eigen::Matrix<d
     for (int I = J; I < r; I += b) {
       Eigen::Matrix<double, b, b> block = out->template block<b, b>(I, J);
       for (int k0 = 0; k0 < c; k0 += k) {
-        block.noalias() += U.template block<b, k>(I, k0).lazyProduct(
-            V.template block<b, k>(J, k0).transpose());
+        block.noalias() +=
+            U.template block<b, k>(I, k0).lazyProduct(V.template block<b, k>(J, k0).transpose());
       }
       out->template block<b, b>(I, J) = block;
     }

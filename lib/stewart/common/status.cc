@@ -6,16 +6,26 @@ namespace stewart {
 
 std::string_view StopReasonName(StopReason reason) {
   switch (reason) {  // no default: -Wswitch names a reason left out
-    case StopReason::kNone: return "";
-    case StopReason::kPlant: return "plant";
-    case StopReason::kFilter: return "filter";
-    case StopReason::kPose: return "pose";
-    case StopReason::kStroke: return "stroke";
-    case StopReason::kController: return "controller";
-    case StopReason::kAngleChart: return "angle-chart";
-    case StopReason::kBelowBase: return "below-base";
-    case StopReason::kSingular: return "singular";
-    case StopReason::kInterrupted: return "interrupted";
+    case StopReason::kNone:
+      return "";
+    case StopReason::kPlant:
+      return "plant";
+    case StopReason::kFilter:
+      return "filter";
+    case StopReason::kPose:
+      return "pose";
+    case StopReason::kStroke:
+      return "stroke";
+    case StopReason::kController:
+      return "controller";
+    case StopReason::kAngleChart:
+      return "angle-chart";
+    case StopReason::kBelowBase:
+      return "below-base";
+    case StopReason::kSingular:
+      return "singular";
+    case StopReason::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }

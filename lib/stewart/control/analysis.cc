@@ -26,7 +26,8 @@ Eigen::MatrixXd SelectMeasurementRows(const Matrix9x18d& H, PointObservation obs
       return rows;
     }
     case PointObservation::kAxes: {
-      const int n = static_cast<int>(axes[0]) + static_cast<int>(axes[1]) + static_cast<int>(axes[2]);
+      const int n =
+          static_cast<int>(axes[0]) + static_cast<int>(axes[1]) + static_cast<int>(axes[2]);
       Eigen::MatrixXd rows(kLegs + n, kN);
       rows.topRows<kLegs>() = H.middleRows<kLegs>(measurement::kLegLengths);
       int k = kLegs;
@@ -110,8 +111,7 @@ ObservabilityCase Analyze(const PlatformModel& model, PointObservation observati
   result.singular_values = s;
   int previous = 0;
   for (int k = 1; k <= 3; ++k) {
-    const Eigen::VectorXd sk =
-        Eigen::JacobiSVD<Eigen::MatrixXd>(O.topRows(k * p)).singularValues();
+    const Eigen::VectorXd sk = Eigen::JacobiSVD<Eigen::MatrixXd>(O.topRows(k * p)).singularValues();
     const int rank = static_cast<int>((sk.array() > tolerance).count());
     result.rank_added[k - 1] = rank - previous;
     previous = rank;
@@ -156,8 +156,7 @@ std::string FormatTable1(const std::vector<ObservabilityCase>& cases) {
   std::ostringstream os;
   os << "| |";
   for (const ObservabilityCase& c : cases) {
-    os << " " << CaseLabel(c) << ", " << (c.with_force ? "f ≠ 0" : "f = 0")
-       << " |";
+    os << " " << CaseLabel(c) << ", " << (c.with_force ? "f ≠ 0" : "f = 0") << " |";
   }
   os << "\n|---|";
   for (std::size_t k = 0; k < cases.size(); ++k) os << "---|";

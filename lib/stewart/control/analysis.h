@@ -30,7 +30,7 @@ struct ObservabilityCase {
   /// Rank each block row adds: rank(O₁), rank(O₂) − rank(O₁), rank(O₃) − rank(O₂),
   /// with O₁ = H, O₂ = [H; HA], O₃ = [H; HA; HA²].
   std::array<int, 3> rank_added{};
-  int total_rank = 0;  // rank(O₃), of 18
+  int total_rank = 0;    // rank(O₃), of 18
   double tolerance = 0;  // absolute singular-value threshold used for all three ranks
   /// Orthonormal basis (18 × (18 − total_rank)) of the null space of O₃ in
   /// filter-state coordinates [q; q̇; f; r]: the locally unobservable directions.

@@ -30,9 +30,7 @@ const ControllerOptions& Validated(const ControllerOptions& options) {
 }  // namespace
 
 LinearController::LinearController(const PlatformModel& model, const ControllerOptions& options)
-    : model_(model),
-      options_(Validated(options)),
-      operating_point_(CalcOperatingPoint(model_)) {
+    : model_(model), options_(Validated(options)), operating_point_(CalcOperatingPoint(model_)) {
   const PlantJacobians jac = LinearizeAtOperatingPoint(model_);
   design_ = PlacePoles(jac.A, jac.D, options_.poles);
   const bool lqr = options_.kind == ControllerOptions::Kind::kLqr;
@@ -48,8 +46,8 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, Vector6d* u_ff) const
   return Compute(x_hat, operating_point_.chi0, u_ff);
 }
 
-Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_ref,
-                                   Vector6d* u_ff, const Vector3d& bias_force) const {
+Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_ref, Vector6d* u_ff,
+                                   const Vector3d& bias_force) const {
   const Vector12d delta_chi = x_hat.head<state::kPlantSize>() - chi_ref;
   Vector6d feedforward = Vector6d::Zero();
   if (options_.feedforward) {
@@ -61,8 +59,7 @@ Vector6d LinearController::Compute(const Vector18d& x_hat, const Vector12d& chi_
     // pivoting's factorisation and solve (doc/benchmarks.md, "Measurements
     // behind design choices"); singular when a pivot is below FullPivLU's
     // own threshold for invertibility: 6 ε times the largest pivot.
-    const Eigen::PartialPivLU<Matrix6d> lu(
-        CalcInputMatrix(model_, x_hat.segment<6>(state::kPose)));
+    const Eigen::PartialPivLU<Matrix6d> lu(CalcInputMatrix(model_, x_hat.segment<6>(state::kPose)));
     const Vector6d pivots = lu.matrixLU().diagonal().cwiseAbs();
     const double threshold = 6 * std::numeric_limits<double>::epsilon() * pivots.maxCoeff();
     if (!(pivots.minCoeff() > threshold)) {

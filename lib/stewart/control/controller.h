@@ -6,9 +6,9 @@
 #include <optional>
 
 #include "stewart/control/integral_action.h"
-#include "stewart/model/linearization.h"
 #include "stewart/control/lqr.h"
 #include "stewart/control/pole_placement.h"
+#include "stewart/model/linearization.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/model/types.h"
 

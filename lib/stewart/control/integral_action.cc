@@ -36,9 +36,8 @@ IntegralPlant AugmentWithIntegrator(const PlantJacobians& plant) {
   return p;
 }
 
-IntegralDesign DesignIntegralAction(const PlantJacobians& plant,
-                                    const std::array<double, 2>& poles, double integral_pole,
-                                    const LqrWeights* lqi_weights) {
+IntegralDesign DesignIntegralAction(const PlantJacobians& plant, const std::array<double, 2>& poles,
+                                    double integral_pole, const LqrWeights* lqi_weights) {
   ValidatePoles(poles);
   ValidateIntegralPole(poles, integral_pole);
   IntegralDesign d;
@@ -52,14 +51,14 @@ IntegralDesign DesignIntegralAction(const PlantJacobians& plant,
   d.K = K.leftCols<12>();
   d.K_integral = K.rightCols<6>();
   d.closed_loop_A = d.plant.A + d.plant.D * K;
-  d.closed_loop_eigenvalues = d.lqi ? d.lqi->closed_loop_eigenvalues
-                                    : d.placement.closed_loop_eigenvalues;
+  d.closed_loop_eigenvalues =
+      d.lqi ? d.lqi->closed_loop_eigenvalues : d.placement.closed_loop_eigenvalues;
   return d;
 }
 
 Vector6d NextIntegratorState(const Vector6d& xi, const Vector6d& pose_error,
-                             const Matrix6d& K_integral, const Vector6d& u_command,
-                             double u_limit, double dt, bool anti_windup, bool* held) {
+                             const Matrix6d& K_integral, const Vector6d& u_command, double u_limit,
+                             double dt, bool anti_windup, bool* held) {
   const Vector6d step = dt * pose_error;
   bool hold = false;
   if (anti_windup) {

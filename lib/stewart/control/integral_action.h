@@ -59,9 +59,9 @@ struct IntegralDesign {
   /// Always computed: it is the LQI's stabilising start.
   PolePlacementOf<3> placement;
   std::optional<LqrDesignOf<18>> lqi;  // controller.kind: lqr
-  Mat<double, 6, 12> K;  // the gain in use on δχ (N/m, N/rad, N·s/m, N·s/rad)
-  Matrix6d K_integral;   // the gain in use on ξ (N/(m·s), N/(rad·s))
-  Matrix18d closed_loop_A;  // A + D [K, K_integral] (1/s and the units of A)
+  Mat<double, 6, 12> K;                // the gain in use on δχ (N/m, N/rad, N·s/m, N·s/rad)
+  Matrix6d K_integral;                 // the gain in use on ξ (N/(m·s), N/(rad·s))
+  Matrix18d closed_loop_A;             // A + D [K, K_integral] (1/s and the units of A)
   Eigen::Matrix<std::complex<double>, 18, 1> closed_loop_eigenvalues;  // of closed_loop_A, 1/s
 };
 
@@ -72,9 +72,8 @@ struct IntegralDesign {
 /// InvalidParameter for bad poles (ValidatePoles, ValidateIntegralPole) and
 /// std::runtime_error when the augmented pair is not controllable with
 /// indices 3 or the LQI fails DesignLqi's checks.
-IntegralDesign DesignIntegralAction(const PlantJacobians& plant,
-                                    const std::array<double, 2>& poles, double integral_pole,
-                                    const LqrWeights* lqi_weights);
+IntegralDesign DesignIntegralAction(const PlantJacobians& plant, const std::array<double, 2>& poles,
+                                    double integral_pole, const LqrWeights* lqi_weights);
 
 /// One sample of the discretised integrator (forward Euler at the sample
 /// period): ξ_{k+1} = ξ_k + dt·pose_error with pose_error = q_ref,k − q̂_k
@@ -86,7 +85,7 @@ IntegralDesign DesignIntegralAction(const PlantJacobians& plant,
 /// limit, dt (s) the sample period. Sets *held (when non-null) to whether ξ
 /// was held. Does not throw.
 Vector6d NextIntegratorState(const Vector6d& xi, const Vector6d& pose_error,
-                             const Matrix6d& K_integral, const Vector6d& u_command,
-                             double u_limit, double dt, bool anti_windup, bool* held = nullptr);
+                             const Matrix6d& K_integral, const Vector6d& u_command, double u_limit,
+                             double dt, bool anti_windup, bool* held = nullptr);
 
 }  // namespace stewart

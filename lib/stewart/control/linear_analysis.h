@@ -22,10 +22,10 @@ struct AnalysisReport {
   bool design_differs = false;  // the run's design model is not its platform
   PlantJacobians linear_model;  // A (12×12), D (12×6) of the design model at (χ₀, u₀)
   ControllabilityReport controllability;
-  PolePlacement design;                          // the pole placement (always computed)
-  std::optional<LqrDesign> lqr;                  // controller.kind: lqr, no integral action
-  std::optional<IntegralDesign> integral;        // controller.integral (its LQI with kind lqr)
-  Mat<double, 6, 12> K;                          // the controller's gain on δχ
+  PolePlacement design;                    // the pole placement (always computed)
+  std::optional<LqrDesign> lqr;            // controller.kind: lqr, no integral action
+  std::optional<IntegralDesign> integral;  // controller.integral (its LQI with kind lqr)
+  Mat<double, 6, 12> K;                    // the controller's gain on δχ
   /// The closed loop's state matrix: A + DK (12×12), or with integral action
   /// A + D [K, K_integral] of the plant augmented with ξ (18×18).
   Eigen::MatrixXd closed_loop_A;

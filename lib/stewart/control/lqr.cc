@@ -50,11 +50,10 @@ void LqrWeights::Validate() const {
     const double w = state_weights[i];
     const bool pose = i < state::kTwist;
     if (!std::isfinite(w) || w < 0 || (pose && w == 0)) {
-      throw InvalidParameter(
-          "controller.lqr.state_weights[" + std::to_string(i) + "]",
-          std::string(pose ? "a position or angle weight must be finite and > 0"
-                           : "a velocity weight must be finite and >= 0") +
-              ", got " + Str(w));
+      throw InvalidParameter("controller.lqr.state_weights[" + std::to_string(i) + "]",
+                             std::string(pose ? "a position or angle weight must be finite and > 0"
+                                              : "a velocity weight must be finite and >= 0") +
+                                 ", got " + Str(w));
     }
   }
   for (int i = 0; i < 6; ++i) {
@@ -104,7 +103,8 @@ MatrixXd SolveLyapunov(const MatrixXd& A, const MatrixXd& C) {
 CareSolution SolveCareNewtonKleinman(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
                                      const MatrixXd& R, const MatrixXd& K0) {
   if (!IsHurwitz(A + B * K0)) {
-    throw std::runtime_error("SolveCareNewtonKleinman: the starting gain does not stabilise A + BK");
+    throw std::runtime_error(
+        "SolveCareNewtonKleinman: the starting gain does not stabilise A + BK");
   }
   MatrixXd K = K0, P;
   for (int k = 1; k <= kMaxNewtonKleinman; ++k) {
@@ -178,10 +178,10 @@ LqrDesignOf<n> DesignFromWeights(const Mat<double, n, n>& A, const Mat<double, n
   const double term_scale = Q.norm() + (A.transpose() * P + P * A).norm() +
                             (P * D * R.llt().solve(D.transpose() * P)).norm();
   if (!(s.residual <= kCareResidualTolerance * term_scale)) {
-    throw std::runtime_error("the Riccati solution is not accurate: residual " +
-                             Str(s.residual) + " > " + Str(kCareResidualTolerance) +
-                             " × (‖Q‖ + ‖AᵀP + PA‖ + ‖PDR⁻¹DᵀP‖) = " +
-                             Str(kCareResidualTolerance * term_scale));
+    throw std::runtime_error(
+        "the Riccati solution is not accurate: residual " + Str(s.residual) + " > " +
+        Str(kCareResidualTolerance) +
+        " × (‖Q‖ + ‖AᵀP + PA‖ + ‖PDR⁻¹DᵀP‖) = " + Str(kCareResidualTolerance * term_scale));
   }
   if (!(design.closed_loop_eigenvalues.real().array() < 0).all()) {
     throw std::runtime_error("the closed loop A + DK is not stable");

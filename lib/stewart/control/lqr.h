@@ -48,8 +48,8 @@ struct LqrWeights {
 /// A solution of the CARE with its gain K = −R⁻¹ Bᵀ P (dynamic sizes, so
 /// that small textbook systems can be checked too).
 struct CareSolution {
-  Eigen::MatrixXd P;  // n×n, symmetric
-  Eigen::MatrixXd K;  // m×n, δu = K δx
+  Eigen::MatrixXd P;    // n×n, symmetric
+  Eigen::MatrixXd K;    // m×n, δu = K δx
   double residual = 0;  // ‖Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q‖_F
   int iterations = 0;
 };
@@ -87,10 +87,10 @@ CareSolution SolveCareSignFunction(const Eigen::MatrixXd& A, const Eigen::Matrix
 /// the integrator states, the LQI).
 template <int kStates>
 struct LqrDesignOf {
-  Mat<double, 6, kStates> K;          // N/m, N/rad, N·s/m, N·s/rad (and N/(m·s), N/(rad·s))
-  Mat<double, kStates, kStates> P;    // the stabilising CARE solution
-  double residual = 0;   // ‖Aᵀ P + P A − P D R⁻¹ Dᵀ P + Q‖_F
-  int iterations = 0;    // Newton–Kleinman iterations
+  Mat<double, 6, kStates> K;        // N/m, N/rad, N·s/m, N·s/rad (and N/(m·s), N/(rad·s))
+  Mat<double, kStates, kStates> P;  // the stabilising CARE solution
+  double residual = 0;              // ‖Aᵀ P + P A − P D R⁻¹ Dᵀ P + Q‖_F
+  int iterations = 0;               // Newton–Kleinman iterations
   Eigen::Matrix<std::complex<double>, kStates, 1> closed_loop_eigenvalues;  // eig(A + D K), 1/s
 };
 using LqrDesign = LqrDesignOf<12>;

@@ -143,8 +143,8 @@ CanonicalFormOf<kIndex> BuildCanonicalForm(const typename CanonicalFormOf<kIndex
   for (int i = 0; i < kInputs; ++i) {
     for (int k = 0; k + 1 < kIndex; ++k) {
       const int row = kIndex * i + k;
-      a_error = std::max(a_error,
-                         (cf.A_bar.row(row) - A_shift_expected.row(row)).cwiseAbs().maxCoeff());
+      a_error =
+          std::max(a_error, (cf.A_bar.row(row) - A_shift_expected.row(row)).cwiseAbs().maxCoeff());
     }
   }
   const double d_error = (cf.D_bar - D_expected).cwiseAbs().maxCoeff();
@@ -227,8 +227,8 @@ PolePlacement PlacePoles(const Matrix12d& A, const Matrix12x6d& D,
   if (report.rank != kStates || !all_two) {
     throw std::runtime_error(
         "PlacePoles: the pair (A, D) must be controllable with all controllability indices 2, "
-        "got rank " + std::to_string(report.rank) + " of 12 and indices " +
-        IndicesString(report.indices));
+        "got rank " +
+        std::to_string(report.rank) + " of 12 and indices " + IndicesString(report.indices));
   }
 
   return PlaceOnCanonicalForm<2>(A, D, poles);

@@ -53,7 +53,7 @@ struct CanonicalFormOf {
   Square M_inv;  // rows m_i1 … m_iμ for every input i
   Square T;      // rows m_iμ, m_iμ A, …, m_iμ A^(μ−1) for every input i
   Square A_bar;  // T A T⁻¹: row r < μ−1 of block i is e_(μi+r+1)ᵀ, its last row the coupling
-  Input D_bar;   // T D: block i is zero but its last row, e_iᵀ
+  Input D_bar;  // T D: block i is zero but its last row, e_iᵀ
 };
 using CanonicalForm = CanonicalFormOf<2>;
 
@@ -72,7 +72,8 @@ CanonicalFormOf<3> CalcCanonicalForm(const Matrix18d& A, const Matrix18x6d& D);
 template <int kIndex>
 struct PolePlacementOf {
   static constexpr int kStates = 6 * kIndex;
-  Mat<double, 6, kStates> K;      // physical gain K = K̄ T (N/m, N/rad, N·s/m, N·s/rad; N/(m·s), N/(rad·s))
+  Mat<double, 6, kStates>
+      K;  // physical gain K = K̄ T (N/m, N/rad, N·s/m, N·s/rad; N/(m·s), N/(rad·s))
   Mat<double, 6, kStates> K_bar;  // gain in canonical coordinates
   CanonicalFormOf<kIndex> canonical;
   Eigen::Matrix<std::complex<double>, kStates, 1> closed_loop_eigenvalues;  // eig(A + D K), 1/s

@@ -91,8 +91,7 @@ std::unique_ptr<Estimator> MakeEstimator(const PlatformModel& model,
 bool BoundUnmeasuredPoint(const std::array<bool, 3>& point_axes, double std_bound, Matrix18d* P);
 /// Whether BoundUnmeasuredPoint would change P: an unmeasured point
 /// coordinate's variance is above σ² (a NaN one is not).
-bool ExceedsPointBound(const std::array<bool, 3>& point_axes, double std_bound,
-                       const Matrix18d& P);
+bool ExceedsPointBound(const std::array<bool, 3>& point_axes, double std_bound, const Matrix18d& P);
 /// The same on a platform filter's covariance (the paper's EKF or a
 /// hypothesis of mh-ekf), replaced (set_covariance) only when it changes: no
 /// copy of P in the common case of nothing to bound.
@@ -124,9 +123,8 @@ class EkfEstimator : public Estimator {
   /// failed update, or the NIS with its degrees of freedom, the leg
   /// innovation and the factor of P's motion block, or a covariance that
   /// lost positive definiteness. Shared with mh-ekf's hypotheses.
-  static EstimatorUpdate UpdateOutcome(const Status& status, double nis,
-                                       const Vector9d& innovation, int measured_point_axes,
-                                       const Matrix18d& P);
+  static EstimatorUpdate UpdateOutcome(const Status& status, double nis, const Vector9d& innovation,
+                                       int measured_point_axes, const Matrix18d& P);
   /// The status of a prediction that became non-finite. Shared with mh-ekf.
   static Status PredictionFailure();
 

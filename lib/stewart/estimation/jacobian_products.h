@@ -40,7 +40,7 @@ Eigen::Matrix<double, 12, n> MotionJacobianTimes(const Matrix12d& M,
     for (int k = 1; k < 3; ++k) column.tail<6>() += M.col(k).tail<6>() * B(k, j);
     for (int k = 3; k < 6; ++k) column.tail<9>() += M.col(k).tail<9>() * B(k, j);  // θ: θ̇, ẗ, ω̇
     for (int k = 6; k < 9; ++k) column(k - 6) += M(k - 6, k) * B(k, j);  // ṫ: its row of ṫ
-    for (int k = 9; k < 12; ++k) {  // ω: rows θ̇, ω̇
+    for (int k = 9; k < 12; ++k) {                                       // ω: rows θ̇, ω̇
       column.segment<3>(3) += M.col(k).segment<3>(3) * B(k, j);
       column.tail<3>() += M.col(k).tail<3>() * B(k, j);
     }

@@ -252,7 +252,9 @@ class ExtendedKalmanFilter {
   void set_covariance(const StateMatrix& P) { P_ = CheckedCovariance(P, "covariance", false); }
   /// Replaces Q. Throws std::invalid_argument unless finite, symmetric and
   /// positive semi-definite (zero is allowed: a perfectly known model).
-  void set_process_noise(const StateMatrix& Q) { Q_ = CheckedCovariance(Q, "process noise", false); }
+  void set_process_noise(const StateMatrix& Q) {
+    Q_ = CheckedCovariance(Q, "process noise", false);
+  }
   /// Replaces R. Throws std::invalid_argument unless finite, symmetric and
   /// positive definite (S must be invertible even when P⁻ is singular).
   void set_measurement_noise(const MeasMatrix& R) {
@@ -381,7 +383,7 @@ class ExtendedKalmanFilter {
         for (int b = 0; b < z_count; ++b) {
           const int z = S::kOthers[b];
           for (int i = z; i < kStates; ++i) result(i, z) += W(i, b);  // W I_Zᵀ
-          for (int j = 0; j <= z; ++j) result(z, j) += W(j, b);      // I_Z Wᵀ
+          for (int j = 0; j <= z; ++j) result(z, j) += W(j, b);       // I_Z Wᵀ
           for (int a = b; a < z_count; ++a) result(S::kOthers[a], z) += P_(S::kOthers[a], z);
         }
         internal::MirrorLower(&result);

@@ -54,8 +54,7 @@ EstimatorUpdate LatencyCompensation::Update(const Vector9d& y) {
     out.motion_factor = L;
   } else {
     out.motion_factor.reset();
-    out.status = {StopReason::kFilter, 0,
-                  "the re-predicted covariance lost positive definiteness"};
+    out.status = {StopReason::kFilter, 0, "the re-predicted covariance lost positive definiteness"};
   }
   return out;
 }
@@ -78,11 +77,10 @@ std::unique_ptr<Estimator> MakeBelievingEstimator(const PlatformModel& model,
                                                   const Vector12d* initial_motion) {
   const SensorOptions believed = BelievedSensors(sensors, estimator.believed);
   const double tau = BelievedTimeConstant(time_constant, estimator.believed);
-  auto filter =
-      MakeEstimator(model, estimator, believed, y0, sample_period, initial_motion);
+  auto filter = MakeEstimator(model, estimator, believed, y0, sample_period, initial_motion);
   if (believed.delay == 0 && tau == 0) return filter;
-  return std::make_unique<LatencyCompensation>(std::move(filter), model, estimator,
-                                               believed.delay, tau, u0);
+  return std::make_unique<LatencyCompensation>(std::move(filter), model, estimator, believed.delay,
+                                               tau, u0);
 }
 
 }  // namespace stewart

@@ -32,9 +32,9 @@ HypothesisMoments EmptyMoments(int size) {
 // G = ∂χ/∂f of a force held over the last τ seconds, at (χ, u, r):
 // ∫₀^τ e^{As} ds ∂χ̇/∂f ≈ (τ + Aτ²/2 + A²τ³/6) ∂χ̇/∂f, A = ∂χ̇/∂χ.
 // With `rate`, the derivative dG/dτ = e^{Aτ} ∂χ̇/∂f ≈ (I + Aτ + A²τ²/2) ∂χ̇/∂f.
-Eigen::Matrix<double, kMotion, 3> LagSensitivity(const PlatformModel& model, const Vector12d& chi,
-                                                 const Vector6d& u, const Vector3d& r, double tau,
-                                                 Eigen::Matrix<double, kMotion, 3>* rate = nullptr) {
+Eigen::Matrix<double, kMotion, 3> LagSensitivity(
+    const PlatformModel& model, const Vector12d& chi, const Vector6d& u, const Vector3d& r,
+    double tau, Eigen::Matrix<double, kMotion, 3>* rate = nullptr) {
   const Matrix12x18d J_chidot_x = CalcClosedFormJ_chidot_x(model, chi, u, Vector3d::Zero(), r);
   const Matrix12d A = J_chidot_x.leftCols<kMotion>();
   using Motion3 = Eigen::Matrix<double, kMotion, 3>;
@@ -89,9 +89,8 @@ HypothesisMoments ReleaseSeed(const PlatformModel& model, const Vector6d& u, dou
   m.P.topLeftCorner<kMotion, kMotion>() = source.P.topLeftCorner<kMotion, kMotion>();
   if (source.carried.segment<3>(state::kForce).all() && lag > 0) {
     Eigen::Matrix<double, kMotion, 3> dG;
-    const Eigen::Matrix<double, kMotion, 3> G =
-        LagSensitivity(model, source.x.head<kMotion>(), u, source.x.segment<3>(state::kPoint), lag,
-                       &dG);
+    const Eigen::Matrix<double, kMotion, 3> G = LagSensitivity(
+        model, source.x.head<kMotion>(), u, source.x.segment<3>(state::kPoint), lag, &dG);
     const Eigen::Matrix<double, kMotion, 3> P_xf = source.P.block<kMotion, 3>(0, state::kForce);
     const Matrix3d P_ff = source.P.block<3, 3>(state::kForce, state::kForce);
     m.x.head<kMotion>() -= G * source.x.segment<3>(state::kForce);
@@ -131,7 +130,8 @@ class NoForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
     leg_innovation_ = result.innovation.cwiseAbs().maxCoeff();
     HypothesisUpdate out;
     out.ok = result.status.ok();
-    if (out.ok) out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
+    if (out.ok)
+      out.log_likelihood = LogGaussian<kLegs>(result.innovation, result.innovation_covariance);
     return out;
   }
 
@@ -284,7 +284,8 @@ class ForceHypothesis : public Hypothesis<Vector6d, Vector9d> {
         point_bound_(estimator.unmeasured_point_std),
         onset_std_(estimator.mh.onset_force_std),
         onset_lag_(estimator.mh.onset_lag),
-        point_var_(CalcMeasurementNoiseCovariance(sensors)(measurement::kPoint, measurement::kPoint)),
+        point_var_(
+            CalcMeasurementNoiseCovariance(sensors)(measurement::kPoint, measurement::kPoint)),
         last_point_(FilterInput(y0, sensors.point_axes).segment<3>(measurement::kPoint)),
         last_u_(CalcOperatingPoint(ekf_.model().platform()).u0),
         leg_floor_(LegVarianceFloor(sensors.leg_length_std, sensors.leg_length_resolution)) {}
@@ -410,7 +411,8 @@ MultipleModelFilter<Vector6d, Vector9d> MakeBank(const PlatformModel& model,
                                                  double dt, const Vector12d* initial_motion) {
   estimator.Validate();
   const double p_on = SwitchProbability("estimator.mh.onset_rate", estimator.mh.onset_rate, dt);
-  const double p_off = SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
+  const double p_off =
+      SwitchProbability("estimator.mh.release_rate", estimator.mh.release_rate, dt);
   const double leg_floor = LegVarianceFloor(sensors.leg_length_std, sensors.leg_length_resolution);
   std::vector<std::unique_ptr<Hypothesis<Vector6d, Vector9d>>> bank;
   auto h1 = std::make_unique<ForceHypothesis>(MakeForceEkf(model, estimator, sensors, y0),
@@ -460,7 +462,10 @@ MhEkfEstimator::MhEkfEstimator(const PlatformModel& model, const EstimatorOption
 Vector3d MhEkfEstimator::bias_force() const {
   if (!biased_) return Vector3d::Zero();
   if (bank_.most_probable() == kForce) {
-    return static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce)).filter().model().known_force();
+    return static_cast<const ForceHypothesis&>(bank_.hypothesis(kForce))
+        .filter()
+        .model()
+        .known_force();
   }
   return static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).bias();
 }
@@ -514,7 +519,8 @@ void MhEkfEstimator::Compose() {
   x_.setZero();
   P_.setZero();
   if (biased_) {
-    const auto& h0 = static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
+    const auto& h0 =
+        static_cast<const BiasedNoForceHypothesis&>(bank_.hypothesis(kNoForce)).filter();
     x_.head<kMotion>() = h0.state().head<kMotion>();
     P_.topLeftCorner<kMotion, kMotion>() = h0.covariance().topLeftCorner<kMotion, kMotion>();
   } else {

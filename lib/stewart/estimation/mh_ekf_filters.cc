@@ -19,8 +19,8 @@ bool ZeroForcePrediction::Matches(const Vector18d& x, const Vector6d& u_in, doub
                                   int substeps_in) const {
   // == on doubles: a NaN never matches, and ±0 match (they predict the same).
   return valid && (x.segment<3>(state::kForce).array() == 0.0).all() &&
-         x.head<state::kPlantSize>() == chi && x.segment<3>(state::kPoint) == point &&
-         u_in == u && dt_in == dt && substeps_in == substeps;
+         x.head<state::kPlantSize>() == chi && x.segment<3>(state::kPoint) == point && u_in == u &&
+         dt_in == dt && substeps_in == substeps;
 }
 
 Vector18d ForceFilterModel::Predict(const Vector18d& x, const Vector6d& u, double dt,

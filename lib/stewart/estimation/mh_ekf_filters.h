@@ -28,9 +28,9 @@ class HypothesisFilter : public ExtendedKalmanFilter<Model> {
   using Base = ExtendedKalmanFilter<Model>;
 
  public:
+  using Base::Base;
   using typename Base::StateMatrix;
   using typename Base::StateVector;
-  using Base::Base;
 
   /// The filter `from` (of a model with the same states and measurements)
   /// on `model`: its estimate, covariance and noise covariances.
@@ -46,7 +46,8 @@ class HypothesisFilter : public ExtendedKalmanFilter<Model> {
   /// comes every sample; set_covariance's check would cost more than the
   /// rest of the reset. Throws std::invalid_argument if x or P is not finite.
   void Restart(const StateVector& x, const StateMatrix& P) {
-    if (!P.allFinite()) throw std::invalid_argument("ExtendedKalmanFilter: covariance is not finite");
+    if (!P.allFinite())
+      throw std::invalid_argument("ExtendedKalmanFilter: covariance is not finite");
     this->set_state(x);
     this->P_ = 0.5 * (P + P.transpose());
   }

@@ -158,7 +158,8 @@ inline HypothesisMoments MatchMoments(const std::vector<HypothesisMoments>& comp
   HypothesisMoments out = components.front();
   out.x.setZero();
   for (std::size_t i = 0; i < components.size(); ++i) {
-    if (w(static_cast<Eigen::Index>(i)) > 0) out.x += w(static_cast<Eigen::Index>(i)) * components[i].x;
+    if (w(static_cast<Eigen::Index>(i)) > 0)
+      out.x += w(static_cast<Eigen::Index>(i)) * components[i].x;
   }
   out.P.setZero();
   for (std::size_t i = 0; i < components.size(); ++i) {
@@ -266,7 +267,9 @@ class MultipleModelFilter {
   /// log N(ν; 0, S) of each hypothesis at the last update (−∞ if not updated).
   const Eigen::VectorXd& log_likelihoods() const { return log_likelihood_; }
   const Interaction& last_interaction() const { return last_; }
-  const HypothesisType& hypothesis(int i) const { return *hypotheses_[static_cast<std::size_t>(i)]; }
+  const HypothesisType& hypothesis(int i) const {
+    return *hypotheses_[static_cast<std::size_t>(i)];
+  }
   HypothesisType& hypothesis(int i) { return *hypotheses_[static_cast<std::size_t>(i)]; }
   int size() const { return static_cast<int>(hypotheses_.size()); }
 

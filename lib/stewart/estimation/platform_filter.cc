@@ -37,7 +37,8 @@ constexpr Group kGroups[] = {
 
 Matrix18d DiagonalFromStd(const NoiseStd& std_dev) {
   Vector18d variance;
-  for (const Group& g : kGroups) variance.segment<3>(g.offset).setConstant(std::pow(std_dev.*g.member, 2));
+  for (const Group& g : kGroups)
+    variance.segment<3>(g.offset).setConstant(std::pow(std_dev.*g.member, 2));
   return variance.asDiagonal();
 }
 
@@ -64,12 +65,12 @@ void EstimatorOptions::Validate() const {
     const double v = initial_std.*g.member;
     const bool sentinel = g.member == &NoiseStd::point && v < 0;
     if (!std::isfinite(v) || (!(v > 0) && !sentinel)) {
-      throw InvalidParameter(std::string("estimator.initial_std.") + g.name,
-                             std::string("must be finite and > 0") +
-                                 (g.member == &NoiseStd::point
-                                      ? " (or negative for the point's measurement std)"
-                                      : "") +
-                                 ", got " + Str(v));
+      throw InvalidParameter(
+          std::string("estimator.initial_std.") + g.name,
+          std::string("must be finite and > 0") +
+              (g.member == &NoiseStd::point ? " (or negative for the point's measurement std)"
+                                            : "") +
+              ", got " + Str(v));
     }
   }
   CheckPredictionSubsteps(prediction_substeps);
@@ -92,25 +93,28 @@ void EstimatorOptions::Validate() const {
         {"estimator.sensors.delay", believed.delay},
         {"estimator.actuator.time_constant", believed.time_constant}}) {
     if (!std::isnan(v) && !(std::isfinite(v) && v >= 0)) {
-      throw InvalidParameter(field, "must be finite and >= 0 (or null: the true value), got " +
-                                        Str(v));
+      throw InvalidParameter(field,
+                             "must be finite and >= 0 (or null: the true value), got " + Str(v));
     }
   }
   if (!std::isnan(believed.delay) && believed.delay != std::floor(believed.delay)) {
     throw InvalidParameter("estimator.sensors.delay",
                            "must be a whole number of samples (or null: the true sensors.delay), "
-                           "got " + Str(believed.delay));
+                           "got " +
+                               Str(believed.delay));
   }
-  for (const auto& [field, rate] : {std::pair<const char*, double>{"estimator.mh.onset_rate", mh.onset_rate},
-                                    {"estimator.mh.release_rate", mh.release_rate},
-                                    {"estimator.mh.onset_lag", mh.onset_lag}}) {
+  for (const auto& [field, rate] :
+       {std::pair<const char*, double>{"estimator.mh.onset_rate", mh.onset_rate},
+        {"estimator.mh.release_rate", mh.release_rate},
+        {"estimator.mh.onset_lag", mh.onset_lag}}) {
     if (!std::isfinite(rate) || rate < 0) {
       throw InvalidParameter(field, "must be finite and >= 0, got " + Str(rate));
     }
   }
 }
 
-SensorOptions BelievedSensors(const SensorOptions& truth, const EstimatorOptions::Beliefs& believed) {
+SensorOptions BelievedSensors(const SensorOptions& truth,
+                              const EstimatorOptions::Beliefs& believed) {
   SensorOptions s = truth;
   const auto take = [](double belief, double* value) {
     if (!std::isnan(belief)) *value = belief;
@@ -233,7 +237,8 @@ Matrix9d CalcMeasurementNoiseCovariance(const SensorOptions& sensors) {
   const double q = sensors.leg_length_resolution;
   variance.segment<kLegs>(measurement::kLegLengths)
       .setConstant(std::pow(FilterSensorStd(sensors.leg_length_std), 2) + q * q / 12);
-  variance.segment<3>(measurement::kPoint).setConstant(std::pow(FilterSensorStd(sensors.point_std), 2));
+  variance.segment<3>(measurement::kPoint)
+      .setConstant(std::pow(FilterSensorStd(sensors.point_std), 2));
   return variance.asDiagonal();
 }
 
@@ -248,9 +253,8 @@ PlatformEkf MakePlatformEkf(const PlatformModel& model, const EstimatorOptions& 
   x0.segment<6>(state::kPose) = model.home();
   x0.segment<3>(state::kPoint) =
       FilterInput(first_measurement, sensors.point_axes).segment<3>(measurement::kPoint);
-  return PlatformEkf(
-      PlatformFilterModel(model, estimator.prediction_substeps, sensors.point_axes), x0,
-                     CalcInitialCovariance(estimator, sensors),
+  return PlatformEkf(PlatformFilterModel(model, estimator.prediction_substeps, sensors.point_axes),
+                     x0, CalcInitialCovariance(estimator, sensors),
                      CalcProcessNoiseCovariance(estimator),
                      CalcMeasurementNoiseCovariance(sensors));
 }

@@ -54,8 +54,8 @@ struct EstimatorOptions {
     double leg_length_std = std::numeric_limits<double>::quiet_NaN();         // m
     double point_std = std::numeric_limits<double>::quiet_NaN();              // m
     double leg_length_resolution = std::numeric_limits<double>::quiet_NaN();  // m
-    double delay = std::numeric_limits<double>::quiet_NaN();  // whole samples
-    double time_constant = std::numeric_limits<double>::quiet_NaN();  // s, actuator lag
+    double delay = std::numeric_limits<double>::quiet_NaN();                  // whole samples
+    double time_constant = std::numeric_limits<double>::quiet_NaN();          // s, actuator lag
   };
   Beliefs believed;
 
@@ -65,7 +65,7 @@ struct EstimatorOptions {
   Kind kind = Kind::kEkf;
   /// Settings of the multiple-hypothesis filter (estimator.mh.*).
   struct MultipleHypothesis {
-    double onset_rate = 0.1;        // 1/s: P(no force → force) per sample = rate·Δt
+    double onset_rate = 0.1;  // 1/s: P(no force → force) per sample = rate·Δt
     /// 1/s: P(force → no force) per sample = rate·Δt. Below onset_rate: a
     /// release seed is H1's own Gaussian shifted, with no Occam factor, so
     /// only this prior keeps one noisy sample from dropping the force
@@ -110,7 +110,8 @@ struct EstimatorOptions {
 /// The sensors as the filter believes them: `truth` with each of
 /// `believed`'s non-NaN values in its place (the point axes stay the
 /// truth's: which axes are measured is known from y).
-SensorOptions BelievedSensors(const SensorOptions& truth, const EstimatorOptions::Beliefs& believed);
+SensorOptions BelievedSensors(const SensorOptions& truth,
+                              const EstimatorOptions::Beliefs& believed);
 
 /// The actuator time constant (s) the filter believes: `believed`'s when
 /// not NaN, else the true `time_constant`.
@@ -124,7 +125,7 @@ void CheckPredictionSubsteps(int prediction_substeps);
 /// Holds a copy of the PlatformModel, so it is self-contained and copyable.
 class PlatformFilterModel {
  public:
-  static constexpr int kStates = state::kFilterSize;      // 18
+  static constexpr int kStates = state::kFilterSize;        // 18
   static constexpr int kMeasurements = measurement::kSize;  // 9
   /// f and r are constant (ḟ = ṙ = 0): Φ's last 6 rows are [0 I], which
   /// ExtendedKalmanFilter uses to nearly halve the work of ΦPΦᵀ.
@@ -132,7 +133,7 @@ class PlatformFilterModel {
   /// h depends on the pose q and the point r only (H = [J_l 0 0 0; 0 0 0 I]):
   /// ExtendedKalmanFilter skips H's zero columns (ṫ, ω, f).
   static constexpr std::array<int, 9> kMeasuredStates = {
-      state::kPose,     state::kPose + 1, state::kPose + 2,  state::kPose + 3,  state::kPose + 4,
+      state::kPose,     state::kPose + 1, state::kPose + 2,  state::kPose + 3, state::kPose + 4,
       state::kPose + 5, state::kPoint,    state::kPoint + 1, state::kPoint + 2};
   using Input = Vector6d;  // leg forces u (N), held over the prediction step
 

@@ -43,14 +43,14 @@ AnalysisReport AnalyzeScenario(const ScenarioConfig& config) {
     report.closed_loop_eigenvalues = report.integral->closed_loop_eigenvalues;
   } else {
     report.closed_loop_A = report.linear_model.A + report.linear_model.D * report.K;
-    report.closed_loop_eigenvalues = report.lqr ? report.lqr->closed_loop_eigenvalues
-                                                : report.design.closed_loop_eigenvalues;
+    report.closed_loop_eigenvalues =
+        report.lqr ? report.lqr->closed_loop_eigenvalues : report.design.closed_loop_eigenvalues;
   }
   const Vector3d f = config.force.vector.isZero(0.0) ? Vector3d(1, -0.5, 7) : config.force.vector;
   report.observability = ReproduceTable1(model, f, config.force.point.At(0.0));
   for (const Vector3d& force : {Vector3d(Vector3d::Zero()), f}) {
-    report.spec_axes.push_back(AnalyzeObservability(model, config.sensors.point_axes, force,
-                                                    config.force.point.At(0.0)));
+    report.spec_axes.push_back(
+        AnalyzeObservability(model, config.sensors.point_axes, force, config.force.point.At(0.0)));
   }
   return report;
 }
@@ -65,7 +65,10 @@ std::string FormatAnalysis(const AnalysisReport& r) {
   const LqrDesignOf<18>* lqi = r.lqi();
   const bool lqr = r.lqr || lqi != nullptr;
   os << "\n\nGain K (6x12; columns t, theta, tdot, omega; "
-     << (lqi ? "LQI" : lqr ? "LQR" : "pole placement") << "):\n";
+     << (lqi   ? "LQI"
+         : lqr ? "LQR"
+               : "pole placement")
+     << "):\n";
   FormatMatrix(os, r.K);
   if (r.integral) {
     os << "\nIntegral action: xi' = q_ref - q_hat; gain K_integral (6x6; columns xi of x, y, z, "
@@ -76,9 +79,9 @@ std::string FormatAnalysis(const AnalysisReport& r) {
     const double residual = lqi ? lqi->residual : r.lqr->residual;
     const int iterations = lqi ? lqi->iterations : r.lqr->iterations;
     std::snprintf(buf, sizeof buf, "%.3g", residual);
-    os << "\n" << (lqi ? "LQI" : "LQR")
-       << ": P solves A'P + PA - PDR^-1D'P + Q = 0, residual " << buf << " (Frobenius), "
-       << iterations << " Newton-Kleinman iterations\n";
+    os << "\n"
+       << (lqi ? "LQI" : "LQR") << ": P solves A'P + PA - PDR^-1D'P + Q = 0, residual " << buf
+       << " (Frobenius), " << iterations << " Newton-Kleinman iterations\n";
   }
   os << "\nClosed-loop eigenvalues of "
      << (r.integral ? "the 18-state loop with the integrator states, A + D [K, K_integral]"

@@ -36,13 +36,13 @@ std::optional<std::string> InconsistencyWarning(const std::vector<RunOutcome>& r
   std::string line = count == 1 ? "run '" + first->name + "'"
                                 : std::to_string(count) + " of " + std::to_string(runs.size()) +
                                       " runs (the first '" + first->name + "')";
-  line += ": the filter is inconsistent: " +
-          FormatNumber(100 * MetricOf(*first, "nis_above_999"), 3) +
-          " % of its NIS above χ²'s 99.9 % quantile (0.1 % expected, warned above " +
-          FormatNumber(100 * kInconsistentNisFraction, 3) + " %), mean NIS " +
-          FormatNumber(MetricOf(*first, "mean_nis"), 4) +
-          ": its covariance understates its errors (a model error, or sensors it is not told "
-          "about; doc/model.md \"Divergence and consistency\")";
+  line +=
+      ": the filter is inconsistent: " + FormatNumber(100 * MetricOf(*first, "nis_above_999"), 3) +
+      " % of its NIS above χ²'s 99.9 % quantile (0.1 % expected, warned above " +
+      FormatNumber(100 * kInconsistentNisFraction, 3) + " %), mean NIS " +
+      FormatNumber(MetricOf(*first, "mean_nis"), 4) +
+      ": its covariance understates its errors (a model error, or sensors it is not told "
+      "about; doc/model.md \"Divergence and consistency\")";
   return line;
 }
 

@@ -73,7 +73,8 @@ void ExportRun(const TraceReader& reader, const std::string& run, const std::str
       const std::string unit = static_cast<long>(units.size()) == width ? units[c] : units[0];
       std::string column = name;
       if (shape.size() == 2) {
-        column += "." + (static_cast<long>(columns.size()) == width ? columns[c] : std::to_string(c));
+        column +=
+            "." + (static_cast<long>(columns.size()) == width ? columns[c] : std::to_string(c));
       }
       header.push_back(CsvHeaderCell(column, unit, /*numeric=*/true));
     }
@@ -169,8 +170,7 @@ std::vector<std::string> ExportCsv(const std::string& trace_path, const std::str
     if (std::find(runs.begin(), runs.end(), run) == runs.end()) {
       std::string known;
       for (const std::string& r : runs) known += (known.empty() ? "'" : ", '") + r + "'";
-      throw UserError("--run: no run '" + run + "' in '" + trace_path + "' (runs: " + known +
-                      ")");
+      throw UserError("--run: no run '" + run + "' in '" + trace_path + "' (runs: " + known + ")");
     }
     runs = {run};
   }

@@ -149,7 +149,8 @@ SummaryTable MergeSummaries(const std::vector<ShardInfo>& shards,
     throw MergeError("cannot merge: /summary of " + Quote(shards.front().path) +
                      " has no 'run' column");
   }
-  const std::size_t run_index = static_cast<std::size_t>(run_column - merged.string_columns.begin());
+  const std::size_t run_index =
+      static_cast<std::size_t>(run_column - merged.string_columns.begin());
   merged.strings.resize(points.size());
   merged.numbers.resize(points.size());
   if (!merged.integer_columns.empty()) merged.integers.resize(points.size());

@@ -23,9 +23,9 @@ class MergeError : public UserError {
 
 /// What MergeShards did.
 struct MergeOutcome {
-  std::size_t points = 0;   // runs or sweep points written
-  bool committed = false;   // the output file is in place
-  bool interrupted = false; // `cancel` was set: nothing was written
+  std::size_t points = 0;    // runs or sweep points written
+  bool committed = false;    // the output file is in place
+  bool interrupted = false;  // `cancel` was set: nothing was written
 };
 
 /// Checks that the files `shard_paths` are shards of one experiment that

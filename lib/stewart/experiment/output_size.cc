@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
-#include "stewart/io/message_text.h"
 #include "stewart/io/hdf5_writer.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/trace_size.h"
 #include "stewart/sim/closed_loop.h"
 
@@ -95,8 +95,9 @@ void RequireRoomFor(const ExperimentSpec& spec, const std::vector<std::size_t>& 
                     const std::vector<std::size_t>* resume_todo) {
   const std::uint64_t needed = Needed(spec, positions, shard, resume_todo, 1);
   const std::size_t slash = output_path.find_last_of('/');
-  const std::string folder =
-      slash == std::string::npos ? "." : slash == 0 ? "/" : output_path.substr(0, slash);
+  const std::string folder = slash == std::string::npos ? "."
+                             : slash == 0               ? "/"
+                                                        : output_path.substr(0, slash);
   const std::uint64_t free = FreeBytes(folder);
   if (needed <= free) return;
   long kept = 0;
@@ -105,13 +106,15 @@ void RequireRoomFor(const ExperimentSpec& spec, const std::vector<std::size_t>& 
   message << "output file '" << output_path << "': the experiment may write up to "
           << FormatBytes(needed) << " ("
           << (resume_todo != nullptr ? "the resume folder and the final file, " : "")
-          << Plural(positions.size(), "run") << ", " << Plural(static_cast<std::size_t>(kept), "kept sample")
-          << "), more than the " << FormatBytes(free) << " free on its file system; keep fewer "
+          << Plural(positions.size(), "run") << ", "
+          << Plural(static_cast<std::size_t>(kept), "kept sample") << "), more than the "
+          << FormatBytes(free) << " free on its file system; keep fewer "
           << "samples with output.every";
   // The smallest thinning in steps of 1, 2, 5 × 10^k that fits.
   const int every = positions.empty() ? 1 : spec.runs[positions[0]].output_every;
-  const bool uniform = std::all_of(positions.begin(), positions.end(),
-                                   [&](std::size_t p) { return spec.runs[p].output_every == every; });
+  const bool uniform = std::all_of(positions.begin(), positions.end(), [&](std::size_t p) {
+    return spec.runs[p].output_every == every;
+  });
   for (long decade = 1; decade <= 1'000'000'000L; decade *= 10) {
     bool found = false;
     for (long step : {2L, 5L, 10L}) {

@@ -19,7 +19,7 @@ constexpr const char* kYNames[9] = {"l1", "l2", "l3", "l4", "l5", "l6", "rx", "r
 constexpr const char* kUNames[6] = {"u1", "u2", "u3", "u4", "u5", "u6"};
 // The export's ASCII names of q's and qdot's columns (ascii_header.h).
 constexpr const char* kQNames[6] = {"q.x", "q.y", "q.z", "q.theta_x", "q.theta_y", "q.theta_z"};
-constexpr const char* kQdotNames[6] = {"qdot.xdot", "qdot.ydot", "qdot.zdot",
+constexpr const char* kQdotNames[6] = {"qdot.xdot",    "qdot.ydot",    "qdot.zdot",
                                        "qdot.omega_x", "qdot.omega_y", "qdot.omega_z"};
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
@@ -64,7 +64,7 @@ Recording ReadHdf5Recording(const std::string& path, const std::string& group) {
   for (const char* name : {"t", "y", "u"}) {
     if (!reader.IsDataset(group + "/" + name)) {
       throw UserError(rec.source + ": no dataset " + Quote(name) +
-                                  " (a recording needs t, y (N×9) and u (N×6))");
+                      " (a recording needs t, y (N×9) and u (N×6))");
     }
   }
   if (reader.HasAttribute(group, "output_every")) {
@@ -72,14 +72,14 @@ Recording ReadHdf5Recording(const std::string& path, const std::string& group) {
     if (every > 1) {
       const std::string n = std::to_string(static_cast<long>(every));
       throw UserError(rec.source + ": written with output.every = " + n +
-                                  ", which keeps one sample in " + n +
-                                  "; a replay needs every sample (output.every: 1)");
+                      ", which keeps one sample in " + n +
+                      "; a replay needs every sample (output.every: 1)");
     }
   }
   const Eigen::MatrixXd t = reader.ReadDataset(group + "/t");
   if (t.cols() != 1) {
     throw UserError(rec.source + ": t: " + std::to_string(t.rows()) + "×" +
-                                std::to_string(t.cols()) + " values, expected N");
+                    std::to_string(t.cols()) + " values, expected N");
   }
   rec.t = t.col(0);
   rec.y = reader.ReadDataset(group + "/y");
@@ -117,8 +117,8 @@ Recording ReadCsvRecording(const std::string& path) {
     if (it != index.end()) return static_cast<long>(it->second);
     if (!required) return -1;
     throw UserError(rec.source + ": no column " + Quote(name) +
-                                " (a CSV recording needs t,l1,l2,l3,l4,l5,l6,rx,ry,rz,u1,u2,u3,"
-                                "u4,u5,u6)");
+                    " (a CSV recording needs t,l1,l2,l3,l4,l5,l6,rx,ry,rz,u1,u2,u3,"
+                    "u4,u5,u6)");
   };
   std::vector<long> wanted{column("t", true)};
   for (const char* n : kYNames) wanted.push_back(column(n, true));
@@ -136,8 +136,8 @@ Recording ReadCsvRecording(const std::string& path) {
     const std::vector<std::string> cells = Cells(line);
     if (cells.size() != header.size()) {
       throw UserError(rec.source + " line " + std::to_string(number) + ": " +
-                                  std::to_string(cells.size()) + " cells, expected " +
-                                  std::to_string(header.size()) + " (as the header)");
+                      std::to_string(cells.size()) + " cells, expected " +
+                      std::to_string(header.size()) + " (as the header)");
     }
     std::vector<double> row;
     for (long c : wanted) {
@@ -151,8 +151,8 @@ Recording ReadCsvRecording(const std::string& path) {
       const double v = std::strtod(cell.c_str(), &end);
       if (end != cell.c_str() + cell.size() || errno == ERANGE) {
         throw UserError(rec.source + " line " + std::to_string(number) + ", column " +
-                                    Quote(ColumnName(header[static_cast<std::size_t>(c)])) +
-                                    ": " + Quote(cell) + " is not a number");
+                        Quote(ColumnName(header[static_cast<std::size_t>(c)])) + ": " +
+                        Quote(cell) + " is not a number");
       }
       row.push_back(v);
     }

@@ -41,8 +41,8 @@ ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const RunnerOptions&
     return runner::RunResumable(spec, options, positions, options.jobs > 0 ? options.jobs : cores,
                                 cancel);
   }
-  const int jobs = std::max(1, std::min(options.jobs > 0 ? options.jobs : cores,
-                                        static_cast<int>(runs.size())));
+  const int jobs =
+      std::max(1, std::min(options.jobs > 0 ? options.jobs : cores, static_cast<int>(runs.size())));
 
   TraceFile::CheckWritable(options.output_path, options.overwrite);
   runner::RemoveDeadTemporaries(options);

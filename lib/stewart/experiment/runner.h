@@ -57,11 +57,11 @@ inline constexpr char kShardAllPoints[] = "shard_all_points";
 }  // namespace root_attribute
 
 struct RunnerOptions {
-  std::string output_path;     // the trace file (HDF5)
-  bool overwrite = false;      // replace an existing output file
-  bool progress = false;       // draw a progress line (a terminal)
-  std::ostream* out = nullptr; // progress and summary lines; null: silent
-  std::string version;         // stored in the trace
+  std::string output_path;      // the trace file (HDF5)
+  bool overwrite = false;       // replace an existing output file
+  bool progress = false;        // draw a progress line (a terminal)
+  std::ostream* out = nullptr;  // progress and summary lines; null: silent
+  std::string version;          // stored in the trace
   /// Runs simulated at once, each on its own thread; 0: the number of cores
   /// (std::thread::hardware_concurrency()). The numbers do not depend on it.
   int jobs = 0;

@@ -15,9 +15,12 @@ std::string PointLabel(const RunSpec& run) {
 }
 
 RunSinks::RunSinks(RunWriter* writer, MetricsAccumulator* metrics, Reporter* reporter,
-                   Reporter::RunView view, const std::atomic<bool>* cancel,
-                   std::atomic<bool>* stop)
-    : writer_(writer), metrics_(metrics), reporter_(reporter), view_(view), cancel_(cancel),
+                   Reporter::RunView view, const std::atomic<bool>* cancel, std::atomic<bool>* stop)
+    : writer_(writer),
+      metrics_(metrics),
+      reporter_(reporter),
+      view_(view),
+      cancel_(cancel),
       stop_(stop) {}
 
 void RunSinks::OnSample(const Sample& s) {
@@ -36,8 +39,15 @@ Scheduler::Scheduler(const std::vector<const RunSpec*>& runs, TraceFile* file, R
                      const std::atomic<bool>* cancel, const std::vector<std::string>* point_paths,
                      const std::string* spec_hash, const std::string* version,
                      const std::string* spec_name)
-    : runs_(runs), file_(file), reporter_(reporter), cancel_(cancel), point_paths_(point_paths),
-      spec_hash_(spec_hash), version_(version), spec_name_(spec_name), outcomes_(runs.size()),
+    : runs_(runs),
+      file_(file),
+      reporter_(reporter),
+      cancel_(cancel),
+      point_paths_(point_paths),
+      spec_hash_(spec_hash),
+      version_(version),
+      spec_name_(spec_name),
+      outcomes_(runs.size()),
       ends_(runs.size(), End::kNotStarted) {}
 
 void Scheduler::Run(int jobs) {
@@ -69,7 +79,8 @@ void Scheduler::Work() {
         const RunSpec& run = *runs_[i];
         TraceFile* file = file_;
         if (point_paths_ != nullptr) {
-          point_file = std::make_unique<TraceFile>((*point_paths_)[i], true, *spec_name_, *version_);
+          point_file =
+              std::make_unique<TraceFile>((*point_paths_)[i], true, *spec_name_, *version_);
           point_file->WriteStringAttribute("/", root_attribute::kSpecHash, *spec_hash_);
           file = point_file.get();
         }

@@ -27,8 +27,13 @@ std::string FormatDuration(double seconds) {
 
 Reporter::Reporter(std::ostream* out, bool progress, bool aggregate, std::size_t points,
                    long total_samples)
-    : out_(out), draw_(progress && out != nullptr), aggregate_(aggregate), points_(points),
-      total_samples_(total_samples), start_(Clock::now()), last_(start_) {}
+    : out_(out),
+      draw_(progress && out != nullptr),
+      aggregate_(aggregate),
+      points_(points),
+      total_samples_(total_samples),
+      start_(Clock::now()),
+      last_(start_) {}
 
 void Reporter::Tick(const RunView& run, const Sample& s, long delta) {
   samples_done_.fetch_add(delta, std::memory_order_relaxed);

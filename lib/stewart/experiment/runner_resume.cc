@@ -20,8 +20,10 @@ namespace {
 // The outcome of a point kept in its resume file, read back.
 RunOutcome ReadKeptPoint(const std::string& path, const RunSpec& run, const std::string& hash) {
   const TraceReader reader(path);
-  if (reader.ReadStringAttribute("/", root_attribute::kSpecHash) != hash || !reader.Exists(run.name)) {
-    throw OutputError("cannot resume: " + path + " holds a point of another experiment (the spec "
+  if (reader.ReadStringAttribute("/", root_attribute::kSpecHash) != hash ||
+      !reader.Exists(run.name)) {
+    throw OutputError("cannot resume: " + path +
+                      " holds a point of another experiment (the spec "
                       "or a --set changed); remove its folder to start afresh");
   }
   RunOutcome o;
@@ -49,7 +51,8 @@ RunOutcome ReadKeptPoint(const std::string& path, const RunSpec& run, const std:
     o.stored_metrics.emplace_back(name, reader.ReadScalar(run.name + "/metrics/" + name));
   }
   for (const auto& [name, value] : IntegratorCounters{}.Named()) {
-    o.stored_counters.emplace_back(name, static_cast<long>(reader.ReadInteger(run.name + "/metrics/" + name)));
+    o.stored_counters.emplace_back(
+        name, static_cast<long>(reader.ReadInteger(run.name + "/metrics/" + name)));
   }
   o.samples = static_cast<long>(reader.ReadShape(run.name + "/t").at(0));
   return o;

@@ -119,7 +119,8 @@ SummaryTable SweepSummary(const ExperimentSpec& spec, const std::vector<const Ru
     }
     integers.push_back(run.sweep_index);
     integers.push_back(outcome.status.ok() ? 1 : 0);
-    const auto named = outcome.stored_metrics.empty() ? outcome.metrics.Named() : outcome.stored_metrics;
+    const auto named =
+        outcome.stored_metrics.empty() ? outcome.metrics.Named() : outcome.stored_metrics;
     for (const auto& [name, value] : named) {
       if (IsCountMetric(name)) {
         integers.push_back(std::isfinite(value) ? static_cast<std::int64_t>(value) : -1);

@@ -20,17 +20,16 @@ std::vector<std::string> SpecWarnings(const ExperimentSpec& spec) {
   }
   if (first != nullptr) {
     std::ostringstream w;
-    w << "metrics.steady_from = " << first->config.steady_from << " s is at or past duration = "
-      << first->config.duration << " s in " << late << " of " << spec.runs.size()
-      << " runs (first: '" << first->name
+    w << "metrics.steady_from = " << first->config.steady_from
+      << " s is at or past duration = " << first->config.duration << " s in " << late << " of "
+      << spec.runs.size() << " runs (first: '" << first->name
       << "'): their steady_angle_error is NaN (printed n/a); lower metrics.steady_from";
     warnings.push_back(w.str());
   }
   return warnings;
 }
 
-std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path,
-                       bool resolved) {
+std::string FormatShow(const ExperimentSpec& spec, const std::string& output_path, bool resolved) {
   std::ostringstream os;
   os << "spec: " << spec.source << "\n"
      << "name: " << spec.name << "\n"
@@ -45,7 +44,8 @@ std::string FormatShow(const ExperimentSpec& spec, const std::string& output_pat
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
     const RunSpec& run = spec.runs[i];
     std::string swept;
-    for (const auto& [key, value] : run.swept_values) swept += (swept.empty() ? "" : " ") + key + "=" + value;
+    for (const auto& [key, value] : run.swept_values)
+      swept += (swept.empty() ? "" : " ") + key + "=" + value;
     os << "| " << i << " | " << run.name << " | " << run.config.seed << " | "
        << CountSamples(run.config) << " | " << swept << " |\n";
   }

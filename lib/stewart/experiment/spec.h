@@ -34,14 +34,14 @@ class SpecError : public UserError {
 
 /// One run of an experiment: a group in the trace file.
 struct RunSpec {
-  std::string name;       // HDF5 group name; "<run>/<index>" for a sweep point
-  ScenarioConfig config;  // validated
-  int output_every = 1;   // keep every Nth sample in the trace
+  std::string name;           // HDF5 group name; "<run>/<index>" for a sweep point
+  ScenarioConfig config;      // validated
+  int output_every = 1;       // keep every Nth sample in the trace
   std::string resolved_yaml;  // the fully resolved spec of this run, as YAML text
   std::string input_digest;   // digests of the files it reads (CSV profiles); "" for none
   // Sweep bookkeeping (empty / −1 when the run is not a sweep point).
-  std::string base_run;   // the run this point was expanded from
-  int sweep_index = -1;   // index of the point in the grid (row of /summary)
+  std::string base_run;  // the run this point was expanded from
+  int sweep_index = -1;  // index of the point in the grid (row of /summary)
   std::vector<std::pair<std::string, std::string>> swept_values;  // dotted key → YAML value
 };
 

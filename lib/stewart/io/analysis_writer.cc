@@ -29,9 +29,9 @@ void WriteLinearModel(TraceFile& file, const std::string& group, const AnalysisR
       std::string(kStateColumns) + (r.integral ? ", ξx, ξy, ξz, ξθx, ξθy, ξθz" : "");
   const LqrDesignOf<18>* lqi = r.lqi();
   if (r.lqr || lqi) {
-    file.WriteMatrix(group + "P", lqi != nullptr ? Eigen::MatrixXd(lqi->P) : Eigen::MatrixXd(r.lqr->P),
-                     "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2",
-                     loop_columns);
+    file.WriteMatrix(
+        group + "P", lqi != nullptr ? Eigen::MatrixXd(lqi->P) : Eigen::MatrixXd(r.lqr->P),
+        "cost per (state unit)^2 of Q: x'Px with Q in 1/(state unit)^2, R in 1/N^2", loop_columns);
   }
   if (r.integral) {
     file.WriteMatrix(group + "K_integral", r.integral->K_integral,
@@ -49,7 +49,8 @@ void WriteLinearModel(TraceFile& file, const std::string& group, const AnalysisR
     Eigen::Matrix<std::int64_t, 1, 4> ranks;  // counts: stored as int64
     ranks << c.rank_added[0], c.rank_added[1], c.rank_added[2], c.total_rank;
     file.WriteIntegerMatrix(group + "observability_ranks/" + CaseName(c), ranks,
-                     "1 (rank added by H, HA, HA², and the total, of 18)", "H, HA, HA2, total");
+                            "1 (rank added by H, HA, HA², and the total, of 18)",
+                            "H, HA, HA2, total");
   }
   for (const ObservabilityCase& c : cases) {
     std::string columns;  // one unobservable direction per column
@@ -98,7 +99,8 @@ void WriteAnalysis(TraceFile& file, const std::string& group, const AnalysisRepo
     eig(k, 1) = r.closed_loop_eigenvalues(k).imag();
   }
   file.WriteInteger(group + "controllability_rank", r.controllability.rank, "1");
-  file.WriteIntegerMatrix(group + "controllability_indices", indices, "1", "u1, u2, u3, u4, u5, u6");
+  file.WriteIntegerMatrix(group + "controllability_indices", indices, "1",
+                          "u1, u2, u3, u4, u5, u6");
   file.WriteMatrix(group + "closed_loop_eigenvalues", eig, "1/s (real, imaginary)",
                    "real, imaginary");
   file.WriteIntegerMatrix(group + "observability_rank_added", ranks, "1",

@@ -10,7 +10,9 @@ struct ErrorEnds {
   std::string outermost, innermost, system;
 };
 
-bool IsSystemError(const std::string& desc) { return desc.find("error message = '") != std::string::npos; }
+bool IsSystemError(const std::string& desc) {
+  return desc.find("error message = '") != std::string::npos;
+}
 
 herr_t CollectEnds(unsigned /*n*/, const H5E_error2_t* error, void* data) {
   auto* ends = static_cast<ErrorEnds*>(data);

@@ -97,8 +97,8 @@ void SetStringAttribute(H5::H5Object& object, const std::string& name, const std
 /// Sets (creating or replacing) the scalar attribute `name` of `file_type`
 /// holding `value` (of `memory_type`).
 template <typename T>
-void SetScalarAttribute(H5::H5Object& object, const std::string& name, const H5::PredType& file_type,
-                        const H5::PredType& memory_type, T value) {
+void SetScalarAttribute(H5::H5Object& object, const std::string& name,
+                        const H5::PredType& file_type, const H5::PredType& memory_type, T value) {
   if (object.attrExists(name)) object.removeAttr(name);
   H5::Attribute attribute = object.createAttribute(name, file_type, H5::DataSpace(H5S_SCALAR));
   attribute.write(memory_type, &value);

@@ -2,8 +2,8 @@
 // read them, lists cut short.
 #pragma once
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -67,8 +67,9 @@ std::string ErrnoText(int error) { return std::strerror(error); }
 void CheckOutputPath(const std::string& path, bool overwrite) {
   if (path.empty()) throw OutputError("output path is empty");
   if (path == "-") {
-    throw OutputError("output path '-': an HDF5 trace cannot go to standard output (it needs a "
-                      "seekable file); name a file, e.g. -o out.h5");
+    throw OutputError(
+        "output path '-': an HDF5 trace cannot go to standard output (it needs a "
+        "seekable file); name a file, e.g. -o out.h5");
   }
   if (BasenameOf(path).empty()) {
     throw OutputError("output path " + Quote(path) + " names a folder, not a file");

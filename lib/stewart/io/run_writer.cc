@@ -53,8 +53,8 @@ void RunWriter::State::WriteStartAttributes(const std::string& resolved_yaml, st
   SetStringAttribute(g, "status", "failed");
   SetStringAttribute(g, "message", "incomplete: the run did not finish");
   SetStringAttribute(g, "status_quantity", "incomplete");
-  SetScalarAttribute<double>(g, "status_time", H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
-                             0.0);
+  SetScalarAttribute<double>(g, "status_time", H5::PredType::IEEE_F64LE,
+                             H5::PredType::NATIVE_DOUBLE, 0.0);
 }
 
 void RunWriter::State::Append(const Sample& s) {
@@ -90,7 +90,8 @@ void RunWriter::State::Compress() {
     if (!c.enabled) continue;
     const std::size_t width = static_cast<std::size_t>(c.spec->width);
     const std::size_t values = static_cast<std::size_t>(chunk_rows) * width;
-    const std::size_t filled = static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
+    const std::size_t filled =
+        static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
     std::fill(c.buffer.begin() + static_cast<std::ptrdiff_t>(filled),
               c.buffer.begin() + static_cast<std::ptrdiff_t>(values), 0.0);
     compressor->Compress(c.buffer.data(), values, filled, &c.compressed);
@@ -130,8 +131,8 @@ void RunWriter::State::Flush() {
     const hsize_t offset[2] = {rows_written, 0};
     if (H5Dwrite_chunk(c.dataset->getId(), H5P_DEFAULT, /*filters: all applied*/ 0, offset,
                        c.compressed.size(), c.compressed.data()) < 0) {
-      throw H5::DataSetIException("H5Dwrite_chunk", "cannot write a chunk of " +
-                                                        std::string(c.spec->name));
+      throw H5::DataSetIException("H5Dwrite_chunk",
+                                  "cannot write a chunk of " + std::string(c.spec->name));
     }
   }
   rows_written += rows_buffered;
@@ -171,8 +172,8 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
   }
   std::string message = status.message;
   if (!status.ok() && message.empty()) {
-    message = std::string(StopReasonName(status.reason)) + " failed at t = " +
-              FormatNumber(status.time, 6) + " s";
+    message = std::string(StopReasonName(status.reason)) +
+              " failed at t = " + FormatNumber(status.time, 6) + " s";
   }
   SetStringAttribute(g, "status", status.ok() ? "ok" : "failed");
   SetStringAttribute(g, "message", status.ok() ? "" : message);

@@ -27,8 +27,7 @@ struct RunWriter::State {
 
   // A run `name` (normalised: `group_path`) of `file` keeping every
   // `every`-th sample.
-  State(std::shared_ptr<TraceFile::Impl> file, std::string group_path, std::string name,
-        int every);
+  State(std::shared_ptr<TraceFile::Impl> file, std::string group_path, std::string name, int every);
 
   std::shared_ptr<TraceFile::Impl> file;
   std::string group_path;  // normalised, "/a/b"

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <system_error>
 
+#include "stewart/io/message_text.h"
 #include "stewart/io/output_path.h"
 #include "stewart/io/temporary_names.h"
-#include "stewart/io/message_text.h"
 
 namespace stewart {
 
@@ -33,7 +33,8 @@ bool IsDead(const ProcessMark& owner) {
 // Sorts the temporary at `path`, whose name's tail after ".tmp." is
 // `suffix`, into `cleanup`; removes it when its process is dead. False when
 // the tail is not a temporary's.
-bool Handle(const std::filesystem::path& path, const std::string& suffix, TemporaryCleanup* cleanup) {
+bool Handle(const std::filesystem::path& path, const std::string& suffix,
+            TemporaryCleanup* cleanup) {
   const TemporaryOwner owner = ParseTemporarySuffix(suffix);
   switch (owner.form) {
     case TemporaryOwner::Form::kNone:
@@ -62,7 +63,8 @@ TemporaryCleanup Scan(const std::string& folder, const std::string& prefix) {
   TemporaryCleanup cleanup;
   if (ThisProcess().start == 0) return cleanup;
   std::error_code ec;
-  for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+  for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end;
+       it.increment(ec)) {
     const std::string name = it->path().filename().string();
     std::error_code type_error;
     if (name.size() < 2 || name[0] != '.' || !it->is_regular_file(type_error) ||
@@ -101,13 +103,13 @@ std::string DescribeCleanup(const TemporaryCleanup& cleanup) {
   const auto add = [&line](const std::string& part) { line += (line.empty() ? "" : "; ") + part; };
   if (!cleanup.removed.empty()) {
     const bool one = cleanup.removed.size() == 1;
-    add("removed " + Temporaries(cleanup.removed.size()) + " left by " +
-        (one ? "a run" : "runs") + " of this host that no longer " + (one ? "runs" : "run") + " (" +
+    add("removed " + Temporaries(cleanup.removed.size()) + " left by " + (one ? "a run" : "runs") +
+        " of this host that no longer " + (one ? "runs" : "run") + " (" +
         FormatBytes(cleanup.removed_bytes) + "): " + ListSome(cleanup.removed, kShown));
   }
   if (!cleanup.unremovable.empty()) {
-    add("cannot remove " + Temporaries(cleanup.unremovable.size()) + " of dead runs: " +
-        ListSome(cleanup.unremovable, kShown));
+    add("cannot remove " + Temporaries(cleanup.unremovable.size()) +
+        " of dead runs: " + ListSome(cleanup.unremovable, kShown));
   }
   if (!cleanup.old_form.empty()) {
     add("kept " + Temporaries(cleanup.old_form.size()) + " named by an older stewart-run " +

@@ -52,7 +52,8 @@ void CheckRows(const SummaryTable& table) {
   const std::size_t n_strings = table.string_columns.size();
   const std::size_t n_numbers = table.number_columns.size();
   const std::size_t n_integers = table.integer_columns.size();
-  const std::string rows_of_strings = std::to_string(table.strings.size()) + " rows of strings but ";
+  const std::string rows_of_strings =
+      std::to_string(table.strings.size()) + " rows of strings but ";
   if (table.numbers.size() != table.strings.size()) {
     throw std::invalid_argument("summary table: " + rows_of_strings +
                                 std::to_string(table.numbers.size()) + " rows of numbers");
@@ -110,7 +111,8 @@ SummaryLayout LayoutOf(const H5::CompType& file_type, const std::string& describ
     } else if (member_class == H5T_INTEGER) {
       m.kind = SummaryKind::kInteger;
     } else if (member_class != H5T_FLOAT) {
-      throw OutputError(describe + ": column " + Quote(m.name) + " is neither a string nor a number");
+      throw OutputError(describe + ": column " + Quote(m.name) +
+                        " is neither a string nor a number");
     }
     layout.row_size += m.size;
     layout.columns.push_back(m);

@@ -19,11 +19,11 @@ struct SummaryTable {
   std::vector<std::string> string_columns;
   std::vector<std::string> number_columns;
   std::vector<std::string> integer_columns;
-  std::vector<std::vector<std::string>> strings;  // [row][string column]
-  std::vector<std::vector<double>> numbers;       // [row][number column]
+  std::vector<std::vector<std::string>> strings;    // [row][string column]
+  std::vector<std::vector<double>> numbers;         // [row][number column]
   std::vector<std::vector<std::int64_t>> integers;  // [row][integer column]; may be empty
                                                     // when there are no integer columns
-  std::vector<std::string> order;  // file order of the columns; empty: see above
+  std::vector<std::string> order;                   // file order of the columns; empty: see above
   /// The unit of each column in file order (the dataset's `units`
   /// attribute, ", "-separated): "1" for counts, "" for names; empty: no
   /// attribute.

@@ -21,7 +21,7 @@ namespace stewart::io_detail {
 
 /// The process that writes a file.
 struct ProcessMark {
-  std::string host;              // sanitised host name and PID namespace
+  std::string host;  // sanitised host name and PID namespace
   long pid = 0;
   unsigned long long start = 0;  // clock ticks since boot
 };

@@ -13,9 +13,9 @@ namespace stewart::io_detail {
 /// columns (the `columns` attribute), and how a sample fills its row.
 struct ColumnSpec {
   const char* name;
-  int width;          // columns; 1 with rank1 → an N dataset
+  int width;  // columns; 1 with rank1 → an N dataset
   bool rank1;
-  const char* units;  // one unit, or one per column (", "-separated)
+  const char* units;    // one unit, or one per column (", "-separated)
   const char* columns;  // one name per column, ", "-separated
   // Optional columns are written only when the run's first sample has them
   // finite (mode_probability: mh-ekf only; bias_hat: with estimator.bias).

@@ -76,18 +76,19 @@ bool TraceFile::committed() const {
 }
 
 std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
-                                               const std::string& resolved_yaml,
-                                               std::uint64_t seed, int every) {
+                                               const std::string& resolved_yaml, std::uint64_t seed,
+                                               int every) {
   if (every < 1) {
-    throw std::invalid_argument("output_every of run " + Quote(group) + " must be at least 1, got " +
-                                std::to_string(every));
+    throw std::invalid_argument("output_every of run " + Quote(group) +
+                                " must be at least 1, got " + std::to_string(every));
   }
   auto state = std::make_shared<RunWriter::State>(impl_, NormalizeObjectPath(group, "run name"),
                                                   group, every);
   const std::string& group_path = state->group_path;
   GuardedWrite(*impl_, "cannot start run " + Quote(group) + " in " + impl_->Describe(), [&] {
     impl_->RequireWritable("start run " + Quote(group));
-    RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group), impl_->Describe());
+    RequireFreePath(*impl_->file, group_path, "cannot start run " + Quote(group),
+                    impl_->Describe());
     CreateGroups(*impl_->file, group_path, /*itself=*/true);
     state->group = std::make_unique<H5::Group>(impl_->file->openGroup(group_path));
     // On a failure below, `state` dies after the lock is released: its group
@@ -111,12 +112,12 @@ std::unique_ptr<RunWriter> TraceFile::BeginRun(const std::string& group,
 
 void TraceFile::Commit() {
   Impl& impl = *impl_;
-  GuardedWrite(impl,
-               "cannot finish " + impl.Describe() + " (temporary " + Quote(impl.temporary_path) + ")",
-               [&] {
-                 impl.RequireWritable("commit");
-                 impl.CloseForCommit();
-               });
+  GuardedWrite(
+      impl, "cannot finish " + impl.Describe() + " (temporary " + Quote(impl.temporary_path) + ")",
+      [&] {
+        impl.RequireWritable("commit");
+        impl.CloseForCommit();
+      });
   // The data must be on disk before the rename makes it visible.
   const int sync_error = SyncToDisk(impl.temporary_path);
   if (sync_error != 0) {
@@ -129,8 +130,8 @@ void TraceFile::Commit() {
     impl.Close(Impl::Phase::kKept);
     // Out of the temporaries' names, so that no later run removes them.
     const std::string kept = KeptPathFor(impl.path);
-    impl.kept_path = MoveIntoPlace(impl.temporary_path, kept, false) == 0 ? kept
-                                                                           : impl.temporary_path;
+    impl.kept_path =
+        MoveIntoPlace(impl.temporary_path, kept, false) == 0 ? kept : impl.temporary_path;
     const std::string reason =
         error == EEXIST ? "it appeared while the experiment ran" : ErrnoText(error);
     throw OutputError("cannot move the results into " + Quote(impl.path) + " (" + reason +

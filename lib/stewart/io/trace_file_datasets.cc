@@ -38,7 +38,8 @@ void WriteMatrixDataset(TraceFile::Impl& impl, const std::string& path,
   CreateObject(impl, object, [&](H5::H5File& file) {
     const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
     H5::DSetCreatPropList dcpl;
-    if (static_cast<std::size_t>(m.size()) * sizeof(T) <= kCompactBytes) dcpl.setLayout(H5D_COMPACT);
+    if (static_cast<std::size_t>(m.size()) * sizeof(T) <= kCompactBytes)
+      dcpl.setLayout(H5D_COMPACT);
     H5::DataSet dataset = file.createDataSet(object, file_type, H5::DataSpace(2, dims), dcpl,
                                              H5::DSetAccPropList::DEFAULT, IntermediateGroups());
     if (m.size() > 0) dataset.write(row_major.data(), memory_type);
@@ -52,7 +53,8 @@ void WriteMatrixDataset(TraceFile::Impl& impl, const std::string& path,
 template <typename F>
 void SetAttributeOf(TraceFile::Impl& impl, const std::string& object, const std::string& name,
                     F&& set) {
-  const std::string abs = Absolute(object) == "/" ? "/" : NormalizeObjectPath(object, "object path");
+  const std::string abs =
+      Absolute(object) == "/" ? "/" : NormalizeObjectPath(object, "object path");
   const std::string describe = Quote(abs) + " of " + impl.Describe();
   GuardedWrite(impl, "cannot write attribute " + Quote(name) + " of " + describe, [&] {
     impl.RequireWritable("write attribute " + Quote(name));
@@ -78,9 +80,9 @@ void TraceFile::WriteMatrix(const std::string& path, const Eigen::MatrixXd& m,
                              units, columns);
 }
 
-void TraceFile::WriteIntegerMatrix(const std::string& path,
-                                   const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic>& m,
-                                   const std::string& units, const std::string& columns) {
+void TraceFile::WriteIntegerMatrix(
+    const std::string& path, const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic>& m,
+    const std::string& units, const std::string& columns) {
   WriteMatrixDataset<std::int64_t>(*impl_, path, m, H5::PredType::STD_I64LE,
                                    H5::PredType::NATIVE_INT64, units, columns);
 }
@@ -93,7 +95,8 @@ void TraceFile::WriteScalar(const std::string& path, double value, const std::st
   });
 }
 
-void TraceFile::WriteInteger(const std::string& path, std::int64_t value, const std::string& units) {
+void TraceFile::WriteInteger(const std::string& path, std::int64_t value,
+                             const std::string& units) {
   const std::string object = NormalizeObjectPath(path, "dataset path");
   CreateObject(*impl_, object, [&](H5::H5File& file) {
     WriteScalarAt(file, object, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, &value, units);
@@ -104,16 +107,17 @@ void TraceFile::WriteString(const std::string& path, const std::string& text) {
   const std::string object = NormalizeObjectPath(path, "dataset path");
   CreateObject(*impl_, object, [&](H5::H5File& file) {
     const H5::StrType type = VariableString();
-    H5::DataSet dataset = file.createDataSet(object, type, H5::DataSpace(H5S_SCALAR),
-                                             H5::DSetCreatPropList::DEFAULT,
-                                             H5::DSetAccPropList::DEFAULT, IntermediateGroups());
+    H5::DataSet dataset =
+        file.createDataSet(object, type, H5::DataSpace(H5S_SCALAR), H5::DSetCreatPropList::DEFAULT,
+                           H5::DSetAccPropList::DEFAULT, IntermediateGroups());
     dataset.write(text, type);
   });
 }
 
 void TraceFile::WriteStringAttribute(const std::string& object, const std::string& name,
                                      const std::string& value) {
-  SetAttributeOf(*impl_, object, name, [&](H5::H5Object& o) { SetStringAttribute(o, name, value); });
+  SetAttributeOf(*impl_, object, name,
+                 [&](H5::H5Object& o) { SetStringAttribute(o, name, value); });
 }
 
 void TraceFile::WriteIntegerAttribute(const std::string& object, const std::string& name,

@@ -145,7 +145,7 @@ std::vector<std::string> TraceReader::ListRuns() const {
 }
 
 std::vector<std::string> TraceReader::ListChildren(const std::string& group,
-                                                  bool creation_order) const {
+                                                   bool creation_order) const {
   return Guarded("cannot list " + impl_->Describe(group), [&] {
     const std::string abs = Absolute(group);
     if (!ObjectExists(*impl_->file, abs) ||
@@ -252,11 +252,11 @@ std::string TraceReader::ReadStringAttribute(const std::string& object,
 
 std::uint64_t TraceReader::ReadUint64Attribute(const std::string& object,
                                                const std::string& name) const {
-  return impl_->ReadAttribute<std::uint64_t>(
-      object, name, {H5T_INTEGER}, /*scalar=*/true, "an integer scalar",
-      [](const H5::Attribute& a, std::uint64_t* value) {
-        a.read(H5::PredType::NATIVE_UINT64, value);
-      });
+  return impl_->ReadAttribute<std::uint64_t>(object, name, {H5T_INTEGER}, /*scalar=*/true,
+                                             "an integer scalar",
+                                             [](const H5::Attribute& a, std::uint64_t* value) {
+                                               a.read(H5::PredType::NATIVE_UINT64, value);
+                                             });
 }
 
 double TraceReader::ReadNumberAttribute(const std::string& object, const std::string& name) const {

@@ -30,7 +30,8 @@ class TraceReader {
   /// Names of the objects directly under group `group`, in name order or,
   /// with `creation_order` and a group that tracks it (every group written
   /// here), in the order they were created.
-  std::vector<std::string> ListChildren(const std::string& group, bool creation_order = false) const;
+  std::vector<std::string> ListChildren(const std::string& group,
+                                        bool creation_order = false) const;
   /// True if `path` names an object (group or dataset).
   bool Exists(const std::string& path) const;
   /// True if `path` names a dataset.

@@ -11,8 +11,8 @@
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
 #include "stewart/io/output_path.h"
-#include "stewart/sim/metric_units.h"
 #include "stewart/io/trace_columns.h"
+#include "stewart/sim/metric_units.h"
 #include "stewart/sim/metrics.h"
 
 namespace stewart {
@@ -60,7 +60,9 @@ constexpr std::uint64_t kFileBytes = 16 * 1024;
 // and one contiguous block of rows.
 constexpr std::uint64_t kSummaryBytes = 16 * 1024;
 
-std::uint64_t Length(const char* text) { return text == nullptr ? 0 : std::char_traits<char>::length(text); }
+std::uint64_t Length(const char* text) {
+  return text == nullptr ? 0 : std::char_traits<char>::length(text);
+}
 
 }  // namespace
 
@@ -73,12 +75,12 @@ std::uint64_t RunBoundBytes(const RunSizePlan& run) {
     const std::uint64_t width = static_cast<std::uint64_t>(column.width);
     const std::uint64_t values = chunk_rows * width;
     const std::uint64_t last_rows = chunks == 0 ? 0 : rows - (chunks - 1) * chunk_rows;
-    const std::uint64_t data = chunks == 0 ? 0
-                               : (chunks - 1) * CompressedChunkBound(values, values, kTraceChunks) +
-                                     CompressedChunkBound(values, last_rows * width, kTraceChunks);
-    total += data +
-             ChunkIndexBytes(column.rank1 ? 1 : 2, chunks) + kObjectBytes + Length(column.name) +
-             kTextCopies * (Length(column.units) + Length(column.columns));
+    const std::uint64_t data =
+        chunks == 0 ? 0
+                    : (chunks - 1) * CompressedChunkBound(values, values, kTraceChunks) +
+                          CompressedChunkBound(values, last_rows * width, kTraceChunks);
+    total += data + ChunkIndexBytes(column.rank1 ? 1 : 2, chunks) + kObjectBytes +
+             Length(column.name) + kTextCopies * (Length(column.units) + Length(column.columns));
   }
   // The metrics subgroup: one scalar dataset with `units` per metric and
   // integrator counter.

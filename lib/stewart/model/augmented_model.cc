@@ -22,9 +22,9 @@ Matrix3d Skew(const Vector3d& a) {
 Vector18d CalcAugmentedStateDerivative(const PlatformModel& model, const Vector18d& x,
                                        const Vector6d& u) {
   Vector18d x_dot = Vector18d::Zero();
-  x_dot.head<12>() = CalcStateDerivative(model, Vector12d(x.head<12>()), u,
-                                         Vector3d(x.segment<3>(state::kForce)),
-                                         Vector3d(x.segment<3>(state::kPoint)));
+  x_dot.head<12>() =
+      CalcStateDerivative(model, Vector12d(x.head<12>()), u, Vector3d(x.segment<3>(state::kForce)),
+                          Vector3d(x.segment<3>(state::kPoint)));
   return x_dot;
 }
 
@@ -108,8 +108,7 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
       (I_W_inv * (Skew(net_moment) + dM_dphi + w_cross * Skew(h) - w_cross * I_W * w_cross) -
        Skew(alpha)) *
       E;
-  J_chidot_x.block<3, 3>(kAngularVelocity, kAngularVelocity) =
-      I_W_inv * (Skew(h) - w_cross * I_W);
+  J_chidot_x.block<3, 3>(kAngularVelocity, kAngularVelocity) = I_W_inv * (Skew(h) - w_cross * I_W);
   J_chidot_x.block<3, 3>(kAngularVelocity, kForce) = I_W_inv * Skew(r);
   J_chidot_x.block<3, 3>(kAngularVelocity, kPoint) = -I_W_inv * Skew(f);
   return J_chidot_x;

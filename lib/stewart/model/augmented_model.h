@@ -34,8 +34,7 @@ Matrix12x18d CalcClosedFormJ_chidot_x(const PlatformModel& model, const Vector12
 /// J_xdot_x = A = ∂ẋ/∂x (18×18) at (x, u), exact: [CalcClosedFormJ_chidot_x; 0]
 /// (ḟ = ṙ = 0). Replaces the paper's eqs 32–35, see doc/model.md errata 4–5
 /// for the corrected signs.
-Matrix18d CalcClosedFormJ_xdot_x(const PlatformModel& model, const Vector18d& x,
-                                 const Vector6d& u);
+Matrix18d CalcClosedFormJ_xdot_x(const PlatformModel& model, const Vector18d& x, const Vector6d& u);
 
 /// y = h(x) = [l(q); r] (9): leg lengths (m) and the force point (m, W) (eq 18).
 Vector9d CalcMeasurement(const PlatformModel& model, const Vector18d& x);
@@ -45,14 +44,13 @@ Matrix9x18d CalcMeasurementJacobian(const PlatformModel& model, const Vector18d&
 
 /// CalcMeasurement, and CalcMeasurementJacobian into *H, from one evaluation
 /// of the legs (CalcLegLengthsAndJacobian): the same values, bit for bit.
-Vector9d CalcMeasurementAndJacobian(const PlatformModel& model, const Vector18d& x,
-                                    Matrix9x18d* H);
+Vector9d CalcMeasurementAndJacobian(const PlatformModel& model, const Vector18d& x, Matrix9x18d* H);
 
 /// Jacobians of the plant dynamics χ̇ = f(χ, u, f, r) at a point, named A and
 /// D as in the paper's linearisation χ̇ ≈ A δχ + D δu (eq 21).
 struct PlantJacobians {
-  Matrix12d A;     // J_chidot_chi = ∂χ̇/∂χ
-  Matrix12x6d D;   // J_chidot_u = ∂χ̇/∂u
+  Matrix12d A;    // J_chidot_chi = ∂χ̇/∂χ
+  Matrix12x6d D;  // J_chidot_u = ∂χ̇/∂u
 };
 
 /// ∂χ̇/∂χ and ∂χ̇/∂u at (χ, u, f, r), exact, by automatic differentiation of

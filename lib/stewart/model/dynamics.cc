@@ -23,8 +23,7 @@ Vector12d CalcStateDerivative(const PlatformModel& model, const Vector12d& chi, 
   const Vector6d wrench = CalcLegWrench(CalcLegRows(model, R_WP, chi.segment<3>(kPosition)), u);
   const Vector3d w_P = R_WP.transpose() * w;
   const Vector3d h_P = model.I_P().diagonal().cwiseProduct(w_P);  // I diagonal in P
-  const Vector3d moment_P =
-      R_WP.transpose() * (wrench.tail<3>() + r.cross(f)) - w_P.cross(h_P);
+  const Vector3d moment_P = R_WP.transpose() * (wrench.tail<3>() + r.cross(f)) - w_P.cross(h_P);
 
   Vector3d force = wrench.head<3>() + f;
   force(2) -= model.mass() * model.gravity();

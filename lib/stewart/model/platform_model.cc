@@ -36,7 +36,8 @@ constexpr double kCoincidentRelative = 1e-9;
 // leg-force solve loses more than 8 of double's 16 digits.
 constexpr double kMaxConditionB = 1e8;
 
-void RequireDistinct(const std::string& field, const std::array<Vector3d, kLegs>& p, double radius) {
+void RequireDistinct(const std::string& field, const std::array<Vector3d, kLegs>& p,
+                     double radius) {
   for (int i = 0; i < kLegs; ++i) {
     for (int j = i + 1; j < kLegs; ++j) {
       if ((p[i] - p[j]).norm() <= kCoincidentRelative * radius) {
@@ -100,8 +101,8 @@ PlatformModel::PlatformModel(const PlatformParameters& params) : params_(params)
   const LegGeometry<double> g = CalcLegGeometry<double>(*this, home_);
   for (int i = 0; i < kLegs; ++i) {
     if (!(g.length(i) > kCoincidentRelative * params_.base_radius)) {
-      throw InvalidParameter("platform.home", "leg " + std::to_string(i + 1) +
-                                                  " has zero length at the home pose");
+      throw InvalidParameter("platform.home",
+                             "leg " + std::to_string(i + 1) + " has zero length at the home pose");
     }
   }
   const Eigen::JacobiSVD<Matrix6d> svd(g.B);

@@ -19,8 +19,8 @@ struct PlatformParameters {
   double platform_radius = 0.4;  // m, platform joints in the plane z = 0 of P
   std::array<double, 6> base_angles_deg{-10, 10, 110, 130, 230, 250};
   std::array<double, 6> platform_angles_deg{-50, 50, 70, 170, 190, 290};
-  std::array<double, 6> home{0, 0, 1.0, 0, 0, 0};  // t (m), θ (rad)
-  double mass = 1.5;                               // kg
+  std::array<double, 6> home{0, 0, 1.0, 0, 0, 0};   // t (m), θ (rad)
+  double mass = 1.5;                                // kg
   std::array<double, 3> inertia{0.28, 0.28, 0.56};  // kg·m², principal, about the CoM, in P
   double gravity = 9.81;                            // m/s²
 

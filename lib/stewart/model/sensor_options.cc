@@ -18,9 +18,9 @@ void SensorOptions::Validate() const {
                            "must be finite and >= 0, got " + FormatNumber(point_std, 10));
   }
   if (!std::isfinite(leg_length_resolution) || leg_length_resolution < 0) {
-    throw InvalidParameter("sensors.leg_length_resolution",
-                           "must be finite and >= 0 (0: none), got " +
-                               FormatNumber(leg_length_resolution, 10));
+    throw InvalidParameter(
+        "sensors.leg_length_resolution",
+        "must be finite and >= 0 (0: none), got " + FormatNumber(leg_length_resolution, 10));
   }
   if (delay < 0) {
     throw InvalidParameter("sensors.delay",

@@ -71,10 +71,12 @@ const Status& ClosedLoop::Step() {
 
 void ClosedLoop::Enter(Part part) {
   if (part != next_ || samples_ == n_samples_) {
-    throw std::logic_error("ClosedLoop: the parts of a sample are AdvancePlant, Sense, Estimate, "
-                           "Control, in this order, until done()");
+    throw std::logic_error(
+        "ClosedLoop: the parts of a sample are AdvancePlant, Sense, Estimate, "
+        "Control, in this order, until done()");
   }
-  next_ = part == Part::kControl ? Part::kAdvancePlant : static_cast<Part>(static_cast<int>(part) + 1);
+  next_ =
+      part == Part::kControl ? Part::kAdvancePlant : static_cast<Part>(static_cast<int>(part) + 1);
 }
 
 const Status& ClosedLoop::Stop(Status status) {
@@ -115,9 +117,8 @@ const Status& ClosedLoop::Estimate() {
   }
   EstimatorUpdate update = estimator_->Update(s_.y);
   RecordFilterUpdate(*estimator_, update, config_.estimator, &s_);
-  s_.nees = update.motion_factor
-                ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
-                : MotionNees(s_.x_hat, s_.chi, s_.P);
+  s_.nees = update.motion_factor ? MotionNeesFromFactor(s_.x_hat, s_.chi, *update.motion_factor)
+                                 : MotionNees(s_.x_hat, s_.chi, s_.P);
   if (Status stop = SampleMonitor::CheckFilter(std::move(update.status), s_.t); !stop.ok()) {
     return Stop(std::move(stop));
   }

@@ -110,7 +110,7 @@ class ClosedLoop {
   const ReferenceTrajectory reference_;
   SampleMonitor monitor_;
   std::unique_ptr<Estimator> estimator_;  // built from y_0
-  ControlLaw law_;  // empty: controller_
+  ControlLaw law_;                        // empty: controller_
 
   Sample s_;
   Status status_;
@@ -122,9 +122,9 @@ class ClosedLoop {
 /// Outcome of RunClosedLoop.
 struct ClosedLoopResult {
   Status status;
-  long samples = 0;                 // samples delivered to the sink
-  long saturated_samples = 0;       // samples whose u was clipped by the force limit
-  IntegratorCounters counters;      // of the plant's integrator
+  long samples = 0;             // samples delivered to the sink
+  long saturated_samples = 0;   // samples whose u was clipped by the force limit
+  IntegratorCounters counters;  // of the plant's integrator
 };
 
 /// Runs `config` through a ClosedLoop to its end, delivering each sample to

@@ -51,9 +51,9 @@ struct PlantOptions {
   /// smaller one takes more steps to grow, a larger one makes the ×10⁴
   /// growth overshoot what order 1 allows (doc/benchmarks.md).
   static constexpr double kInitialStepFraction = 1e-7;
-  double rtol = 1e-8;       // relative tolerance, dimensionless
-  double atol = 1e-10;      // absolute tolerance, in the units of each state component
-  int max_steps = 100000;   // max internal steps within one integration piece
+  double rtol = 1e-8;      // relative tolerance, dimensionless
+  double atol = 1e-10;     // absolute tolerance, in the units of each state component
+  int max_steps = 100000;  // max internal steps within one integration piece
 
   /// Throws InvalidParameter naming the field ("plant.rtol", "plant.atol",
   /// "plant.max_steps") when a tolerance is not finite and positive or
@@ -69,8 +69,8 @@ struct IntegratorCounters {
   long error_test_fails = 0;
   long nonlinear_iterations = 0;
   long nonlinear_conv_fails = 0;
-  long jacobian_evals = 0;        // BDF only
-  long reinits = 0;               // CVodeReInit calls: one per Advance plus one per split
+  long jacobian_evals = 0;  // BDF only
+  long reinits = 0;         // CVodeReInit calls: one per Advance plus one per split
 
   /// Adds every counter of `other`.
   IntegratorCounters& operator+=(const IntegratorCounters& other) {

@@ -92,9 +92,8 @@ ExternalLoad MakeEventsLoad(const std::vector<ForceEvent>& events, double defaul
     }
   }
   std::sort(load.discontinuities.begin(), load.discontinuities.end());
-  load.discontinuities.erase(
-      std::unique(load.discontinuities.begin(), load.discontinuities.end()),
-      load.discontinuities.end());
+  load.discontinuities.erase(std::unique(load.discontinuities.begin(), load.discontinuities.end()),
+                             load.discontinuities.end());
   // The event whose switch-on is the latest at or before t (the first before any).
   auto latest = [switched](double t) -> std::size_t {
     std::size_t i = 0;
@@ -147,20 +146,20 @@ void ValidateForceEvents(const std::vector<ForceEvent>& events, double default_r
     const ForceEvent& e = events[i];
     const std::string key = "force.events." + std::to_string(i) + ".";
     if (!e.vector.allFinite()) throw InvalidParameter(key + "vector", "must be finite");
-    if (e.has_point && !e.point.allFinite()) throw InvalidParameter(key + "point", "must be finite");
+    if (e.has_point && !e.point.allFinite())
+      throw InvalidParameter(key + "point", "must be finite");
     if (!std::isfinite(e.on) || e.on < 0) {
       throw InvalidParameter(key + "on", "must be finite and >= 0, got " + Str(e.on));
     }
     if (i > 0 && e.on < events[i - 1].off) {
-      throw InvalidParameter(key + "on", "event " + std::to_string(i) + " starts at " +
-                                             Str(e.on) + " s, before event " +
-                                             std::to_string(i - 1) + " ends (off = " +
-                                             Str(events[i - 1].off) +
+      throw InvalidParameter(key + "on", "event " + std::to_string(i) + " starts at " + Str(e.on) +
+                                             " s, before event " + std::to_string(i - 1) +
+                                             " ends (off = " + Str(events[i - 1].off) +
                                              " s): events must be in time order, not overlapping");
     }
     if (std::isnan(e.off) || !(e.off > e.on)) {
-      throw InvalidParameter(key + "off", "must be later than on = " + Str(e.on) + ", got " +
-                                              Str(e.off));
+      throw InvalidParameter(key + "off",
+                             "must be later than on = " + Str(e.on) + ", got " + Str(e.off));
     }
     const double ramp = std::isnan(e.ramp) ? default_ramp : e.ramp;
     if (!std::isfinite(ramp) || ramp < 0) {

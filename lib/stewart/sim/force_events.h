@@ -35,10 +35,10 @@ struct ForceOscillation {
 /// with linear rise and fall of `ramp` s inside that interval.
 struct ForceEvent {
   Vector3d vector = Vector3d::Zero();
-  double on = 0;                                          // s
-  double off = std::numeric_limits<double>::infinity();   // s; ∞: until the end
-  bool has_point = false;  // false: the point is force.point's path
-  Vector3d point = Vector3d::Zero();                      // m (has_point)
+  double on = 0;                                           // s
+  double off = std::numeric_limits<double>::infinity();    // s; ∞: until the end
+  bool has_point = false;                                  // false: the point is force.point's path
+  Vector3d point = Vector3d::Zero();                       // m (has_point)
   double ramp = std::numeric_limits<double>::quiet_NaN();  // s; NaN: force.ramp
 };
 

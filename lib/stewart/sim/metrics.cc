@@ -50,7 +50,8 @@ void MetricsAccumulator::OnSample(const Sample& s) {
   sum_ang2_ += angle_error.squaredNorm();
   sum_track_pos2_ += (s.chi.segment<3>(kPosition) - s.q_ref.head<3>()).squaredNorm();
   sum_track_ang2_ += (s.chi.segment<3>(kAngle) - s.q_ref.tail<3>()).squaredNorm();
-  sum_w2_ += (s.x_hat.segment<3>(kAngularVelocity) - s.chi.segment<3>(kAngularVelocity)).squaredNorm();
+  sum_w2_ +=
+      (s.x_hat.segment<3>(kAngularVelocity) - s.chi.segment<3>(kAngularVelocity)).squaredNorm();
   if (s.t >= steady_from_ - 1e-9) {
     ++n_steady_;
     sum_steady2_ += angle_error.squaredNorm();
@@ -125,7 +126,7 @@ void MetricsAccumulator::OnEvents(const Sample& s, bool force_on) {
   const double f_hat = s.x_hat.segment<3>(state::kForce).norm();
   const bool has_modes = std::isfinite(s.mode_probability(1));
   if (s.index == 0 && has_modes) m_.false_alarms = 0;
-  if (force_on != previous_on_) {  // an onset or a release at t_k
+  if (force_on != previous_on_) {            // an onset or a release at t_k
     if (pending_) m_.detection_delay = inf;  // the previous one was never detected
     event_force_ = force_on ? s.f.norm() : event_force_;
     has_event_ = pending_ = true;

@@ -17,17 +17,17 @@ namespace stewart {
 inline constexpr double kNisTransient = 1.0;
 
 struct Metrics {
-  double peak_z = 0;                      // m, max |z − z₀|
-  double peak_theta_y = 0;                // rad, the θy of largest magnitude, signed
-  double peak_angle = 0;                  // rad, max over samples and axes of |θ − θ₀|
-  double rms_position_error = 0;          // m, RMS of |t − t₀|
-  double rms_angle_error = 0;             // rad, RMS of |θ − θ₀|
+  double peak_z = 0;              // m, max |z − z₀|
+  double peak_theta_y = 0;        // rad, the θy of largest magnitude, signed
+  double peak_angle = 0;          // rad, max over samples and axes of |θ − θ₀|
+  double rms_position_error = 0;  // m, RMS of |t − t₀|
+  double rms_angle_error = 0;     // rad, RMS of |θ − θ₀|
   double force_settle_time = std::numeric_limits<double>::quiet_NaN();  // s after onset; NaN: never
   double rms_force_error = 0;             // N, RMS of |f̂ − f| while the force is on
   double rms_angular_velocity_error = 0;  // rad/s, RMS of |ω̂ − ω|
-  double mean_nees = std::numeric_limits<double>::quiet_NaN();  // before the first onset
+  double mean_nees = std::numeric_limits<double>::quiet_NaN();           // before the first onset
   double steady_angle_error = std::numeric_limits<double>::quiet_NaN();  // rad, t ≥ steady_from
-  double saturated_samples = 0;           // samples whose u hit actuator.force_limit
+  double saturated_samples = 0;            // samples whose u hit actuator.force_limit
   double rms_tracking_position_error = 0;  // m, RMS of |t − t_ref| (the reference's q_ref)
   double rms_tracking_angle_error = 0;     // rad, RMS of |θ − θ_ref|
   /// s, the largest over the onsets and releases of the delay from the event
@@ -82,7 +82,8 @@ class MetricsAccumulator : public SampleSink {
   Metrics m_;
   long n_ = 0, n_force_ = 0, n_nees_ = 0, n_steady_ = 0;
   double sum_track_pos2_ = 0, sum_track_ang2_ = 0;
-  double sum_pos2_ = 0, sum_ang2_ = 0, sum_force2_ = 0, sum_w2_ = 0, sum_nees_ = 0, sum_steady2_ = 0;
+  double sum_pos2_ = 0, sum_ang2_ = 0, sum_force2_ = 0, sum_w2_ = 0, sum_nees_ = 0,
+         sum_steady2_ = 0;
   bool force_seen_ = false;
   double onset_time_ = 0;
   double candidate_ = -1;  // start of the current run of settled samples; < 0: none

@@ -51,8 +51,10 @@ std::optional<PoseProblem> FindPoseProblem(const ScenarioConfig& config) {
   const SampleMonitor truth_monitor(truth, config);
   const bool initial_given = !config.initial.pose.array().isNaN().all();
   const Vector6d start = initial_given ? config.initial.pose : truth.home();
-  const PoseSource start_source = initial_given ? PoseSource::kInitialPose : PoseSource::kPlatformHome;
-  const PoseSource design_source = config.design ? PoseSource::kDesignHome : PoseSource::kPlatformHome;
+  const PoseSource start_source =
+      initial_given ? PoseSource::kInitialPose : PoseSource::kPlatformHome;
+  const PoseSource design_source =
+      config.design ? PoseSource::kDesignHome : PoseSource::kPlatformHome;
 
   if (Status s = CheckPose(truth_monitor, start, 0.0); !s.ok()) {
     return PoseProblem{start_source, start, s};

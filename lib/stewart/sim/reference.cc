@@ -111,10 +111,11 @@ ReferencePoint ReferenceTrajectory::At(double time) const {
   const double s2 = s * s, s3 = s2 * s;
   const Vector6d pos = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 +
                        (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
-  const Vector6d vel = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 +
-                        (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / h;
-  const Vector6d acc = ((12 * s - 6) * p0 + (6 * s - 4) * m0 + (-12 * s + 6) * p1 +
-                        (6 * s - 2) * m1) / (h * h);
+  const Vector6d vel = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 +
+                        (3 * s2 - 2 * s) * m1) /
+                       h;
+  const Vector6d acc =
+      ((12 * s - 6) * p0 + (6 * s - 4) * m0 + (-12 * s + 6) * p1 + (6 * s - 2) * m1) / (h * h);
   return ReferenceFromPoseDerivatives(pos, vel, acc);
 }
 

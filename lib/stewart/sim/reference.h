@@ -26,10 +26,10 @@ struct ReferenceOptions {
   /// velocity, holding the first/last pose outside the table.
   enum class Path { kHold, kSinusoid, kProfile };
   Path path = Path::kHold;
-  Vector6d amplitude = Vector6d::Zero();  // m, m, m, rad, rad, rad (kSinusoid)
-  Vector6d phase = Vector6d::Zero();      // rad (kSinusoid)
-  double frequency = 0.5;                 // Hz (kSinusoid)
-  std::string profile_file;               // the CSV as given in the spec (kProfile)
+  Vector6d amplitude = Vector6d::Zero();     // m, m, m, rad, rad, rad (kSinusoid)
+  Vector6d phase = Vector6d::Zero();         // rad (kSinusoid)
+  double frequency = 0.5;                    // Hz (kSinusoid)
+  std::string profile_file;                  // the CSV as given in the spec (kProfile)
   std::shared_ptr<const PoseTable> profile;  // its contents (kProfile)
 
   /// Throws InvalidParameter ("reference.amplitude", "reference.frequency",

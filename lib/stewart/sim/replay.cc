@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "stewart/estimation/latency_compensation.h"
-#include "stewart/model/linearization.h"
 #include "stewart/common/number_format.h"
 #include "stewart/common/user_error.h"
+#include "stewart/estimation/latency_compensation.h"
+#include "stewart/model/linearization.h"
 #include "stewart/model/platform_model.h"
 #include "stewart/sim/filter_sample.h"
 #include "stewart/sim/sample_monitor.h"
@@ -58,8 +58,11 @@ void CheckGrid(const ScenarioConfig& config, const Recording& rec) {
     const double every = std::round(step);
     if (every > 1 && std::abs(step - every) <= 1e-9 * every) {
       const std::string n = FormatNumber(every, 12);
-      Refuse(rec, "t: samples " + n + "·Δt apart (Δt = " + Seconds(dt) + "): a recording of one "
-                      "sample in " + n + " (output.every > 1) cannot be replayed; record every "
+      Refuse(rec, "t: samples " + n + "·Δt apart (Δt = " + Seconds(dt) +
+                      "): a recording of one "
+                      "sample in " +
+                      n +
+                      " (output.every > 1) cannot be replayed; record every "
                       "sample");
     }
   }
@@ -67,8 +70,8 @@ void CheckGrid(const ScenarioConfig& config, const Recording& rec) {
     const double m = m0 + static_cast<double>(k);
     if (std::abs(t[k] / dt - m) > 1e-9 * std::max(1.0, std::abs(m))) {
       Refuse(rec, "t: " + Seconds(t[k]) + " at row " + std::to_string(k + 1) +
-                      " is not on the spec's grid (expected " + Seconds(m * dt) + ", Δt = " +
-                      Seconds(dt) + ", to 1e-9 relative)");
+                      " is not on the spec's grid (expected " + Seconds(m * dt) +
+                      ", Δt = " + Seconds(dt) + ", to 1e-9 relative)");
     }
   }
 }
@@ -89,14 +92,15 @@ void CheckRecording(const ScenarioConfig& config, const Recording& rec) {
     }
     for (Eigen::Index j = 0; j < 6; ++j) {
       if (!std::isfinite(rec.u(k, j))) {
-        Refuse(rec, Column(rec, "u", kUColumns[j], j) + ": non-finite value at t = " +
-                        Seconds(rec.t[k]));
+        Refuse(rec, Column(rec, "u", kUColumns[j], j) +
+                        ": non-finite value at t = " + Seconds(rec.t[k]));
       }
     }
   }
   if (config.initial.filter_from_truth && !rec.initial_truth) {
-    Refuse(rec, "initial.filter_from_truth needs the true initial state (q and qdot at t_0), "
-                "which the recording does not have; set initial.filter_from_truth: false");
+    Refuse(rec,
+           "initial.filter_from_truth needs the true initial state (q and qdot at t_0), "
+           "which the recording does not have; set initial.filter_from_truth: false");
   }
 }
 

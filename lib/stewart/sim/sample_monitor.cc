@@ -82,21 +82,21 @@ Status SampleMonitor::CheckEstimate(const Sample& s) {
   const bool runaway = force > force_bound_;
   divergence_run_ = missed || runaway ? divergence_run_ + 1 : 0;
   if (divergence_run_ >= divergence_window_samples_) {
-    const std::string what =
-        missed ? "its prediction missed a measured leg by " + FormatNumber(s.leg_innovation, 3) +
-                     " m (bound " + FormatNumber(monitor_.divergence_innovation, 3) + " m)"
-               : "|f̂| = " + FormatNumber(force, 4) + " N (bound " + FormatNumber(force_bound_, 4) +
-                     " N)";
+    const std::string what = missed ? "its prediction missed a measured leg by " +
+                                          FormatNumber(s.leg_innovation, 3) + " m (bound " +
+                                          FormatNumber(monitor_.divergence_innovation, 3) + " m)"
+                                    : "|f̂| = " + FormatNumber(force, 4) + " N (bound " +
+                                          FormatNumber(force_bound_, 4) + " N)";
     return {StopReason::kFilter, s.t,
-            "the filter diverged: " + what + " for " +
-                FormatNumber(monitor_.divergence_window, 3) + " s"};
+            "the filter diverged: " + what + " for " + FormatNumber(monitor_.divergence_window, 3) +
+                " s"};
   }
   nis_run_ = s.nis > monitor_.nis_limit ? nis_run_ + 1 : 0;
   if (nis_run_ < nis_window_samples_) return {};
   return {StopReason::kFilter, s.t,
           "the filter is inconsistent (monitor.nis_limit): NIS above " +
-              FormatNumber(monitor_.nis_limit, 6) + " for " +
-              FormatNumber(monitor_.nis_window, 3) + " s (now " + FormatNumber(s.nis, 3) + ")"};
+              FormatNumber(monitor_.nis_limit, 6) + " for " + FormatNumber(monitor_.nis_window, 3) +
+              " s (now " + FormatNumber(s.nis, 3) + ")"};
 }
 
 Status SampleMonitor::CheckControl(const Sample& s) {

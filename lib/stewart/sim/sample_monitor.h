@@ -32,8 +32,7 @@ namespace stewart {
 /// the largest |f(t_k)| of `load` over the n_samples sample times): a
 /// runaway estimate, far beyond any push of the spec plus a design error of
 /// the whole weight.
-double DivergenceForceBound(const ScenarioConfig& config, const ExternalLoad& load,
-                            long n_samples);
+double DivergenceForceBound(const ScenarioConfig& config, const ExternalLoad& load, long n_samples);
 
 class SampleMonitor {
  public:

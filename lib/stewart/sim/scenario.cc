@@ -28,7 +28,8 @@ void RequirePositive(const char* field, double v) {
 // A positive number, or +infinity for "none".
 void RequirePositiveOrNone(const char* field, double v) {
   if (!(v > 0)) {
-    throw InvalidParameter(field, "must be a positive number (or null / .inf: none), got " + Str(v));
+    throw InvalidParameter(field,
+                           "must be a positive number (or null / .inf: none), got " + Str(v));
   }
 }
 
@@ -49,7 +50,8 @@ ExternalLoad ForceProfile::MakeLoad(double dt) const {
     std::vector<ForceEvent> list = events;
     if (list.empty()) list.push_back(ForceEvent{vector, on, off, false, Vector3d::Zero(), ramp});
     const ForcePointPath path = point;
-    return MakeEventsLoad(list, ramp, oscillation, [path](double t) { return path.At(t); }, dt);
+    return MakeEventsLoad(
+        list, ramp, oscillation, [path](double t) { return path.At(t); }, dt);
   }
   // The paper's single step, exactly as it always was.
   const long k_on = OnSample(dt), k_off = OffSample(dt);
@@ -90,21 +92,21 @@ namespace {
 // ScenarioConfig::Validate reports them.
 void ValidateActuator(const ActuatorLimits& actuator) {
   if (std::isnan(actuator.force_limit) || !(actuator.force_limit > 0)) {
-    throw InvalidParameter("actuator.force_limit",
-                           "must be positive (or .inf: no limit), got " + Str(actuator.force_limit));
+    throw InvalidParameter("actuator.force_limit", "must be positive (or .inf: no limit), got " +
+                                                       Str(actuator.force_limit));
   }
   if (!std::isfinite(actuator.stroke_min) || actuator.stroke_min < 0) {
     throw InvalidParameter("actuator.stroke_min",
                            "must be finite and >= 0, got " + Str(actuator.stroke_min));
   }
   if (std::isnan(actuator.stroke_max) || !(actuator.stroke_max > actuator.stroke_min)) {
-    throw InvalidParameter("actuator.stroke_max", "must exceed actuator.stroke_min = " +
-                                                      Str(actuator.stroke_min) + ", got " +
-                                                      Str(actuator.stroke_max));
+    throw InvalidParameter("actuator.stroke_max",
+                           "must exceed actuator.stroke_min = " + Str(actuator.stroke_min) +
+                               ", got " + Str(actuator.stroke_max));
   }
   if (!std::isfinite(actuator.time_constant) || actuator.time_constant < 0) {
-    throw InvalidParameter("actuator.time_constant",
-                           "must be finite and >= 0 (0: ideal), got " + Str(actuator.time_constant));
+    throw InvalidParameter("actuator.time_constant", "must be finite and >= 0 (0: ideal), got " +
+                                                         Str(actuator.time_constant));
   }
 }
 
@@ -114,8 +116,8 @@ void ValidateForce(const ForceProfile& force) {
     throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));
   }
   if (std::isnan(force.off) || !(force.on < force.off)) {
-    throw InvalidParameter("force.off", "must be later than force.on = " + Str(force.on) +
-                                            ", got " + Str(force.off));
+    throw InvalidParameter(
+        "force.off", "must be later than force.on = " + Str(force.on) + ", got " + Str(force.off));
   }
   ValidateForceEvents(force.events, force.ramp, force.oscillation);
   if (force.events.empty() && 2 * force.ramp > force.off - force.on) {
@@ -157,16 +159,18 @@ void ScenarioConfig::Validate() const {
   }
   sensors.Validate();
   if (const double d = estimator.believed.delay; d >= duration / sample_period) {
-    throw InvalidParameter("estimator.sensors.delay",
-                           "a believed delay of " + Str(d) + " samples is not shorter than the "
-                           "run (" + Str(duration / sample_period) + " sample periods)");
+    throw InvalidParameter("estimator.sensors.delay", "a believed delay of " + Str(d) +
+                                                          " samples is not shorter than the "
+                                                          "run (" +
+                                                          Str(duration / sample_period) +
+                                                          " sample periods)");
   }
   RequirePositive("duration", duration);
   RequirePositive("sample_period", sample_period);
   if (estimator.kind == EstimatorOptions::Kind::kMhEkf) {  // per-sample switch probabilities
-    for (const auto& [field, rate] : {std::pair<const char*, double>{"estimator.mh.onset_rate",
-                                                                     estimator.mh.onset_rate},
-                                      {"estimator.mh.release_rate", estimator.mh.release_rate}}) {
+    for (const auto& [field, rate] :
+         {std::pair<const char*, double>{"estimator.mh.onset_rate", estimator.mh.onset_rate},
+          {"estimator.mh.release_rate", estimator.mh.release_rate}}) {
       if (rate * sample_period > 1) {
         throw InvalidParameter(field, "times sample_period must be <= 1, got " + Str(rate));
       }
@@ -177,7 +181,8 @@ void ScenarioConfig::Validate() const {
                                                 ", got " + Str(sample_period));
   }
   if (!std::isfinite(steady_from) || steady_from < 0) {
-    throw InvalidParameter("metrics.steady_from", "must be finite and >= 0, got " + Str(steady_from));
+    throw InvalidParameter("metrics.steady_from",
+                           "must be finite and >= 0, got " + Str(steady_from));
   }
   ValidateActuator(actuator);
   RequirePositiveOrNone("monitor.nis_limit", monitor.nis_limit);

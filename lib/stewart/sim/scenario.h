@@ -62,8 +62,8 @@ struct ForceProfile {
 /// violation stops the run.
 struct ActuatorLimits {
   double force_limit = std::numeric_limits<double>::infinity();  // N, |u_i| ≤ limit
-  double stroke_min = 0.0;                                        // m, shortest leg length
-  double stroke_max = std::numeric_limits<double>::infinity();    // m, longest leg length
+  double stroke_min = 0.0;                                       // m, shortest leg length
+  double stroke_max = std::numeric_limits<double>::infinity();   // m, longest leg length
   /// First-order lag τ u̇ = u_cmd − u of every leg force (s; 0: ideal, the
   /// command acts at once). See sim/actuator_lag.h.
   double time_constant = 0.0;
@@ -91,7 +91,7 @@ struct FailureMonitor {
   /// profile), see DivergenceForceBound; +infinity: off.
   double divergence_force = std::numeric_limits<double>::quiet_NaN();
   double divergence_window = 0.5;  // s either quantity must stay beyond its bound
-  double min_leg_length = 1e-6;  // m: a shorter true leg is a degenerate pose
+  double min_leg_length = 1e-6;    // m: a shorter true leg is a degenerate pose
   // Physical validity (sim/validity_monitor.h; doc/model.md "Physical validity").
   double angle_chart_margin = 0.2;  // rad from θy = ±π/2 (cond E(θ) ≈ 10 there); 0: off
   double min_joint_height = 0.0;    // m, least z of a platform joint; -infinity: off
@@ -120,10 +120,10 @@ struct ScenarioConfig {
   EstimatorOptions estimator;
   SensorOptions sensors;
   ForceProfile force;
-  double duration = 8.0;         // s
-  double sample_period = 1e-3;   // s
-  std::uint64_t seed = 1;        // measurement-noise generator
-  double steady_from = 4.0;      // s, start of the window of steady_angle_error
+  double duration = 8.0;        // s
+  double sample_period = 1e-3;  // s
+  std::uint64_t seed = 1;       // measurement-noise generator
+  double steady_from = 4.0;     // s, start of the window of steady_angle_error
   ActuatorLimits actuator;
   FailureMonitor monitor;
   InitialState initial;

@@ -25,11 +25,13 @@ Vector9d SensorSimulator::Measure(const Vector12d& chi, const Vector3d& r) {
   // An unmeasured point axis reads NaN (its draw is still taken, so the noise
   // of the other channels does not depend on sensors.point_axes).
   for (int a = 0; a < 3; ++a) {
-    if (!options_.point_axes[a]) y(measurement::kPoint + a) = std::numeric_limits<double>::quiet_NaN();
+    if (!options_.point_axes[a])
+      y(measurement::kPoint + a) = std::numeric_limits<double>::quiet_NaN();
   }
   if (options_.delay == 0) return y;
   pending_.push_back(y);
-  if (static_cast<long>(pending_.size()) > static_cast<long>(options_.delay) + 1) pending_.pop_front();
+  if (static_cast<long>(pending_.size()) > static_cast<long>(options_.delay) + 1)
+    pending_.pop_front();
   return pending_.front();
 }
 

@@ -102,7 +102,8 @@ Status CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monit
     const std::string part =
         which == 0 ? "the platform origin" : "platform joint " + std::to_string(which);
     return {StopReason::kBelowBase, t,
-            part + " is at z = " + FormatNumber(lowest, 6) + " m, below monitor.min_joint_height = " +
+            part + " is at z = " + FormatNumber(lowest, 6) +
+                " m, below monitor.min_joint_height = " +
                 FormatNumber(monitor.min_joint_height, 6) + " m (the base plane is z = 0)"};
   }
   if (monitor.min_conditioning > 0) {  // skip the eigenvalues when off
@@ -111,10 +112,11 @@ Status CheckTrueValidity(const PlatformModel& model, const FailureMonitor& monit
     if (ConditioningCertified(BtB, monitor.min_conditioning)) return {};  // the last check
     const double conditioning = GramConditioning(BtB);
     if (!(conditioning >= monitor.min_conditioning)) {
-      return {StopReason::kSingular, t,
-              "B(q) has σ_min/σ_max = " + FormatNumber(conditioning, 3) +
-                  ", below monitor.min_conditioning = " + FormatNumber(monitor.min_conditioning, 3) +
-                  " (near a singular configuration of the legs)"};
+      return {
+          StopReason::kSingular, t,
+          "B(q) has σ_min/σ_max = " + FormatNumber(conditioning, 3) +
+              ", below monitor.min_conditioning = " + FormatNumber(monitor.min_conditioning, 3) +
+              " (near a singular configuration of the legs)"};
     }
   }
   return {};
@@ -132,9 +134,9 @@ void ValidateValidityMonitor(const FailureMonitor& monitor) {
   }
   if (std::isnan(monitor.min_joint_height) ||
       monitor.min_joint_height == std::numeric_limits<double>::infinity()) {
-    throw InvalidParameter("monitor.min_joint_height",
-                           "must be finite or -.inf (off), got " +
-                               FormatNumber(monitor.min_joint_height, 6));
+    throw InvalidParameter(
+        "monitor.min_joint_height",
+        "must be finite or -.inf (off), got " + FormatNumber(monitor.min_joint_height, 6));
   }
   const double c = monitor.min_conditioning;
   if (!(c >= 0 && c < 1)) {

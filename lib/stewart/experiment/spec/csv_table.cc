@@ -2,8 +2,8 @@
 
 #include <cerrno>
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +44,7 @@ std::vector<Field> SplitLine(const std::string& line) {
 CsvError::CsvError(std::string file, int line, int column, std::string column_name,
                    const std::string& message)
     : UserError(Location(file, line, column) +
-                         (column_name.empty() ? "" : "column " + column_name + ": ") + message),
+                (column_name.empty() ? "" : "column " + column_name + ": ") + message),
       file_(std::move(file)),
       line_(line),
       column_(column),

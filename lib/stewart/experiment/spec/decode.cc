@@ -57,8 +57,7 @@ void DecodePath(const KeySpec& spec, const YAML::Node& node, const Location& loc
   *spec.text(r) = node.Scalar();
 }
 
-void DecodeUnsigned(const KeySpec& spec, const YAML::Node& node, const Location& loc,
-                    Resolved& r) {
+void DecodeUnsigned(const KeySpec& spec, const YAML::Node& node, const Location& loc, Resolved& r) {
   const std::string text = node.IsScalar() ? node.Scalar() : "";
   const auto digits = text.find_first_not_of('+');
   std::uint64_t v = 0;
@@ -148,17 +147,30 @@ void DecodeLeaf(const KeySpec& spec, const Leaf& leaf, Resolved& r) {
   const YAML::Node& node = leaf.value;
   const Location loc = LocationOf(leaf);
   switch (spec.kind) {
-    case Kind::kText: return DecodeText(spec, node, loc, r);
-    case Kind::kBool: return DecodeBool(spec, node, loc, r);
-    case Kind::kReal: *spec.reals(r) = DecodeReal(node, spec.key, loc, spec.unit); return;
-    case Kind::kRealOrNull: return DecodeRealOrNull(spec, node, loc, r);
-    case Kind::kReals: return DecodeReals(spec, leaf, loc, r);
-    case Kind::kPath: return DecodePath(spec, node, loc, r);
-    case Kind::kEvents: r.config.force.events = DecodeEvents(spec.key, leaf); return;
-    case Kind::kUnsigned: return DecodeUnsigned(spec, node, loc, r);
-    case Kind::kInt: return DecodeInt(spec, node, loc, r);
-    case Kind::kAxes: return DecodeAxes(spec, leaf, loc, r);
-    case Kind::kChoice: return DecodeChoice(spec, node, loc, r);
+    case Kind::kText:
+      return DecodeText(spec, node, loc, r);
+    case Kind::kBool:
+      return DecodeBool(spec, node, loc, r);
+    case Kind::kReal:
+      *spec.reals(r) = DecodeReal(node, spec.key, loc, spec.unit);
+      return;
+    case Kind::kRealOrNull:
+      return DecodeRealOrNull(spec, node, loc, r);
+    case Kind::kReals:
+      return DecodeReals(spec, leaf, loc, r);
+    case Kind::kPath:
+      return DecodePath(spec, node, loc, r);
+    case Kind::kEvents:
+      r.config.force.events = DecodeEvents(spec.key, leaf);
+      return;
+    case Kind::kUnsigned:
+      return DecodeUnsigned(spec, node, loc, r);
+    case Kind::kInt:
+      return DecodeInt(spec, node, loc, r);
+    case Kind::kAxes:
+      return DecodeAxes(spec, leaf, loc, r);
+    case Kind::kChoice:
+      return DecodeChoice(spec, node, loc, r);
   }
 }
 

@@ -35,8 +35,8 @@ ForceEvent DecodeEvent(const YAML::Node& e, const std::string& event_key, const 
       event.on = DecodeReal(value, field, at);
       has_on = true;
     } else if (name == "off") {
-      event.off = value.IsNull() ? std::numeric_limits<double>::infinity()
-                                 : DecodeReal(value, field, at);
+      event.off =
+          value.IsNull() ? std::numeric_limits<double>::infinity() : DecodeReal(value, field, at);
     } else if (name == "ramp") {
       event.ramp = DecodeReal(value, field, at);
       if (std::isnan(event.ramp)) Fail(at, field, "must be a number >= 0, got .nan");
@@ -65,8 +65,8 @@ void DecodeRealsInto(const YAML::Node& node, int size, const std::string& key, c
   }
   for (int i = 0; i < size; ++i) {
     const YAML::Node element = node[i];
-    out[i] = DecodeReal(element, key + "[" + std::to_string(i) + "]", LocationOf(element, source),
-                        unit);
+    out[i] =
+        DecodeReal(element, key + "[" + std::to_string(i) + "]", LocationOf(element, source), unit);
   }
 }
 

@@ -26,8 +26,8 @@ std::vector<std::pair<std::string, std::string>> KeysDifferingFromDefaults(const
   for (const auto& [spec, node] : values) {
     if (spec->key == "name") continue;
     const std::string value = EmitFlow(node);
-    const std::string& base = spec->design ? platform["platform" + spec->key.substr(6)]
-                                           : defaults[spec->key];
+    const std::string& base =
+        spec->design ? platform["platform" + spec->key.substr(6)] : defaults[spec->key];
     if (value != base) differing.emplace_back(spec->key, value);
   }
   return differing;

@@ -24,7 +24,17 @@ struct Resolved {
 // kPath: a file name or null (none); kEvents: the list of force.events;
 // kAxes: a subset of [x, y, z].
 enum class Kind {
-  kText, kBool, kReal, kRealOrNull, kReals, kUnsigned, kInt, kChoice, kPath, kEvents, kAxes
+  kText,
+  kBool,
+  kReal,
+  kRealOrNull,
+  kReals,
+  kUnsigned,
+  kInt,
+  kChoice,
+  kPath,
+  kEvents,
+  kAxes
 };
 enum class PointPath { kAny, kFixed, kCircle };
 

@@ -46,8 +46,7 @@ void AddNoiseStdKeys(Keys& t) {
   };
   for (const NoiseStdKey& f : fields) {
     t.push_back(Real(std::string("estimator.process_std.") + f.name, f.unit,
-                     std::string("per-step process-noise std of the ") + f.process_of,
-                     f.process));
+                     std::string("per-step process-noise std of the ") + f.process_of, f.process));
   }
   for (const NoiseStdKey& f : fields) {
     KeySpec k = Real(std::string("estimator.initial_std.") + f.name, f.unit,

@@ -52,8 +52,8 @@ void AddDesignKeys(Keys& t) {
     if (t[i].key.rfind("platform.", 0) != 0) continue;
     KeySpec k = t[i];
     k.key = "design." + k.key.substr(9);
-    k.meaning = "design model (controller and filter): " + k.meaning + "; missing: the run's " +
-                t[i].key;
+    k.meaning =
+        "design model (controller and filter): " + k.meaning + "; missing: the run's " + t[i].key;
     k.design = true;
     t.push_back(k);
   }
@@ -87,8 +87,7 @@ void AddControllerKeys(Keys& t) {
   t.push_back(Reals("controller.poles", 2, "1/s",
                     "closed-loop poles (λ₁, λ₂) of every axis, both negative",
                     [](Resolved& r) { return r.config.controller.poles.data(); }));
-  t.push_back(Bool("controller.feedforward",
-                   "cancel the estimated external wrench (true or false)",
+  t.push_back(Bool("controller.feedforward", "cancel the estimated external wrench (true or false)",
                    [](Resolved& r) { return &r.config.controller.feedforward; }));
   t.push_back(Choice(
       "controller.kind",

@@ -35,11 +35,11 @@ void AddForceKeys(Keys& t) {
       [](Resolved& r, int v) {
         r.config.force.point.kind = static_cast<ForcePointPath::Kind>(v);
       }));
-  t.push_back(OnPointPath(
-      PointPath::kFixed,
-      Reals("force.point.position", 3, "m",
-            "(fixed) point of application from the platform origin, base-frame axes",
-            [](Resolved& r) { return r.config.force.point.position.data(); })));
+  t.push_back(
+      OnPointPath(PointPath::kFixed,
+                  Reals("force.point.position", 3, "m",
+                        "(fixed) point of application from the platform origin, base-frame axes",
+                        [](Resolved& r) { return r.config.force.point.position.data(); })));
   t.push_back(OnPointPath(
       PointPath::kCircle,
       Real("force.point.radius", "m", "(circle) radius of r(t) = radius (cos φ, sin φ, 0)",

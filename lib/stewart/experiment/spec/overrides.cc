@@ -17,8 +17,8 @@ namespace {
 struct Override {
   std::string argument;  // KEY=VALUE
   std::string key;
-  SourcePtr source;        // of the value
-  int value_column;        // 1-based column of VALUE in the argument
+  SourcePtr source;  // of the value
+  int value_column;  // 1-based column of VALUE in the argument
   YAML::Node value;
   Location value_location;
 
@@ -52,8 +52,7 @@ Override ParseOverride(const std::string& argument) {
     throw SpecError("--set", 0, value_column + (e.mark.is_null() ? 0 : e.mark.column), key,
                     "malformed YAML value: " + YamlMessage(e) + " (in --set '" + argument + "')");
   }
-  return Override{argument,  key,       source, value_column,
-                  parsed[0], LocationOf(parsed[0], *source)};
+  return Override{argument, key, source, value_column, parsed[0], LocationOf(parsed[0], *source)};
 }
 
 /// `sweep=…` replaces the axes; `sweep.KEY=…` replaces or appends one.

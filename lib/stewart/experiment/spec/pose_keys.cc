@@ -37,8 +37,8 @@ std::string PoseHint(const Vector6d& q) {
   for (int k = 3; k < 6; ++k) {
     if (std::fabs(q(k)) > kDegreeHint) {
       return std::string("; angles are in radians: ") + kAxes[k] + " = " + FormatNumber(q(k), 6) +
-             " rad looks like degrees (" + FormatNumber(q(k), 6) + "° = " +
-             FormatNumber(q(k) * kPi / 180, 4) + " rad?)";
+             " rad looks like degrees (" + FormatNumber(q(k), 6) +
+             "° = " + FormatNumber(q(k) * kPi / 180, 4) + " rad?)";
     }
   }
   return "";
@@ -70,16 +70,21 @@ std::string FormatPose(const Vector6d& q) {
 std::string LimitKey(const PlatformModel& model, const Vector6d& pose, StopReason reason,
                      const ScenarioConfig& config) {
   switch (reason) {
-    case StopReason::kAngleChart: return "monitor.angle_chart_margin";
-    case StopReason::kBelowBase: return "monitor.min_joint_height";
-    case StopReason::kSingular: return "monitor.min_conditioning";
-    case StopReason::kPose: return "monitor.min_leg_length";
+    case StopReason::kAngleChart:
+      return "monitor.angle_chart_margin";
+    case StopReason::kBelowBase:
+      return "monitor.min_joint_height";
+    case StopReason::kSingular:
+      return "monitor.min_conditioning";
+    case StopReason::kPose:
+      return "monitor.min_leg_length";
     case StopReason::kStroke: {
       const Vector6d l = CalcLegLengths(model, pose);
       return l.minCoeff() < config.actuator.stroke_min ? "actuator.stroke_min"
                                                        : "actuator.stroke_max";
     }
-    default: return "";
+    default:
+      return "";
   }
 }
 
@@ -92,7 +97,8 @@ bool GeometryReason(StopReason reason) {
 
 void FailGeometry(const std::string& prefix, const PlatformParameters& params, const Layer& leaves,
                   const std::string& problem) {
-  const std::string base_radius = prefix + ".base_radius", platform_radius = prefix + ".platform_radius";
+  const std::string base_radius = prefix + ".base_radius",
+                    platform_radius = prefix + ".platform_radius";
   const std::string home = prefix + ".home";
   const std::string base_angles = prefix + ".base_angles_deg";
   const std::string platform_angles = prefix + ".platform_angles_deg";
@@ -110,10 +116,12 @@ void FailGeometry(const std::string& prefix, const PlatformParameters& params, c
   for (const auto& [key, angles] : {std::pair{base_angles, params.base_angles_deg},
                                     std::pair{platform_angles, params.platform_angles_deg}}) {
     if (Given(leaves, key) && LooksLikeRadians(angles)) {
-      throw InvalidParameter(key, problem + "; the joint angles are in degrees: were radians given?");
+      throw InvalidParameter(key,
+                             problem + "; the joint angles are in degrees: were radians given?");
     }
   }
-  for (const std::string& key : {home, base_angles, platform_angles, base_radius, platform_radius}) {
+  for (const std::string& key :
+       {home, base_angles, platform_angles, base_radius, platform_radius}) {
     if (Given(leaves, key)) throw InvalidParameter(key, problem);
   }
   throw InvalidParameter(home, problem);
@@ -140,14 +148,16 @@ void CheckRunPoses(const ScenarioConfig& config, const Layer& leaves) {
       break;
     case PoseSource::kPlatformHome:
     case PoseSource::kDesignHome: {
-      problem = std::string(p->design_model ? "the design model at its home pose " : "the home pose ") +
-                FormatPose(p->pose) + (design && !p->design_model ? " of the design" : "") + stop;
+      problem =
+          std::string(p->design_model ? "the design model at its home pose " : "the home pose ") +
+          FormatPose(p->pose) + (design && !p->design_model ? " of the design" : "") + stop;
       pose_keys_given = false;
       for (const char* k : {".home", ".base_radius", ".platform_radius", ".base_angles_deg",
                             ".platform_angles_deg"}) {
         pose_keys_given = pose_keys_given || Given(leaves, prefix + k);
       }
-      if (pose_keys_given && GeometryReason(s.reason)) FailGeometry(prefix, params, leaves, problem);
+      if (pose_keys_given && GeometryReason(s.reason))
+        FailGeometry(prefix, params, leaves, problem);
       key = prefix + ".home";
       hint = PoseHint(p->pose);
       break;

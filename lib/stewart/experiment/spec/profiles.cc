@@ -26,9 +26,9 @@ std::shared_ptr<const CsvTable> ReadProfile(const std::string& key, const std::s
     if (e.line() == 0) {  // unreadable: point at the key that names the file
       Fail(LocationOf(leaves.at(key)), key, "'" + resolved + "': " + e.reason());
     }
-    throw SpecError(e.file(), e.line(), e.column(), key,
-                    (e.column_name().empty() ? "" : "column " + e.column_name() + ": ") +
-                        e.reason());
+    throw SpecError(
+        e.file(), e.line(), e.column(), key,
+        (e.column_name().empty() ? "" : "column " + e.column_name() + ": ") + e.reason());
   }
 }
 
@@ -47,9 +47,9 @@ std::string LoadProfiles(Resolved& r, const Layer& leaves, const std::string& sp
   std::string digest;
   ForceProfile& force = r.config.force;
   if (!force.profile_file.empty()) {
-    const auto csv = ReadProfile("force.profile", force.profile_file,
-                                 {"t", "fx", "fy", "fz", "rx", "ry", "rz"}, leaves, spec_file,
-                                 cache);
+    const auto csv =
+        ReadProfile("force.profile", force.profile_file, {"t", "fx", "fy", "fz", "rx", "ry", "rz"},
+                    leaves, spec_file, cache);
     auto table = std::make_shared<ForceTable>();
     for (const std::vector<double>& row : csv->rows) {
       table->t.push_back(row[0]);
@@ -61,9 +61,9 @@ std::string LoadProfiles(Resolved& r, const Layer& leaves, const std::string& sp
   }
   ReferenceOptions& reference = r.config.reference;
   if (!reference.profile_file.empty() && reference.path == ReferenceOptions::Path::kProfile) {
-    const auto csv =
-        ReadProfile("reference.profile", reference.profile_file,
-                    {"t", "x", "y", "z", "theta_x", "theta_y", "theta_z"}, leaves, spec_file, cache);
+    const auto csv = ReadProfile("reference.profile", reference.profile_file,
+                                 {"t", "x", "y", "z", "theta_x", "theta_y", "theta_z"}, leaves,
+                                 spec_file, cache);
     auto table = std::make_shared<PoseTable>();
     for (const std::vector<double>& row : csv->rows) {
       table->t.push_back(row[0]);

@@ -37,7 +37,8 @@ YAML::Node SerializeEvents(const std::vector<ForceEvent>& events) {
 YAML::Node SerializeAxes(const std::array<bool, 3>& axes) {
   YAML::Node seq(YAML::NodeType::Sequence);
   for (int a = 0; a < 3; ++a) {
-    if (axes[static_cast<std::size_t>(a)]) seq.push_back(std::string(1, static_cast<char>('x' + a)));
+    if (axes[static_cast<std::size_t>(a)])
+      seq.push_back(std::string(1, static_cast<char>('x' + a)));
   }
   seq.SetStyle(YAML::EmitterStyle::Flow);
   return seq;
@@ -89,9 +90,8 @@ YAML::Node SerializeValue(const KeySpec& spec, Resolved& r) {
 
 bool UsedByConfig(const std::string& key, const ScenarioConfig& c) {
   const bool step_key = key == "force.vector" || key == "force.on" || key == "force.off";
-  if (!c.force.profile_file.empty() &&
-      (step_key || key == "force.events" || key == "force.ramp" ||
-       key.rfind("force.oscillation.", 0) == 0)) {
+  if (!c.force.profile_file.empty() && (step_key || key == "force.events" || key == "force.ramp" ||
+                                        key.rfind("force.oscillation.", 0) == 0)) {
     return false;
   }
   if (!c.force.events.empty() && step_key) return false;

@@ -81,11 +81,11 @@ std::size_t GridSize(const std::vector<Axis>& axes, const std::vector<SweepAxis>
                      std::size_t base_runs) {
   std::size_t total = 1;
   for (std::size_t k = 0; k < axes.size(); ++k) {
-    total *= axes[k].points.size();        // total <= kMaxRuns before: no overflow
+    total *= axes[k].points.size();      // total <= kMaxRuns before: no overflow
     if (total > kMaxRuns / base_runs) {  // every base run has the same grid
-      Fail(sweep[k].key_location, "sweep." + axes[k].key,
-           "too many runs: at most " + std::to_string(kMaxRuns) +
-               " per spec (runs × sweep points)");
+      Fail(
+          sweep[k].key_location, "sweep." + axes[k].key,
+          "too many runs: at most " + std::to_string(kMaxRuns) + " per spec (runs × sweep points)");
     }
   }
   return total;

@@ -104,8 +104,8 @@ class OpenCollections : public YAML::EventHandler {
   int last_start_ = 0;
 };
 
-std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_line,
-                                          int error_column, const std::string& error) {
+std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_line, int error_column,
+                                          const std::string& error) {
   OpenCollections events;
   try {
     std::istringstream in(text);
@@ -148,13 +148,14 @@ std::optional<YamlDiagnosis> FindOpenFlow(const std::string& text, int error_lin
   // A flow inside a complex key ("? [a, b" — and yaml-cpp also reads a bare
   // '{' at the root so) has no dotted key to name.
   d.key = path.find('?') == std::string::npos ? path : "";
-  d.message = "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) +
-              " is never closed: ";
+  d.message =
+      "the " + bracket(*outer) + " opened at line " + std::to_string(d.line) + " is never closed: ";
   if (inner == outer) {
     d.message += "no matching " + closer(*outer);
   } else {
-    d.message += "the " + bracket(*inner) + " at " + At(inner->mark.line + 1, inner->mark.column + 1) +
-                 " has no matching " + closer(*inner);
+    d.message += "the " + bracket(*inner) + " at " +
+                 At(inner->mark.line + 1, inner->mark.column + 1) + " has no matching " +
+                 closer(*inner);
   }
   d.message += " (malformed YAML" + (error_line > 0 ? " at " + At(error_line, error_column) : "") +
                ": " + error + ")";

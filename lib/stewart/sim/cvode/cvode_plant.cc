@@ -158,8 +158,8 @@ struct CvodePlant::Impl {
     return chi_dot.allFinite() ? kRhsOk : kRhsRecoverable;
   }
 
-  static int Jacobian(sunrealtype t, N_Vector y_in, N_Vector /*fy*/, SUNMatrix jac,
-                      void* user_data, N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  static int Jacobian(sunrealtype t, N_Vector y_in, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
+                      N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
     return static_cast<Impl*>(user_data)->EvalJacobian(t, N_VGetArrayPointer(y_in),
                                                        &NewtonMatrixOf(jac));
   }

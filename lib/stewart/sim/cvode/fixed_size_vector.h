@@ -10,8 +10,8 @@
 // kPlantSize entries and these ops.
 #pragma once
 
-#include <Eigen/Core>
 #include <nvector/nvector_serial.h>
+#include <Eigen/Core>
 
 #include "stewart/model/types.h"
 

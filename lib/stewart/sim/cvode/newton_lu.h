@@ -69,7 +69,7 @@ class NewtonLu {
   }
 
  private:
-  Matrix12d lu_;  // L below the diagonal (unit diagonal implied), U on and above
+  Matrix12d lu_;               // L below the diagonal (unit diagonal implied), U on and above
   std::array<int, kN> pivot_;  // row interchanged with row k at step k
 };
 
