@@ -28,6 +28,11 @@ def test_builtin_controller_is_stewart_run(short_step):
     assert loop.done and res.status == "ok"
 
 
+# 1e-7 (m, rad, N): the same law evaluated by NumPy in another order differs
+# from the built-in one by rounding (~1e-16 relative of u ~ 100 N); the
+# closed loop carries that through the filter and the plant over the run,
+# so the bound sits a few orders above rounding. nis is not compared: it
+# amplifies last-bit differences of the innovation.
 def assert_close_in_q_x_hat_u(res, ref, tol=1e-7):
     assert res.status == "ok" and ref.status == "ok"
     assert len(res.t) == len(ref.t)
