@@ -714,7 +714,7 @@ FAILING = "name: nf\nduration: 0.3\nruns:\n  - {name: a}\n  - {name: b, plant: {
 
 
 class Reporting(unittest.TestCase):
-    """Issue 17, "Reporting": one test per point."""
+    """What the command line reports: failing points and their count, refused outputs and options."""
 
     def test_failing_runs_close_with_the_count(self):
         d = Folder(self)
@@ -840,7 +840,7 @@ class Reporting(unittest.TestCase):
 
 
 class Analysable(unittest.TestCase):
-    """Issue 17, "Output that is easy to analyse"."""
+    """Output that is easy to analyse: groups, datasets and columns in order."""
 
     def test_groups_and_datasets_in_spec_order_with_columns(self):
         d = Folder(self)
@@ -968,7 +968,7 @@ class Analysable(unittest.TestCase):
 
 
 class DryRunAndShards(unittest.TestCase):
-    """Issue 17, "A dry run, balanced shards"."""
+    """A dry run (--show) and balanced shards."""
 
     def test_show_prints_the_plan_and_runs_nothing(self):
         d = Folder(self)

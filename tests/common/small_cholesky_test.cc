@@ -21,9 +21,10 @@ Eigen::Matrix<double, N, N> WithEigenvalues(const Eigen::Matrix<double, N, 1>& l
   Eigen::Matrix<double, N, N> a;
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) a(i, j) = g(*rng);
-  const Eigen::Matrix<double, N, N> q =
-      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(a).householderQ();
-  return q * lambda.asDiagonal() * q.transpose();
+  // Eigen's decompositions at dynamic size: one instantiation serves every N.
+  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ();
+  const Eigen::MatrixXd product = q * lambda.asDiagonal() * q.transpose();
+  return product;
 }
 
 TEST(SmallCholesky, FactorIsEigensOnRandomPositiveDefiniteMatrices) {
@@ -35,8 +36,7 @@ TEST(SmallCholesky, FactorIsEigensOnRandomPositiveDefiniteMatrices) {
     const Eigen::Matrix<double, 6, 6> a = WithEigenvalues<6>(lambda, &rng);
     Eigen::Matrix<double, 6, 6> l = a;
     ASSERT_TRUE(FactorCholeskyInPlace(&l));
-    const Eigen::Matrix<double, 6, 6> expected =
-        Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).matrixL();
+    const Eigen::Matrix<double, 6, 6> expected = Eigen::LLT<Eigen::MatrixXd>(a).matrixL();
     const Eigen::Matrix<double, 6, 6> got = l.triangularView<Eigen::Lower>();
     // Two backward-stable factorisations of a matrix of condition ≤ 1000:
     // factors equal to ~1e-12 relative.
@@ -88,9 +88,9 @@ void ExpectFactorIsTheDefinitionsBitForBit(std::mt19937_64* rng) {
 }
 
 TEST(SmallCholesky, FactorIsItsDefinitionBitForBit) {
-  // Issue #16 rewrote the loops (whole columns, then compile-time tails):
-  // the same operations on every element of L in the same order, so the
-  // same bits, at every size the product factors.
+  // The loops (whole columns, then compile-time tails) must do the same
+  // operations on every element of L in the same order as the definition,
+  // so the same bits, at every size the product factors.
   std::mt19937_64 rng(5);
   ExpectFactorIsTheDefinitionsBitForBit<1>(&rng);
   ExpectFactorIsTheDefinitionsBitForBit<6>(&rng);

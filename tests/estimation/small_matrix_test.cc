@@ -52,10 +52,13 @@ void ExpectFactorMatchesLlt(std::mt19937& gen) {
     Eigen::Matrix<double, n, n> L = A;
     ASSERT_TRUE(FactorCholeskyInPlace(&L)) << "n = " << n;
     const Eigen::Matrix<double, n, n> L_lower = L.template triangularView<Eigen::Lower>();
-    const Eigen::Matrix<double, n, n> L_eigen = A.llt().matrixL();
+    // Eigen's decompositions at dynamic size: one instantiation serves every n.
+    const Eigen::MatrixXd A_dynamic = A;
+    const Eigen::Matrix<double, n, n> L_eigen = A_dynamic.llt().matrixL();
     EXPECT_LE(MaxError(L_lower, L_eigen), kTol) << "n = " << n;
     const Eigen::Matrix<double, n, 1> e = Random<n, 1>(gen);
-    const double q = e.dot(A.ldlt().solve(e));
+    const Eigen::VectorXd e_dynamic = e;
+    const double q = e_dynamic.dot(A_dynamic.ldlt().solve(e_dynamic));
     EXPECT_NEAR(InverseQuadraticForm(L, e), q, kTol * q) << "n = " << n;
   }
 }
@@ -72,13 +75,13 @@ TEST(SmallCholesky, RejectsIndefiniteSingularAndNaN) {
   std::mt19937 gen(72);
   Eigen::Matrix<double, 12, 12> A = RandomSpd<12>(gen);
   // An eigenvalue of −1 in the last direction: the last pivot goes negative.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(A);
-  Eigen::Matrix<double, 12, 1> lambda = eig.eigenvalues();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd{A});
+  Eigen::VectorXd lambda = eig.eigenvalues();
   lambda(0) = -1.0;
   Eigen::Matrix<double, 12, 12> indefinite =
       eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
   indefinite = (0.5 * (indefinite + indefinite.transpose())).eval();
-  ASSERT_NE(indefinite.llt().info(), Eigen::Success);
+  ASSERT_NE(Eigen::MatrixXd{indefinite}.llt().info(), Eigen::Success);
   EXPECT_FALSE(FactorCholeskyInPlace(&indefinite));
   Eigen::Matrix<double, 12, 12> singular = A;
   singular.row(7).setZero();
@@ -95,8 +98,9 @@ TEST(SmallCholesky, MotionNeesEqualsTheDenseSolve) {
   const Vector18d x_hat = Random<18, 1>(gen);
   const Vector12d chi = Random<12, 1>(gen);
   const Vector12d e = x_hat.head<12>() - chi;
-  const Matrix12d P_chi = P.topLeftCorner<12, 12>();
-  const double nees = e.dot(P_chi.ldlt().solve(e));
+  const Eigen::MatrixXd P_chi = P.topLeftCorner<12, 12>();
+  const Eigen::VectorXd e_dynamic = e;
+  const double nees = e_dynamic.dot(P_chi.ldlt().solve(e_dynamic));
   EXPECT_NEAR(MotionNees(x_hat, chi, P), nees, kTol * nees);
   Matrix18d P_bad = P;
   P_bad(4, 4) = -1.0;
@@ -107,7 +111,7 @@ template <int r, int c, int n>
 void ExpectProductByColumns(std::mt19937& gen) {
   const Eigen::Matrix<double, r, c> A = Random<r, c>(gen);
   const Eigen::Matrix<double, c, n> B = Random<c, n>(gen);
-  const Eigen::Matrix<double, r, n> dense = A * B;
+  const Eigen::MatrixXd dense = Eigen::MatrixXd{A} * Eigen::MatrixXd{B};
   EXPECT_LE(MaxError(internal::ProductByColumns(A, B), dense), kTol);
   const Eigen::Matrix<double, n, c> Bt = B.transpose();
   EXPECT_LE(MaxError(internal::ProductByColumns(A, Bt.transpose()), dense), kTol);
@@ -131,7 +135,7 @@ void ExpectLowerProduct(std::mt19937& gen) {
   const Square start = Random<r, r>(gen);
   Square out = start;
   internal::AddLowerProduct(U, V, &out);
-  const Square full = start + U * V.transpose();
+  const Square full = start + Eigen::MatrixXd{Eigen::MatrixXd{U} * Eigen::MatrixXd{V}.transpose()};
   Square lower_expected = full.template triangularView<Eigen::Lower>();
   Square lower_got = out.template triangularView<Eigen::Lower>();
   EXPECT_LE(MaxError(lower_got, lower_expected), kTol) << r << "×" << c;

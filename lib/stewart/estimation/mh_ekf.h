@@ -66,7 +66,6 @@ class MhEkfEstimator : public Estimator {
   bool biased_;
   Vector18d x_;
   Matrix18d P_;
-  double nis_ = 0;
 };
 
 }  // namespace stewart

@@ -9,11 +9,6 @@
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
-namespace {
-
-constexpr int kMotion = state::kPlantSize;  // 12
-
-}  // namespace
 
 bool ZeroForcePrediction::Matches(const Vector18d& x, const Vector6d& u_in, double dt_in,
                                   int substeps_in) const {
@@ -67,7 +62,7 @@ Vector12d MotionFilterModel::Predict(const Vector12d& x, const Vector6d& u, doub
     const Vector3d r = shared_ != nullptr ? shared_->next_point : Vector3d::Zero();
     M = CalcClosedFormJ_chidot_x(model_, x, u, Vector3d::Zero(), r) * dt;
     // The series of PlatformFilterModel::Predict with M = M₁₁ (jacobian_products.h).
-    const Matrix12d M11 = M.leftCols<kMotion>();
+    const Matrix12d M11 = M.leftCols<state::kPlantSize>();
     series = internal::MotionSeries(M11);
     series_M11 = internal::TimesMotionJacobian(series, M11);
     Phi->setIdentity();
@@ -113,10 +108,12 @@ MotionEkf MakeMotionEkf(const PlatformModel& model, const EstimatorOptions& esti
   sensors.Validate();
   Vector12d x0 = Vector12d::Zero();
   x0.head<6>() = model.home();
-  return MotionEkf(MotionFilterModel(model, estimator.prediction_substeps), x0,
-                   CalcInitialCovariance(estimator, sensors).topLeftCorner<kMotion, kMotion>(),
-                   CalcProcessNoiseCovariance(estimator).topLeftCorner<kMotion, kMotion>(),
-                   CalcMeasurementNoiseCovariance(sensors).topLeftCorner<kLegs, kLegs>());
+  return MotionEkf(
+      MotionFilterModel(model, estimator.prediction_substeps), x0,
+      CalcInitialCovariance(estimator, sensors)
+          .topLeftCorner<state::kPlantSize, state::kPlantSize>(),
+      CalcProcessNoiseCovariance(estimator).topLeftCorner<state::kPlantSize, state::kPlantSize>(),
+      CalcMeasurementNoiseCovariance(sensors).topLeftCorner<kLegs, kLegs>());
 }
 
 }  // namespace stewart

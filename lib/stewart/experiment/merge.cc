@@ -14,8 +14,6 @@ namespace {
 constexpr std::size_t kNoShard = static_cast<std::size_t>(-1);
 constexpr std::size_t kShownPoints = 8;  // point names listed in a message
 
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
 // The non-empty lines of `text`.
 std::vector<std::string> SplitLines(const std::string& text) {
   std::vector<std::string> lines;

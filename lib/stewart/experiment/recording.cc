@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "stewart/common/user_error.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/trace_reader.h"
 
 namespace stewart {
@@ -21,8 +22,6 @@ constexpr const char* kUNames[6] = {"u1", "u2", "u3", "u4", "u5", "u6"};
 constexpr const char* kQNames[6] = {"q.x", "q.y", "q.z", "q.theta_x", "q.theta_y", "q.theta_z"};
 constexpr const char* kQdotNames[6] = {"qdot.xdot",    "qdot.ydot",    "qdot.zdot",
                                        "qdot.omega_x", "qdot.omega_y", "qdot.omega_z"};
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 std::string Trim(const std::string& s) {
   const std::size_t a = s.find_first_not_of(" \t\r");

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 
 namespace stewart::io_detail {

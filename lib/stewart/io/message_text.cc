@@ -5,6 +5,8 @@
 
 namespace stewart {
 
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
 std::string FormatBytes(std::uint64_t bytes) {
   static const char* const kUnits[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
   if (bytes < 1000) return std::to_string(bytes) + " B";

@@ -1,5 +1,5 @@
-// Text for one-line messages about files and disks: byte counts as people
-// read them, lists cut short.
+// Text for one-line messages about files and disks: names quoted, byte
+// counts as people read them, lists cut short.
 #pragma once
 
 #include <cstddef>
@@ -8,6 +8,9 @@
 #include <vector>
 
 namespace stewart {
+
+/// `s` in single quotes, as messages name files, groups and keys.
+std::string Quote(const std::string& s);
 
 /// `bytes` in decimal units to 3 significant digits: "512 B", "6.12 MB",
 /// "41.2 GB".

@@ -1,10 +1,9 @@
 #include "stewart/io/object_path.h"
+#include "stewart/io/message_text.h"
 
 #include <stdexcept>
 
 namespace stewart::io_detail {
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 std::vector<std::string> SplitPath(const std::string& path) {
   std::vector<std::string> parts;

@@ -7,9 +7,6 @@
 
 namespace stewart::io_detail {
 
-/// `s` in single quotes, for messages.
-std::string Quote(const std::string& s);
-
 /// The non-empty components of `path` ("/a//b/" → {"a", "b"}).
 std::vector<std::string> SplitPath(const std::string& path);
 

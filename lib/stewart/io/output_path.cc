@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
 #include "stewart/io/temporary_names.h"

@@ -7,6 +7,7 @@
 
 #include "stewart/common/number_format.h"
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/run_writer_state.h"
 #include "stewart/sim/metric_units.h"
 

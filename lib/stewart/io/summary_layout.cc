@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
 

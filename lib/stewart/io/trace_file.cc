@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/output_path.h"
 #include "stewart/io/run_writer_state.h"
 #include "stewart/io/temporary_names.h"

@@ -3,6 +3,7 @@
 #include "stewart/io/trace_file.h"
 
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/summary_layout.h"
 #include "stewart/io/trace_file_impl.h"
 

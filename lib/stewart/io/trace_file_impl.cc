@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/run_writer_state.h"
 #include "stewart/io/temporary_registry.h"
 

@@ -22,6 +22,7 @@
 #include <H5Cpp.h>
 
 #include "stewart/io/hdf5_error.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 #include "stewart/io/trace_file.h"
 
@@ -43,7 +44,7 @@ struct TraceFile::Impl {
   // then checks under the lock why. Set (only ever to false) with the lock.
   std::atomic<bool> accepting{true};
 
-  std::string Describe() const { return "trace file " + io_detail::Quote(path); }
+  std::string Describe() const { return "trace file " + Quote(path); }
   // The members below must be called with Hdf5Mutex() held.
   // Throws OutputError unless the file is open and healthy.
   void RequireWritable(const std::string& action) const;

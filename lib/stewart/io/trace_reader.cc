@@ -8,6 +8,7 @@
 
 #include "stewart/io/hdf5_error.h"
 #include "stewart/io/hdf5_objects.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_path.h"
 #include "stewart/io/summary_layout.h"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "stewart/io/chunk_compressor.h"
+#include "stewart/io/message_text.h"
 #include "stewart/io/object_path.h"
 #include "stewart/io/output_error.h"
 #include "stewart/io/output_path.h"

@@ -5,12 +5,11 @@
 
 #include <Eigen/Dense>
 
+#include "stewart/common/math_constants.h"
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Vector3d JointOnCircle(double radius, double angle_deg) {
   const double a = angle_deg * kPi / 180.0;

@@ -2,23 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "stewart/common/math_constants.h"
+#include "stewart/common/number_format.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Switching times within this fraction of a sample of a boundary snap to it,
 // so that on = 2.0 with dt = 1e-3 switches at k = 2000 despite rounding.
 constexpr double kSnap = 1e-6;
-
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 double SampleTime(long k, double dt) {
   return k == std::numeric_limits<long>::max() ? std::numeric_limits<double>::infinity()
@@ -129,15 +123,17 @@ ExternalLoad MakeTableLoad(std::shared_ptr<const ForceTable> table) {
 void ValidateForceEvents(const std::vector<ForceEvent>& events, double default_ramp,
                          const ForceOscillation& oscillation) {
   if (!std::isfinite(default_ramp) || default_ramp < 0) {
-    throw InvalidParameter("force.ramp", "must be finite and >= 0, got " + Str(default_ramp));
+    throw InvalidParameter("force.ramp",
+                           "must be finite and >= 0, got " + FormatNumber(default_ramp, 6));
   }
   if (!oscillation.amplitude.allFinite()) {
     throw InvalidParameter("force.oscillation.amplitude", "must be finite");
   }
   if (oscillation.active() &&
       (!std::isfinite(oscillation.frequency) || !(oscillation.frequency > 0))) {
-    throw InvalidParameter("force.oscillation.frequency",
-                           "must be a positive finite number, got " + Str(oscillation.frequency));
+    throw InvalidParameter(
+        "force.oscillation.frequency",
+        "must be a positive finite number, got " + FormatNumber(oscillation.frequency, 6));
   }
   if (!std::isfinite(oscillation.phase)) {
     throw InvalidParameter("force.oscillation.phase", "must be finite");
@@ -149,26 +145,28 @@ void ValidateForceEvents(const std::vector<ForceEvent>& events, double default_r
     if (e.has_point && !e.point.allFinite())
       throw InvalidParameter(key + "point", "must be finite");
     if (!std::isfinite(e.on) || e.on < 0) {
-      throw InvalidParameter(key + "on", "must be finite and >= 0, got " + Str(e.on));
+      throw InvalidParameter(key + "on", "must be finite and >= 0, got " + FormatNumber(e.on, 6));
     }
     if (i > 0 && e.on < events[i - 1].off) {
-      throw InvalidParameter(key + "on", "event " + std::to_string(i) + " starts at " + Str(e.on) +
-                                             " s, before event " + std::to_string(i - 1) +
-                                             " ends (off = " + Str(events[i - 1].off) +
+      throw InvalidParameter(key + "on", "event " + std::to_string(i) + " starts at " +
+                                             FormatNumber(e.on, 6) + " s, before event " +
+                                             std::to_string(i - 1) +
+                                             " ends (off = " + FormatNumber(events[i - 1].off, 6) +
                                              " s): events must be in time order, not overlapping");
     }
     if (std::isnan(e.off) || !(e.off > e.on)) {
-      throw InvalidParameter(key + "off",
-                             "must be later than on = " + Str(e.on) + ", got " + Str(e.off));
+      throw InvalidParameter(key + "off", "must be later than on = " + FormatNumber(e.on, 6) +
+                                              ", got " + FormatNumber(e.off, 6));
     }
     const double ramp = std::isnan(e.ramp) ? default_ramp : e.ramp;
     if (!std::isfinite(ramp) || ramp < 0) {
-      throw InvalidParameter(key + "ramp", "must be finite and >= 0, got " + Str(ramp));
+      throw InvalidParameter(key + "ramp", "must be finite and >= 0, got " + FormatNumber(ramp, 6));
     }
     if (2 * ramp > e.off - e.on) {
       throw InvalidParameter(std::isnan(e.ramp) ? "force.ramp" : key + "ramp",
-                             "rise and fall of " + Str(ramp) + " s do not fit in event " +
-                                 std::to_string(i) + " (" + Str(e.off - e.on) + " s long)");
+                             "rise and fall of " + FormatNumber(ramp, 6) +
+                                 " s do not fit in event " + std::to_string(i) + " (" +
+                                 FormatNumber(e.off - e.on, 6) + " s long)");
     }
   }
 }

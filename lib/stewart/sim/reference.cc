@@ -4,13 +4,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "stewart/common/math_constants.h"
 #include "stewart/model/kinematics.h"
 #include "stewart/model/platform_model.h"
 
 namespace stewart {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Ė(θ, θ̇) for E of kinematics.h (columns Rz·Ry·e_x, Rz·e_y, e_z; depends on
 // θy = β and θz = γ only).

@@ -3,33 +3,26 @@
 #include <utility>
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
+#include "stewart/common/math_constants.h"
+#include "stewart/common/number_format.h"
 #include "stewart/sim/validity_monitor.h"
 
 namespace stewart {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 void RequirePositive(const char* field, double v) {
   if (!std::isfinite(v) || !(v > 0)) {
-    throw InvalidParameter(field, "must be a positive finite number, got " + Str(v));
+    throw InvalidParameter(field, "must be a positive finite number, got " + FormatNumber(v, 6));
   }
 }
 
 // A positive number, or +infinity for "none".
 void RequirePositiveOrNone(const char* field, double v) {
   if (!(v > 0)) {
-    throw InvalidParameter(field,
-                           "must be a positive number (or null / .inf: none), got " + Str(v));
+    throw InvalidParameter(
+        field, "must be a positive number (or null / .inf: none), got " + FormatNumber(v, 6));
   }
 }
 
@@ -93,35 +86,37 @@ namespace {
 void ValidateActuator(const ActuatorLimits& actuator) {
   if (std::isnan(actuator.force_limit) || !(actuator.force_limit > 0)) {
     throw InvalidParameter("actuator.force_limit", "must be positive (or .inf: no limit), got " +
-                                                       Str(actuator.force_limit));
+                                                       FormatNumber(actuator.force_limit, 6));
   }
   if (!std::isfinite(actuator.stroke_min) || actuator.stroke_min < 0) {
     throw InvalidParameter("actuator.stroke_min",
-                           "must be finite and >= 0, got " + Str(actuator.stroke_min));
+                           "must be finite and >= 0, got " + FormatNumber(actuator.stroke_min, 6));
   }
   if (std::isnan(actuator.stroke_max) || !(actuator.stroke_max > actuator.stroke_min)) {
-    throw InvalidParameter("actuator.stroke_max",
-                           "must exceed actuator.stroke_min = " + Str(actuator.stroke_min) +
-                               ", got " + Str(actuator.stroke_max));
+    throw InvalidParameter(
+        "actuator.stroke_max",
+        "must exceed actuator.stroke_min = " + FormatNumber(actuator.stroke_min, 6) + ", got " +
+            FormatNumber(actuator.stroke_max, 6));
   }
   if (!std::isfinite(actuator.time_constant) || actuator.time_constant < 0) {
     throw InvalidParameter("actuator.time_constant", "must be finite and >= 0 (0: ideal), got " +
-                                                         Str(actuator.time_constant));
+                                                         FormatNumber(actuator.time_constant, 6));
   }
 }
 
 void ValidateForce(const ForceProfile& force) {
   if (!force.vector.allFinite()) throw InvalidParameter("force.vector", "must be finite");
   if (!std::isfinite(force.on) || force.on < 0) {
-    throw InvalidParameter("force.on", "must be finite and >= 0, got " + Str(force.on));
+    throw InvalidParameter("force.on", "must be finite and >= 0, got " + FormatNumber(force.on, 6));
   }
   if (std::isnan(force.off) || !(force.on < force.off)) {
-    throw InvalidParameter(
-        "force.off", "must be later than force.on = " + Str(force.on) + ", got " + Str(force.off));
+    throw InvalidParameter("force.off",
+                           "must be later than force.on = " + FormatNumber(force.on, 6) + ", got " +
+                               FormatNumber(force.off, 6));
   }
   ValidateForceEvents(force.events, force.ramp, force.oscillation);
   if (force.events.empty() && 2 * force.ramp > force.off - force.on) {
-    throw InvalidParameter("force.ramp", "rise and fall of " + Str(force.ramp) +
+    throw InvalidParameter("force.ramp", "rise and fall of " + FormatNumber(force.ramp, 6) +
                                              " s do not fit between force.on and force.off");
   }
   if (!force.profile_file.empty() && !force.profile) {
@@ -155,15 +150,15 @@ void ScenarioConfig::Validate() const {
     throw InvalidParameter("estimator.bias.process_std",
                            "a bias force is estimated by estimator.kind: mh-ekf only (one filter "
                            "cannot tell a bias from a push it has not seen start), got " +
-                               Str(estimator.bias.process_std));
+                               FormatNumber(estimator.bias.process_std, 6));
   }
   sensors.Validate();
   if (const double d = estimator.believed.delay; d >= duration / sample_period) {
-    throw InvalidParameter("estimator.sensors.delay", "a believed delay of " + Str(d) +
-                                                          " samples is not shorter than the "
-                                                          "run (" +
-                                                          Str(duration / sample_period) +
-                                                          " sample periods)");
+    throw InvalidParameter("estimator.sensors.delay",
+                           "a believed delay of " + FormatNumber(d, 6) +
+                               " samples is not shorter than the "
+                               "run (" +
+                               FormatNumber(duration / sample_period, 6) + " sample periods)");
   }
   RequirePositive("duration", duration);
   RequirePositive("sample_period", sample_period);
@@ -172,17 +167,19 @@ void ScenarioConfig::Validate() const {
          {std::pair<const char*, double>{"estimator.mh.onset_rate", estimator.mh.onset_rate},
           {"estimator.mh.release_rate", estimator.mh.release_rate}}) {
       if (rate * sample_period > 1) {
-        throw InvalidParameter(field, "times sample_period must be <= 1, got " + Str(rate));
+        throw InvalidParameter(field,
+                               "times sample_period must be <= 1, got " + FormatNumber(rate, 6));
       }
     }
   }
   if (sample_period > duration) {
-    throw InvalidParameter("sample_period", "must not exceed the duration " + Str(duration) +
-                                                ", got " + Str(sample_period));
+    throw InvalidParameter("sample_period", "must not exceed the duration " +
+                                                FormatNumber(duration, 6) + ", got " +
+                                                FormatNumber(sample_period, 6));
   }
   if (!std::isfinite(steady_from) || steady_from < 0) {
     throw InvalidParameter("metrics.steady_from",
-                           "must be finite and >= 0, got " + Str(steady_from));
+                           "must be finite and >= 0, got " + FormatNumber(steady_from, 6));
   }
   ValidateActuator(actuator);
   RequirePositiveOrNone("monitor.nis_limit", monitor.nis_limit);
@@ -193,8 +190,8 @@ void ScenarioConfig::Validate() const {
   }
   RequirePositive("monitor.divergence_window", monitor.divergence_window);
   if (!std::isfinite(monitor.min_leg_length) || monitor.min_leg_length < 0) {
-    throw InvalidParameter("monitor.min_leg_length",
-                           "must be finite and >= 0, got " + Str(monitor.min_leg_length));
+    throw InvalidParameter("monitor.min_leg_length", "must be finite and >= 0, got " +
+                                                         FormatNumber(monitor.min_leg_length, 6));
   }
   ValidateValidityMonitor(monitor);
   ValidateForce(force);

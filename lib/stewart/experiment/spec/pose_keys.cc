@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "stewart/common/math_constants.h"
 #include "stewart/common/number_format.h"
 #include "stewart/model/kinematics.h"
 #include "stewart/model/platform_model.h"
@@ -11,7 +12,6 @@
 namespace stewart::spec_detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // A length of at least this many metres is read as millimetres: ~17 times the
 // reference platform's base radius, and as millimetres still a centimetre.
 constexpr double kMillimetreHint = 10.0;
