@@ -11,6 +11,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(STEWART_BUILD_APP "Build stewart-run and the tests through it" ON)
 option(STEWART_BUILD_TESTS "Build the GoogleTest suite" ON)
+# OFF: only the tests through stewart-run, the Python module's and the layout
+# rules; scripts/test builds build/ so, and runs the libraries' tests (label
+# unit) once, under the sanitizers, in build-asan/.
+option(STEWART_BUILD_UNIT_TESTS "Build the libraries' GoogleTest cases (ctest label unit)" ON)
 option(STEWART_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(STEWART_WERROR "Treat warnings as errors" OFF)
 

@@ -6,6 +6,10 @@
 # Each third-party library stays private to one folder: SUNDIALS to sim/cvode/,
 # HDF5 and zlib to io/, yaml-cpp to experiment/spec/ (CLI11 to app/); the
 # stewart:: targets are defined in cmake/third_party.cmake (static by default).
+# STEWART_UNITY_BUILD (the sanitizer build): each library compiled as a few
+# unity files, so that Eigen's templates the files share are instantiated and
+# optimised once a batch instead of once a file.
+option(STEWART_UNITY_BUILD "Compile the libraries as unity batches" OFF)
 function(stewart_folder_library name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/stewart/${folder}/*.cc)
@@ -60,3 +64,9 @@ file(GLOB STEWART_EXPERIMENT_SOURCES CONFIGURE_DEPENDS
 add_library(stewart_experiment STATIC ${STEWART_EXPERIMENT_SOURCES})
 target_include_directories(stewart_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_experiment PUBLIC stewart_spec stewart_io)
+
+if(STEWART_UNITY_BUILD)
+  set_target_properties(stewart_common stewart_model stewart_control stewart_estimation
+                        stewart_sim stewart_io stewart_spec stewart_experiment
+                        PROPERTIES UNITY_BUILD ON)
+endif()

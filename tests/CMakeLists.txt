@@ -7,7 +7,8 @@
 #   long    the simulated hour
 #   layout  the layout rules
 # Without the app (STEWART_BUILD_APP=OFF, the sanitizer build) only unit and
-# layout are registered.
+# layout are registered; without the unit tests (STEWART_BUILD_UNIT_TESTS=OFF,
+# the release build of scripts/test) no unit.
 include(GoogleTest)
 
 add_library(stewart_test_utils INTERFACE)
@@ -21,7 +22,10 @@ function(stewart_add_test source)
   # -O1 (the last -O wins): the tests' own code is checks and set-up, the
   # numbers come from the libraries (built as configured); it compiles
   # about a quarter faster than -O3 and gives the same results (no
-  # fast-math, no FMA contraction on the x86-64 baseline).
+  # fast-math, no FMA contraction on the x86-64 baseline). -O0 would compile
+  # faster still, but the linker may then take a test's unoptimised copy of
+  # an inline library function (Eigen's, the filter's) for the library's
+  # own: the simulations in the tests would run several times slower.
   target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} PRIVATE stewart_test_utils ${ARGN})
   if(name IN_LIST STEWART_TESTS_NEEDING_INSTALL)  # they run the installed stewart-run
@@ -35,7 +39,11 @@ endfunction()
 file(GLOB STEWART_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cc)
 foreach(source ${STEWART_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
-  if(STEWART_BUILD_APP OR NOT name IN_LIST STEWART_TESTS_NEEDING_INSTALL)
+  if(name IN_LIST STEWART_TESTS_NEEDING_INSTALL)
+    if(STEWART_BUILD_APP)
+      stewart_add_test(${source})
+    endif()
+  elseif(STEWART_BUILD_UNIT_TESTS)
     stewart_add_test(${source})
   endif()
 endforeach()
@@ -46,13 +54,18 @@ endforeach()
 file(GLOB STEWART_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cc)
 foreach(source ${STEWART_IO_TESTS})
   get_filename_component(name ${source} NAME_WE)
+  if(NOT TARGET ${name})
+    continue()
+  endif()
   target_link_libraries(${name} PRIVATE stewart_io GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     STEWART_READ_TRACE_PY="${CMAKE_CURRENT_SOURCE_DIR}/io/read_trace.py"
     STEWART_PYTHON="/usr/bin/python3")
 endforeach()
 foreach(name spec_yaml_test yaml_number_test pose_check_test)
-  target_link_libraries(${name} PRIVATE stewart_spec)
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE stewart_spec)
+  endif()
 endforeach()
 if(TARGET scenario_profiles_test)  # force profiles through the spec and the hash
   target_link_libraries(scenario_profiles_test PRIVATE stewart_experiment)
