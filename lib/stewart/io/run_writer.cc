@@ -25,7 +25,10 @@ RunWriter::State::State(std::shared_ptr<TraceFile::Impl> file_in, std::string gr
       every(every_in) {
   for (int i = 0; i < kNumColumns; ++i) {
     columns[i].spec = &kColumns[i];
-    columns[i].buffer.resize(kTraceChunks.chunk_rows * static_cast<std::size_t>(kColumns[i].width));
+    // Reserved, not sized: only the rows a run writes are touched (a short
+    // run's pages of a chunk's buffer are never faulted in or zeroed).
+    columns[i].buffer.reserve(kTraceChunks.chunk_rows *
+                              static_cast<std::size_t>(kColumns[i].width));
   }
 }
 
@@ -65,6 +68,7 @@ void RunWriter::State::Append(const Sample& s) {
   for (Column& c : columns) {
     if (!c.enabled) continue;
     const std::size_t width = static_cast<std::size_t>(c.spec->width);
+    c.buffer.resize(c.buffer.size() + width);  // within the reserved chunk
     double* row = c.buffer.data() + static_cast<std::size_t>(rows_buffered) * width;
     c.spec->fill(s, row);
     if (first && c.spec->optional &&
@@ -92,8 +96,7 @@ void RunWriter::State::Compress() {
     const std::size_t values = static_cast<std::size_t>(chunk_rows) * width;
     const std::size_t filled =
         static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
-    std::fill(c.buffer.begin() + static_cast<std::ptrdiff_t>(filled),
-              c.buffer.begin() + static_cast<std::ptrdiff_t>(values), 0.0);
+    c.buffer.resize(values);  // the padding past the buffered rows: zeros
     compressor->Compress(c.buffer.data(), values, filled, &c.compressed);
   }
   compressed = true;
@@ -135,6 +138,7 @@ void RunWriter::State::Flush() {
                                   "cannot write a chunk of " + std::string(c.spec->name));
     }
   }
+  for (Column& c : columns) c.buffer.clear();  // keeps the reserved chunk
   rows_written += rows_buffered;
   rows_buffered = 0;
   compressed = false;

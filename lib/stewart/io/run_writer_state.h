@@ -19,7 +19,8 @@ namespace stewart {
 struct RunWriter::State {
   struct Column {
     const io_detail::ColumnSpec* spec = nullptr;
-    std::vector<double> buffer;             // row-major, kTraceChunks.chunk_rows × width
+    std::vector<double> buffer;             // row-major, the buffered rows × width
+                                            // (a chunk reserved)
     std::vector<unsigned char> compressed;  // the buffered rows as one filtered chunk
     std::unique_ptr<H5::DataSet> dataset;
     bool enabled = true;  // false: an optional column this run does not write
