@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "stewart/control/design_cache.h"
 #include "stewart/model/kinematics.h"
 
 namespace stewart {
@@ -32,7 +33,7 @@ const ControllerOptions& Validated(const ControllerOptions& options) {
 LinearController::LinearController(const PlatformModel& model, const ControllerOptions& options)
     : model_(model), options_(Validated(options)), operating_point_(CalcOperatingPoint(model_)) {
   const PlantJacobians jac = LinearizeAtOperatingPoint(model_);
-  design_ = PlacePoles(jac.A, jac.D, options_.poles);
+  design_ = CachedPlacePoles(jac.A, jac.D, options_.poles);
   const bool lqr = options_.kind == ControllerOptions::Kind::kLqr;
   if (options_.integral) {
     integral_ = DesignIntegralAction(jac, options_.poles, options_.integral_pole,
