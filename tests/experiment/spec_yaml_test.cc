@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "stewart/experiment/spec.h"
+#include "stewart/experiment/spec/key_table.h"
+#include "stewart/experiment/spec/serialise.h"
 
 namespace stewart {
 namespace {
@@ -1400,6 +1402,47 @@ TEST(SpecLoad, ProfileTimeNotIncreasingNamesThePreviousTime) {
                   "(previous 0.25)");  // not "0.250000"
   }
   std::filesystem::remove_all(dir);
+}
+
+// The resolved YAML of every run of `text` as yaml-cpp's emitter writes it.
+void ExpectResolvedAsYamlCpp(const std::string& text) {
+  SCOPED_TRACE(text);
+  const ExperimentSpec spec = Parse(text);
+  ASSERT_FALSE(spec.runs.empty());
+  for (const RunSpec& run : spec.runs) {
+    spec_detail::Resolved r;
+    r.name = spec.name;
+    r.config = run.config;
+    r.output_every = run.output_every;
+    EXPECT_EQ(run.resolved_yaml, spec_detail::EmitResolvedByYamlCpp(r)) << run.name;
+  }
+}
+
+TEST(SpecResolvedYaml, IsYamlCppsTextForEveryKindOfValue) {
+  ExpectResolvedAsYamlCpp("{}");
+  ExpectResolvedAsYamlCpp(
+      "name: pushes\nduration: 2\nforce:\n  events:\n"
+      "    - {vector: [0, 0, 5], on: 0.5, off: 1, point: [0.1, 0, 0]}\n"
+      "    - {vector: [2, -1, 0], on: 1.2, off: 1.5, ramp: 0.1}\n");
+  ExpectResolvedAsYamlCpp(
+      "name: circle\nforce: {vector: [1, 2, 3], on: 1, off: .inf,"
+      " point: {path: circle, radius: 0.1, period: 2}}\n"
+      "reference: {path: sinusoid, amplitude: [0, 0, 0.01, 0, 0, 0], frequency: 0.5}\n"
+      "sensors: {point_axes: [x, z], delay: 2}\n"
+      "estimator: {kind: mh-ekf, initial_std: {point: 0.2}}\n"
+      "controller: {kind: lqr, integral: true, feedforward: false}\n"
+      "initial: {pose: [0, 0, 1.01, 0, 0, 0.001]}\n"
+      "plant: {method: bdf, rtol: 1.0e-7}\noutput: {every: 10}\n");
+  ExpectResolvedAsYamlCpp(
+      "name: sweep\nruns:\n  - {name: a}\n  - {name: b, controller: {poles: [-4, -5]}}\n"
+      "sweep: {seed: {count: 3}, actuator.time_constant: [0.001, 0.1]}\n");
+}
+
+TEST(SpecResolvedYaml, TextYamlCppQuotesIsWrittenByYamlCpp) {
+  for (const std::string name : {"'two words'", "'a: b'", "'#hash'", "'null'", "'-'", "'x,y'",
+                                 "\"quote\\\"d\"", "'ümlaut'", "'trailing '", "'[a]'"}) {
+    ExpectResolvedAsYamlCpp("name: " + name + "\n");
+  }
 }
 
 }  // namespace

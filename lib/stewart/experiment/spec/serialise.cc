@@ -113,7 +113,109 @@ std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool al
   return out;
 }
 
+namespace {
+
+// Whether yaml-cpp's emitter surely writes `s` plain (as it is) in a block
+// and in a flow context: a non-empty word of letters, digits and "_.+-",
+// neither "-" nor one of YAML's nulls. A subset of its rule (which also
+// allows spaces, ':' not before a blank, …), enough for the keys, numbers,
+// booleans and choices of a resolved spec; anything else goes to yaml-cpp.
+bool SurelyPlain(const std::string& s) {
+  if (s.empty() || s == "-" || s == "~" || s == "null" || s == "Null" || s == "NULL") return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '+' || c == '-';
+  });
+}
+
+// Appends `node` as yaml-cpp's emitter (YAML::LowerNull) writes a value in a
+// block map or inside a flow collection: null, a surely plain scalar, a
+// flow sequence or a flow map of such values. False (out partly written)
+// for anything else.
+bool AppendFlowValue(const YAML::Node& node, std::string* out) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      *out += "null";
+      return true;
+    case YAML::NodeType::Scalar:
+      if (!SurelyPlain(node.Scalar())) return false;
+      *out += node.Scalar();
+      return true;
+    case YAML::NodeType::Sequence: {
+      if (node.Style() != YAML::EmitterStyle::Flow) return false;
+      *out += '[';
+      bool first = true;
+      for (const YAML::Node& item : node) {
+        if (!first) *out += ", ";
+        first = false;
+        if (!AppendFlowValue(item, out)) return false;
+      }
+      *out += ']';
+      return true;
+    }
+    case YAML::NodeType::Map: {
+      if (node.Style() != YAML::EmitterStyle::Flow) return false;
+      *out += '{';
+      bool first = true;
+      for (const auto& entry : node) {
+        if (!first) *out += ", ";
+        first = false;
+        if (entry.first.Type() != YAML::NodeType::Scalar || !SurelyPlain(entry.first.Scalar())) {
+          return false;
+        }
+        *out += entry.first.Scalar();
+        *out += ": ";
+        if (!AppendFlowValue(entry.second, out)) return false;
+      }
+      *out += '}';
+      return true;
+    }
+    case YAML::NodeType::Undefined:
+      return false;
+  }
+  return false;
+}
+
+// The same text as EmitResolvedByYamlCpp, written here when every key and
+// value is within AppendFlowValue's subset (yaml-cpp's emitter checks each
+// scalar against its plain-scalar expressions, the most of a point's spec
+// resolution); false otherwise.
+bool EmitResolvedDirectly(const std::vector<std::pair<const KeySpec*, YAML::Node>>& leaves,
+                          std::string* out) {
+  std::vector<std::string> open;  // the maps open around the next leaf
+  for (const auto& [spec, node] : leaves) {
+    std::vector<std::string> parts = SplitKey(spec->key);
+    if (!std::all_of(parts.begin(), parts.end(), SurelyPlain)) return false;
+    const std::string leaf = parts.back();
+    parts.pop_back();
+    std::size_t common = 0;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (std::size_t i = common; i < parts.size(); ++i) {
+      out->append(2 * open.size(), ' ');
+      *out += parts[i];
+      *out += ":\n";
+      open.push_back(parts[i]);
+    }
+    out->append(2 * open.size(), ' ');
+    *out += leaf;
+    *out += ": ";
+    if (!AppendFlowValue(node, out)) return false;
+    *out += '\n';
+  }
+  return true;
+}
+
+}  // namespace
+
 std::string EmitResolved(const Resolved& r) {
+  const std::vector<std::pair<const KeySpec*, YAML::Node>> leaves = Serialize(r, false);
+  std::string text;
+  if (!leaves.empty() && EmitResolvedDirectly(leaves, &text)) return text;
+  return EmitResolvedByYamlCpp(r);
+}
+
+std::string EmitResolvedByYamlCpp(const Resolved& r) {
   YAML::Emitter em;
   em << YAML::LowerNull << YAML::BeginMap;
   std::vector<std::string> open;  // the maps open around the next leaf

@@ -23,8 +23,14 @@ bool UsedByConfig(const std::string& key, const ScenarioConfig& c);
 /// nodes, in file order.
 std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool all_keys);
 
-/// The resolved spec of `r` as YAML text.
+/// The resolved spec of `r` as YAML text: EmitResolvedByYamlCpp's text,
+/// written directly when every key and value is a plain word, a number, a
+/// null or a flow collection of those (a spec's usual keys), else by it.
 std::string EmitResolved(const Resolved& r);
+
+/// The resolved spec of `r` as yaml-cpp's emitter writes it (block maps,
+/// flow sequences, YAML::LowerNull), with a trailing newline.
+std::string EmitResolvedByYamlCpp(const Resolved& r);
 
 /// `node` as YAML on one line ("[-3, -4]", "{feedforward: false}").
 std::string EmitFlow(const YAML::Node& node);
