@@ -20,9 +20,14 @@ struct Experiment {
   const RunSpec& Find(const std::string& name) const;
 };
 
-/// Runs `run` to its end as the CLI does (its samples every output_every,
-/// its metrics); no GIL needed.
-std::unique_ptr<RunData> Simulate(const RunSpec& run);
+/// The empty result of `run`, its trace's rows reserved. Made on the
+/// calling thread (whose allocator arena gets back the memory Python frees
+/// later and hands it out again to the next call), not on a worker's.
+std::unique_ptr<RunData> NewRunData(const RunSpec& run);
+
+/// Runs `run` to its end into `data` (from NewRunData(run)) as the CLI does
+/// (its samples every output_every, its metrics); no GIL needed.
+void Simulate(const RunSpec& run, RunData* data);
 
 /// A NumPy array's shape as NumPy prints it: "(3,)", "(2, 6)".
 std::string Shape(const pybind11::array& a);

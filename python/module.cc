@@ -43,8 +43,13 @@ std::string Shape(const py::array& a) {
   return s + ")";
 }
 
-std::unique_ptr<RunData> Simulate(const RunSpec& run) {
+std::unique_ptr<RunData> NewRunData(const RunSpec& run) {
   auto data = std::make_unique<RunData>(TraceArrays(run.output_every));
+  data->trace.Reserve(CountSamples(run.config));
+  return data;
+}
+
+void Simulate(const RunSpec& run, RunData* data) {
   const PlatformModel model(run.config.platform);
   MetricsAccumulator metrics(model.home(), run.config.steady_from);
   TeeSink sink(&data->trace, &metrics);
@@ -53,17 +58,16 @@ std::unique_ptr<RunData> Simulate(const RunSpec& run) {
   data->counters = result.counters.Named();
   data->status = result.status;
   data->samples = result.samples;
-  return data;
 }
 
 namespace {
 
 py::object Run(const Experiment& exp, const std::string& name) {
   const RunSpec& run = exp.Find(name);
-  std::unique_ptr<RunData> data;
+  std::unique_ptr<RunData> data = NewRunData(run);
   {
     py::gil_scoped_release release;
-    data = Simulate(run);
+    Simulate(run, data.get());
   }
   return MakeResult(*data);
 }
@@ -72,7 +76,9 @@ py::dict RunAll(const Experiment& exp, int jobs) {
   const std::vector<RunSpec>& runs = exp.spec->runs;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min(jobs > 0 ? jobs : cores, static_cast<int>(runs.size())));
-  std::vector<std::unique_ptr<RunData>> data(runs.size());
+  std::vector<std::unique_ptr<RunData>> data;
+  data.reserve(runs.size());
+  for (const RunSpec& run : runs) data.push_back(NewRunData(run));
   std::exception_ptr error;
   {
     py::gil_scoped_release release;
@@ -80,7 +86,7 @@ py::dict RunAll(const Experiment& exp, int jobs) {
     std::mutex error_mutex;
     auto work = [&] {
       try {
-        for (std::size_t i = next++; i < runs.size(); i = next++) data[i] = Simulate(runs[i]);
+        for (std::size_t i = next++; i < runs.size(); i = next++) Simulate(runs[i], data[i].get());
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -25,6 +25,10 @@ namespace stewart::python {
 class TraceArrays : public SampleSink {
  public:
   explicit TraceArrays(int every = 1, bool filter_only = false);
+  /// Reserves the rows of a run of `samples` samples, so that the columns
+  /// are allocated once (no reallocation, no copy, each page faulted in
+  /// once) rather than grown sample by sample.
+  void Reserve(long samples);
   void OnSample(const Sample& s) override;
   long rows() const { return rows_; }
   /// name -> ndarray (N or N×width, float64); the buffers move into the

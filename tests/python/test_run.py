@@ -89,6 +89,27 @@ def test_run_all_on_two_threads_equals_the_cli(tmp_path):
             assert_same_as_group(result, f[name])
 
 
+def test_arrays_freed_are_reused_without_touching_live_ones():
+    # The module keeps the columns of freed arrays for the next runs: the
+    # arrays still alive (and views of them) must never be written again.
+    exp = stewart.load(EXPERIMENTS / "step.yaml",
+                       set={"duration": 0.1, "sweep": {"seed": {"count": 3}}})
+    kept = stewart.run_all(exp, jobs=2)
+    copies = {name: {k: v.copy() for k, v in r.datasets.items()} for name, r in kept.items()}
+    view = kept[exp.names[0]].x_hat[1:, 3]
+    view_copy = view.copy()
+    for _ in range(3):
+        again = stewart.run_all(exp, jobs=2)  # reuses the columns of the last loop's
+        for name, result in again.items():
+            for key, value in result.datasets.items():
+                np.testing.assert_array_equal(value, copies[name][key])
+        del again, result, value
+    for name, result in kept.items():
+        for key, value in result.datasets.items():
+            np.testing.assert_array_equal(value, copies[name][key])
+    np.testing.assert_array_equal(view, view_copy)
+
+
 def test_unknown_run_is_a_key_error(short_step):
     exp = stewart.load(EXPERIMENTS / "step.yaml", set=short_step)
     with pytest.raises(KeyError, match="without-feedforward"):
