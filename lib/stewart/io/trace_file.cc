@@ -17,6 +17,33 @@ using namespace io_detail;
 
 namespace {
 
+// A fixed metadata cache of kMetadataCacheBytes instead of HDF5's adaptive
+// one (2 MiB growing to 32 MiB). A trace is written once, run after run,
+// and every run's objects are flushed when it finishes (trace_file_impl.h),
+// so the cache only has to hold the objects of the runs being written and
+// the groups above them; a bigger one keeps every finished run's clean
+// objects, which each flush scans again and which grow the process' heap
+// point by point. The file holds the same objects either way.
+constexpr std::size_t kMetadataCacheBytes = std::size_t{256} << 10;
+
+void LimitMetadataCache(hid_t fapl) {
+  H5AC_cache_config_t mdc;
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  if (H5Pget_mdc_config(fapl, &mdc) < 0) {
+    throw H5::PropListIException("H5Pget_mdc_config", "cannot read the metadata cache's settings");
+  }
+  mdc.set_initial_size = true;
+  mdc.initial_size = kMetadataCacheBytes;
+  mdc.min_size = kMetadataCacheBytes;
+  mdc.max_size = kMetadataCacheBytes;
+  mdc.incr_mode = H5C_incr__off;
+  mdc.flash_incr_mode = H5C_flash_incr__off;
+  mdc.decr_mode = H5C_decr__off;
+  if (H5Pset_mdc_config(fapl, &mdc) < 0) {
+    throw H5::PropListIException("H5Pset_mdc_config", "cannot size the metadata cache");
+  }
+}
+
 // Creates the HDF5 file at `temporary` (which must not exist) with the root
 // attributes `version` and `spec_name`. Call with Hdf5Mutex() held.
 std::unique_ptr<H5::H5File> CreateTraceFile(const std::string& temporary,
@@ -30,6 +57,7 @@ std::unique_ptr<H5::H5File> CreateTraceFile(const std::string& temporary,
   // written a whole chunk at a time anyway) and no sieve buffer.
   fapl.setCache(0, 521, 0, 0.75);
   fapl.setSieveBufSize(0);
+  LimitMetadataCache(fapl.getId());
   H5::FileCreatPropList fcpl;  // the root group tracks creation order too
   TrackCreationOrder(fcpl.getId(), "root group");
   auto file = std::make_unique<H5::H5File>(temporary, H5F_ACC_EXCL, fcpl, fapl);
