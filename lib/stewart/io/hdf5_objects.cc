@@ -93,11 +93,22 @@ void SetStringAttribute(H5::H5Object& object, const std::string& name, const std
   attribute.write(type, value);
 }
 
+H5::DSetCreatPropList CompactLayout() {
+  H5::DSetCreatPropList compact;
+  compact.setLayout(H5D_COMPACT);
+  return compact;
+}
+
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
                    const void* value, const std::string& units) {
-  H5::DSetCreatPropList compact;
-  compact.setLayout(H5D_COMPACT);
+  WriteScalarAt(where, name, file_type, memory_type, value, units, CompactLayout());
+}
+
+void WriteScalarAt(const H5::H5Location& where, const std::string& name,
+                   const H5::PredType& file_type, const H5::PredType& memory_type,
+                   const void* value, const std::string& units,
+                   const H5::DSetCreatPropList& compact) {
   H5::DataSet dataset = where.createDataSet(name, file_type, H5::DataSpace(H5S_SCALAR), compact);
   dataset.write(value, memory_type);
   SetStringAttribute(dataset, "units", units);

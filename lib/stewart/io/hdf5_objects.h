@@ -109,5 +109,13 @@ void SetScalarAttribute(H5::H5Object& object, const std::string& name,
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
                    const void* value, const std::string& units);
+/// The same with `compact` (from CompactLayout()), made once for many.
+void WriteScalarAt(const H5::H5Location& where, const std::string& name,
+                   const H5::PredType& file_type, const H5::PredType& memory_type,
+                   const void* value, const std::string& units,
+                   const H5::DSetCreatPropList& compact);
+
+/// A dataset-creation property list of the compact layout (a scalar's).
+H5::DSetCreatPropList CompactLayout();
 
 }  // namespace stewart::io_detail

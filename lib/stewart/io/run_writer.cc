@@ -165,14 +165,15 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
   H5::Group& g = *group;
   CreateTrackedGroup(g, "metrics");
   const H5::Group metrics_group = g.openGroup("metrics");
+  const H5::DSetCreatPropList compact = CompactLayout();
   for (const auto& [metric, value] : metrics.Named()) {
     WriteScalarAt(metrics_group, metric, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
-                  &value, MetricUnit(metric));
+                  &value, MetricUnit(metric), compact);
   }
   for (const auto& [counter, value] : counters.Named()) {
     const std::int64_t v = value;
     WriteScalarAt(metrics_group, counter, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, &v,
-                  kCounterUnit);
+                  kCounterUnit, compact);
   }
   std::string message = status.message;
   if (!status.ok() && message.empty()) {
