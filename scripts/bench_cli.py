@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Times stewart-run on each experiment: samples per second, file size, peak
-memory; the CPU time of one whole 8 s step run with its full trace; the
-throughput of a sweep on --jobs 1 against --jobs 2; and checks that the peak
-memory of a 600 s simulated run is within 10% of a 60 s one (samples are
-streamed, so memory must not grow).
+memory; the fixed cost of a run (a sweep point's, and a whole 1 ms process');
+the CPU time of one whole 8 s step run with its full trace; the throughput
+of a sweep on --jobs 1 against --jobs 2; and checks that the peak memory of
+a 600 s simulated run is within 10% of a 60 s one (samples are streamed, so
+memory must not grow).
 
 Usage: scripts/bench_cli.py [--binary build/app/stewart-run] [--skip-long]
-                            [--repeat 5]
+                            [--repeat 5] [--fixed-cost-only]
 Prints a Markdown table. A benchmark, not a test: figures are only
 comparable within one run on one machine.
 """
@@ -51,6 +52,46 @@ def samples_in(path):
                 n += obj.shape[0]
         f.visititems(visit)
         return n
+
+
+def fixed_cost(a, out_dir):
+    """The fixed CPU cost of a run: a sweep of 101 points of 1 ms (2 samples
+    each, a file of 101 groups) against the same sweep of 1 point, -j1, the
+    difference over 100 points (each point: its spec resolved, the design,
+    the filter's set-up, the run's datasets, metrics and attributes
+    written); and whole processes of 1 ms (the process' start, the spec,
+    the HDF5 file) against --version. The minimum CPU (user + sys) of
+    --repeat runs of each, interleaved."""
+    def sweep(points):
+        spec = os.path.join(out_dir, "fixed-%d.yaml" % points)
+        with open(spec, "w") as f:
+            f.write("name: fixed\nduration: 0.001\nsweep: {seed: {count: %d}}\n" % points)
+        return [spec, "-o", os.path.join(out_dir, "fixed-%d.h5" % points), "--force", "--quiet",
+                "-j1"]
+    step = os.path.join(ROOT, "experiments", "step.yaml")
+    cases = {
+        "one": sweep(1),
+        "many": sweep(101),
+        "step": [step, "--set", "duration=0.001", "-o", os.path.join(out_dir, "step-1ms.h5"),
+                 "--force", "--quiet"],
+        "version": ["--version"],
+    }
+    cpu = {name: [] for name in cases}
+    for _ in range(a.repeat):
+        for name, args in cases.items():
+            cpu[name].append(timed_run(a.binary, args)[1])
+    best = {name: min(times) for name, times in cpu.items()}
+    print("\nthe fixed cost of a run, CPU (min of %d, load average %s):" %
+          (a.repeat, " ".join(open("/proc/loadavg").read().split()[:3])))
+    print("| measurement | CPU |")
+    print("|---|---|")
+    print("| a sweep point of 1 ms (2 samples), -j1: (101 points − 1 point) / 100 | %.3f ms |" %
+          ((best["many"] - best["one"]) / 100 * 1e3))
+    print("| a whole stewart-run of one run of 1 ms (the 1-point sweep) | %.1f ms |" %
+          (best["one"] * 1e3))
+    print("| a whole stewart-run of experiments/step.yaml at 1 ms (two runs) | %.1f ms |" %
+          (best["step"] * 1e3))
+    print("| stewart-run --version | %.1f ms |" % (best["version"] * 1e3))
 
 
 def single_run(a, out_dir):
@@ -122,8 +163,13 @@ def main():
     ap.add_argument("--skip-long", action="store_true", help="skip the 60 s / 600 s memory check")
     ap.add_argument("--repeat", type=int, default=5,
                     help="repetitions of the single-run and sweep timings (the minimum is kept)")
+    ap.add_argument("--fixed-cost-only", action="store_true",
+                    help="only the fixed cost of a run (a sweep point's, a 1 ms process')")
     a = ap.parse_args()
     out_dir = tempfile.mkdtemp(prefix="stewart-bench-")
+    if a.fixed_cost_only:
+        fixed_cost(a, out_dir)
+        return
     print(cvode_line(a.binary) + "\n")
     print("| experiment | samples | wall s | CPU s | samples/s (CPU) | file MiB | peak RSS MiB |")
     print("|---|---|---|---|---|---|---|")
@@ -134,6 +180,7 @@ def main():
         n = samples_in(out)
         print("| %s | %d | %.2f | %.2f | %.0f | %.2f | %.1f |" %
               (name, n, wall, cpu, n / cpu, os.path.getsize(out) / 2**20, rss))
+    fixed_cost(a, out_dir)
     single_run(a, out_dir)
     sweep_scaling(a, out_dir)
     if not a.skip_long:
