@@ -93,6 +93,12 @@ void SetStringAttribute(H5::H5Object& object, const std::string& name, const std
   attribute.write(type, value);
 }
 
+void AddStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value,
+                        const NewObjectTypes& types) {
+  H5::Attribute attribute = object.createAttribute(name, types.text, types.scalar);
+  attribute.write(types.text, value);
+}
+
 H5::DSetCreatPropList CompactLayout() {
   H5::DSetCreatPropList compact;
   compact.setLayout(H5D_COMPACT);
@@ -102,16 +108,15 @@ H5::DSetCreatPropList CompactLayout() {
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
                    const void* value, const std::string& units) {
-  WriteScalarAt(where, name, file_type, memory_type, value, units, CompactLayout());
+  WriteScalarAt(where, name, file_type, memory_type, value, units, NewObjectTypes{});
 }
 
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
-                   const void* value, const std::string& units,
-                   const H5::DSetCreatPropList& compact) {
-  H5::DataSet dataset = where.createDataSet(name, file_type, H5::DataSpace(H5S_SCALAR), compact);
+                   const void* value, const std::string& units, const NewObjectTypes& types) {
+  H5::DataSet dataset = where.createDataSet(name, file_type, types.scalar, types.compact);
   dataset.write(value, memory_type);
-  SetStringAttribute(dataset, "units", units);
+  AddStringAttribute(dataset, "units", units, types);
 }
 
 }  // namespace stewart::io_detail

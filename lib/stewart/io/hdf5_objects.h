@@ -88,11 +88,26 @@ H5::LinkCreatPropList IntermediateGroups();
 
 /// A variable-length UTF-8 string type.
 H5::StrType VariableString();
+/// A dataset-creation property list of the compact layout (a scalar's).
+H5::DSetCreatPropList CompactLayout();
 /// A fixed-length (`bytes`), null-padded UTF-8 string type.
 H5::StrType FixedString(std::size_t bytes);
 
 /// Sets (creating or replacing) the scalar string attribute `name`.
 void SetStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value);
+
+/// The handles the attributes and scalars of new objects are written with,
+/// made once for many (AddStringAttribute, WriteScalarAt).
+struct NewObjectTypes {
+  H5::StrType text = VariableString();
+  H5::DataSpace scalar{H5S_SCALAR};
+  H5::DSetCreatPropList compact = CompactLayout();  // a scalar dataset's layout
+};
+
+/// Creates the scalar string attribute `name` (of types.text), which
+/// `object` must not have yet (an object just created).
+void AddStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value,
+                        const NewObjectTypes& types);
 
 /// Sets (creating or replacing) the scalar attribute `name` of `file_type`
 /// holding `value` (of `memory_type`).
@@ -109,13 +124,9 @@ void SetScalarAttribute(H5::H5Object& object, const std::string& name,
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
                    const void* value, const std::string& units);
-/// The same with `compact` (from CompactLayout()), made once for many.
+/// The same with the handles of `types`.
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
-                   const void* value, const std::string& units,
-                   const H5::DSetCreatPropList& compact);
-
-/// A dataset-creation property list of the compact layout (a scalar's).
-H5::DSetCreatPropList CompactLayout();
+                   const void* value, const std::string& units, const NewObjectTypes& types);
 
 }  // namespace stewart::io_detail

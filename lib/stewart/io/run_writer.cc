@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -102,7 +103,7 @@ void RunWriter::State::Compress() {
   compressed = true;
 }
 
-void RunWriter::State::CreateDataset(Column& c) {
+void RunWriter::State::CreateDataset(Column& c, const NewObjectTypes& types) {
   const hsize_t width = static_cast<hsize_t>(c.spec->width);
   const int rank = c.spec->rank1 ? 1 : 2;
   const hsize_t dims[2] = {0, width};
@@ -116,18 +117,22 @@ void RunWriter::State::CreateDataset(Column& c) {
   dcpl.setDeflate(kTraceChunks.deflate_level);
   c.dataset = std::make_unique<H5::DataSet>(
       group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
-  SetStringAttribute(*c.dataset, "units", c.spec->units);
+  AddStringAttribute(*c.dataset, "units", c.spec->units, types);
   if (!c.spec->rank1 && c.spec->columns != nullptr) {
-    SetStringAttribute(*c.dataset, "columns", c.spec->columns);
+    AddStringAttribute(*c.dataset, "columns", c.spec->columns, types);
   }
 }
 
 void RunWriter::State::Flush() {
   if (columns[0].dataset && rows_buffered == 0) return;
   Compress();
+  std::optional<NewObjectTypes> types;  // made when datasets are to be created (the first flush)
+  for (const Column& c : columns) {
+    if (c.enabled && !c.dataset && !types) types.emplace();
+  }
   for (Column& c : columns) {
     if (!c.enabled) continue;
-    if (!c.dataset) CreateDataset(c);
+    if (!c.dataset) CreateDataset(c, *types);
     if (rows_buffered == 0) continue;
     const hsize_t new_dims[2] = {rows_written + rows_buffered, static_cast<hsize_t>(c.spec->width)};
     c.dataset->extend(new_dims);
@@ -165,15 +170,15 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
   H5::Group& g = *group;
   CreateTrackedGroup(g, "metrics");
   const H5::Group metrics_group = g.openGroup("metrics");
-  const H5::DSetCreatPropList compact = CompactLayout();
+  const NewObjectTypes types;
   for (const auto& [metric, value] : metrics.Named()) {
     WriteScalarAt(metrics_group, metric, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
-                  &value, MetricUnit(metric), compact);
+                  &value, MetricUnit(metric), types);
   }
   for (const auto& [counter, value] : counters.Named()) {
     const std::int64_t v = value;
     WriteScalarAt(metrics_group, counter, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, &v,
-                  kCounterUnit, compact);
+                  kCounterUnit, types);
   }
   std::string message = status.message;
   if (!status.ok() && message.empty()) {

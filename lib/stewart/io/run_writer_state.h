@@ -15,6 +15,9 @@
 #include "stewart/io/trace_file_impl.h"
 
 namespace stewart {
+namespace io_detail {
+struct NewObjectTypes;  // hdf5_objects.h
+}  // namespace io_detail
 
 struct RunWriter::State {
   struct Column {
@@ -73,7 +76,7 @@ struct RunWriter::State {
 
  private:
   // Creates the empty extendible dataset of `c`, with its attributes.
-  void CreateDataset(Column& c);
+  void CreateDataset(Column& c, const io_detail::NewObjectTypes& types);
 };
 
 }  // namespace stewart
