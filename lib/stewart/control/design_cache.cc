@@ -34,8 +34,9 @@ struct Cache {
 };
 
 Cache& TheCache() {
-  static Cache cache;
-  return cache;
+  // Never destroyed: a thread may still design while the process exits.
+  static Cache* cache = new Cache;
+  return *cache;
 }
 
 }  // namespace
