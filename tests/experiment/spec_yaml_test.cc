@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -1436,6 +1437,16 @@ TEST(SpecResolvedYaml, IsYamlCppsTextForEveryKindOfValue) {
   ExpectResolvedAsYamlCpp(
       "name: sweep\nruns:\n  - {name: a}\n  - {name: b, controller: {poles: [-4, -5]}}\n"
       "sweep: {seed: {count: 3}, actuator.time_constant: [0.001, 0.1]}\n");
+}
+
+TEST(SpecKeys, SpecKeyUnitIsTheDocumentedUnit) {
+  for (const SpecKeyDoc& doc : DocumentSpecKeys()) {
+    const std::optional<std::string> unit = SpecKeyUnit(doc.key);
+    ASSERT_TRUE(unit.has_value()) << doc.key;
+    EXPECT_EQ(*unit, doc.unit) << doc.key;
+  }
+  EXPECT_EQ(SpecKeyUnit("controller.pole"), std::nullopt);
+  EXPECT_EQ(SpecKeyUnit(""), std::nullopt);
 }
 
 TEST(SpecResolvedYaml, TextYamlCppQuotesIsWrittenByYamlCpp) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -63,15 +64,13 @@ bool IsCountMetric(const std::string& name) { return name == "saturated_samples"
 // units attribute: a vector key's "m, rad" becomes "m; rad"; a number
 // without a unit (seed) is "1", a text without one "".
 std::string SweptUnit(const std::string& key, SweptKind kind) {
-  for (const SpecKeyDoc& doc : DocumentSpecKeys()) {
-    if (doc.key != key) continue;
-    std::string unit = doc.unit.empty() && kind != SweptKind::kText ? "1" : doc.unit;
-    for (std::size_t at = unit.find(", "); at != std::string::npos; at = unit.find(", ", at)) {
-      unit.replace(at, 2, "; ");
-    }
-    return unit;
+  const std::optional<std::string> documented = SpecKeyUnit(key);
+  if (!documented) return "";
+  std::string unit = documented->empty() && kind != SweptKind::kText ? "1" : *documented;
+  for (std::size_t at = unit.find(", "); at != std::string::npos; at = unit.find(", ", at)) {
+    unit.replace(at, 2, "; ");
   }
-  return "";
+  return unit;
 }
 
 }  // namespace

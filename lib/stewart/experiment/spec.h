@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,6 +83,11 @@ struct SpecKeyDoc {
 
 /// Every key of the spec with its default, unit and meaning, in file order.
 std::vector<SpecKeyDoc> DocumentSpecKeys();
+
+/// The unit of the documented key `key` (DocumentSpecKeys()' unit, without
+/// writing every key's default): empty when the key has none, nullopt when
+/// there is no such key.
+std::optional<std::string> SpecKeyUnit(const std::string& key);
 
 /// The keys of `run`'s resolved spec whose value differs from its default,
 /// as (dotted key, value as one-line YAML), in file order: a design.* key

@@ -245,6 +245,14 @@ std::string EmitFlow(const YAML::Node& node) {
 
 }  // namespace spec_detail
 
+std::optional<std::string> SpecKeyUnit(const std::string& key) {
+  for (const spec_detail::KeySpec& spec : spec_detail::KeyTable()) {
+    if (spec.key == key) return spec.unit;
+  }
+  if (key == "runs" || key == "sweep") return std::string();
+  return std::nullopt;
+}
+
 std::vector<SpecKeyDoc> DocumentSpecKeys() {
   std::vector<SpecKeyDoc> docs;
   for (const auto& [spec, node] : spec_detail::Serialize(spec_detail::Resolved{}, true)) {
