@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -26,7 +27,10 @@ RunWriter::State::State(std::shared_ptr<TraceFile::Impl> file_in, std::string gr
       every(every_in) {
   for (int i = 0; i < kNumColumns; ++i) {
     columns[i].spec = &kColumns[i];
-    columns[i].buffer.resize(kTraceChunks.chunk_rows * static_cast<std::size_t>(kColumns[i].width));
+    // Reserved, not sized: only the rows a run writes are touched (a short
+    // run's pages of a chunk's buffer are never faulted in or zeroed).
+    columns[i].buffer.reserve(kTraceChunks.chunk_rows *
+                              static_cast<std::size_t>(kColumns[i].width));
   }
 }
 
@@ -66,6 +70,7 @@ void RunWriter::State::Append(const Sample& s) {
   for (Column& c : columns) {
     if (!c.enabled) continue;
     const std::size_t width = static_cast<std::size_t>(c.spec->width);
+    c.buffer.resize(c.buffer.size() + width);  // within the reserved chunk
     double* row = c.buffer.data() + static_cast<std::size_t>(rows_buffered) * width;
     c.spec->fill(s, row);
     if (first && c.spec->optional &&
@@ -93,14 +98,13 @@ void RunWriter::State::Compress() {
     const std::size_t values = static_cast<std::size_t>(chunk_rows) * width;
     const std::size_t filled =
         static_cast<std::size_t>(std::min(rows_buffered, chunk_rows)) * width;
-    std::fill(c.buffer.begin() + static_cast<std::ptrdiff_t>(filled),
-              c.buffer.begin() + static_cast<std::ptrdiff_t>(values), 0.0);
+    c.buffer.resize(values);  // the padding past the buffered rows: zeros
     compressor->Compress(c.buffer.data(), values, filled, &c.compressed);
   }
   compressed = true;
 }
 
-void RunWriter::State::CreateDataset(Column& c) {
+void RunWriter::State::CreateDataset(Column& c, const NewObjectTypes& types) {
   const hsize_t width = static_cast<hsize_t>(c.spec->width);
   const int rank = c.spec->rank1 ? 1 : 2;
   const hsize_t dims[2] = {0, width};
@@ -114,18 +118,22 @@ void RunWriter::State::CreateDataset(Column& c) {
   dcpl.setDeflate(kTraceChunks.deflate_level);
   c.dataset = std::make_unique<H5::DataSet>(
       group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
-  SetStringAttribute(*c.dataset, "units", c.spec->units);
+  AddStringAttribute(*c.dataset, "units", c.spec->units, types);
   if (!c.spec->rank1 && c.spec->columns != nullptr) {
-    SetStringAttribute(*c.dataset, "columns", c.spec->columns);
+    AddStringAttribute(*c.dataset, "columns", c.spec->columns, types);
   }
 }
 
 void RunWriter::State::Flush() {
   if (columns[0].dataset && rows_buffered == 0) return;
   Compress();
+  std::optional<NewObjectTypes> types;  // made when datasets are to be created (the first flush)
+  for (const Column& c : columns) {
+    if (c.enabled && !c.dataset && !types) types.emplace();
+  }
   for (Column& c : columns) {
     if (!c.enabled) continue;
-    if (!c.dataset) CreateDataset(c);
+    if (!c.dataset) CreateDataset(c, *types);
     if (rows_buffered == 0) continue;
     const hsize_t new_dims[2] = {rows_written + rows_buffered, static_cast<hsize_t>(c.spec->width)};
     c.dataset->extend(new_dims);
@@ -136,6 +144,7 @@ void RunWriter::State::Flush() {
                                   "cannot write a chunk of " + std::string(c.spec->name));
     }
   }
+  for (Column& c : columns) c.buffer.clear();  // keeps the reserved chunk
   rows_written += rows_buffered;
   rows_buffered = 0;
   compressed = false;
@@ -162,14 +171,15 @@ void RunWriter::State::WriteResults(const Metrics& metrics, const IntegratorCoun
   H5::Group& g = *group;
   CreateTrackedGroup(g, "metrics");
   const H5::Group metrics_group = g.openGroup("metrics");
+  const NewObjectTypes types;
   for (const auto& [metric, value] : metrics.Named()) {
     WriteScalarAt(metrics_group, metric, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
-                  &value, MetricUnit(metric));
+                  &value, MetricUnit(metric), types);
   }
   for (const auto& [counter, value] : counters.Named()) {
     const std::int64_t v = value;
     WriteScalarAt(metrics_group, counter, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64, &v,
-                  kCounterUnit);
+                  kCounterUnit, types);
   }
   std::string message = status.message;
   if (!status.ok() && message.empty()) {

@@ -15,11 +15,15 @@
 #include "stewart/io/trace_file_impl.h"
 
 namespace stewart {
+namespace io_detail {
+struct NewObjectTypes;  // hdf5_objects.h
+}  // namespace io_detail
 
 struct RunWriter::State {
   struct Column {
     const io_detail::ColumnSpec* spec = nullptr;
-    std::vector<double> buffer;             // row-major, kTraceChunks.chunk_rows × width
+    std::vector<double> buffer;             // row-major, the buffered rows × width
+                                            // (a chunk reserved)
     std::vector<unsigned char> compressed;  // the buffered rows as one filtered chunk
     std::unique_ptr<H5::DataSet> dataset;
     bool enabled = true;  // false: an optional column this run does not write
@@ -72,7 +76,7 @@ struct RunWriter::State {
 
  private:
   // Creates the empty extendible dataset of `c`, with its attributes.
-  void CreateDataset(Column& c);
+  void CreateDataset(Column& c, const io_detail::NewObjectTypes& types);
 };
 
 }  // namespace stewart
