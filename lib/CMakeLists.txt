@@ -6,9 +6,11 @@
 # Each third-party library stays private to one folder: SUNDIALS to sim/cvode/,
 # HDF5 and zlib to io/, yaml-cpp to experiment/spec/ (CLI11 to app/); the
 # stewart:: targets are defined in cmake/third_party.cmake (static by default).
-# STEWART_UNITY_BUILD (the sanitizer build): each library compiled as a few
-# unity files, so that Eigen's templates the files share are instantiated and
-# optimised once a batch instead of once a file.
+# STEWART_UNITY_BUILD (scripts/test's two trees): each library compiled as a
+# few unity files, so that Eigen's templates the files share are
+# instantiated and optimised once a batch instead of once a file. The
+# results are the same, bit for bit; the default builds file by file, whose
+# stewart-run is a few percent faster (doc/benchmarks.md).
 option(STEWART_UNITY_BUILD "Compile the libraries as unity batches" OFF)
 function(stewart_folder_library name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS
