@@ -33,7 +33,8 @@ add_dependencies(stewart_python stewart_python_files)
 # The project's libraries the module links, compiled PIC (each library
 # calling its own functions directly, as without PIC:
 # -fno-semantic-interposition).
-foreach(library stewart_model stewart_control stewart_estimation stewart_sim stewart_spec)
+foreach(library stewart_common stewart_model stewart_control stewart_estimation stewart_sim
+                stewart_spec)
   set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${library} PRIVATE -fno-semantic-interposition)
 endforeach()
