@@ -206,20 +206,12 @@ bool EmitResolvedDirectly(const std::vector<std::pair<const KeySpec*, YAML::Node
   return true;
 }
 
-}  // namespace
-
-std::string EmitResolved(const Resolved& r) {
-  const std::vector<std::pair<const KeySpec*, YAML::Node>> leaves = Serialize(r, false);
-  std::string text;
-  if (!leaves.empty() && EmitResolvedDirectly(leaves, &text)) return text;
-  return EmitResolvedByYamlCpp(r);
-}
-
-std::string EmitResolvedByYamlCpp(const Resolved& r) {
+// The text of EmitResolvedByYamlCpp, of the leaves Serialize(r, false) gave.
+std::string EmitLeavesByYamlCpp(const std::vector<std::pair<const KeySpec*, YAML::Node>>& leaves) {
   YAML::Emitter em;
   em << YAML::LowerNull << YAML::BeginMap;
   std::vector<std::string> open;  // the maps open around the next leaf
-  for (const auto& [spec, node] : Serialize(r, false)) {
+  for (const auto& [spec, node] : leaves) {
     std::vector<std::string> parts = SplitKey(spec->key);
     const std::string leaf = parts.back();
     parts.pop_back();
@@ -235,6 +227,19 @@ std::string EmitResolvedByYamlCpp(const Resolved& r) {
   for (; !open.empty(); open.pop_back()) em << YAML::EndMap;
   em << YAML::EndMap;
   return std::string(em.c_str()) + "\n";
+}
+
+}  // namespace
+
+std::string EmitResolved(const Resolved& r) {
+  const std::vector<std::pair<const KeySpec*, YAML::Node>> leaves = Serialize(r, false);
+  std::string text;
+  if (!leaves.empty() && EmitResolvedDirectly(leaves, &text)) return text;
+  return EmitLeavesByYamlCpp(leaves);
+}
+
+std::string EmitResolvedByYamlCpp(const Resolved& r) {
+  return EmitLeavesByYamlCpp(Serialize(r, false));
 }
 
 std::string EmitFlow(const YAML::Node& node) {
