@@ -49,8 +49,12 @@ TEST(ChunkCompressor, PlanesAboveTheEntropyThresholdAreStored) {
   // the counted ones cycle through all k values.
   EXPECT_TRUE(WorthDeflating(Cycling(below, 64 * static_cast<std::size_t>(below), 4)));
   EXPECT_FALSE(WorthDeflating(Cycling(below + 1, 64 * static_cast<std::size_t>(below + 1), 4)));
-  // Under 256 bytes there are no statistics: always deflated.
+  // From kSmallestDeflatedPlane to 255 bytes there are no statistics:
+  // always deflated; under it, always stored, constant or not.
   EXPECT_TRUE(WorthDeflating(Cycling(255, 255)));
+  EXPECT_TRUE(WorthDeflating(Cycling(1, kSmallestDeflatedPlane)));
+  EXPECT_FALSE(WorthDeflating(Cycling(1, kSmallestDeflatedPlane - 1)));
+  EXPECT_FALSE(WorthDeflating(Cycling(2, 1)));
   // Counts past the compressor's log2 table (8192): 8200 of each value.
   constexpr std::size_t kMany = 8200;
   EXPECT_TRUE(WorthDeflating(Cycling(below, 4 * kMany * static_cast<std::size_t>(below), 4)));
@@ -221,6 +225,27 @@ std::vector<double> Inflated(const std::vector<unsigned char>& stream, std::size
     std::memcpy(&values[i], element, sizeof element);
   }
   return values;
+}
+
+TEST(ChunkCompressor, SmallPlanesAreStored) {
+  // A chunk of 7 doubles: eight planes of 7 bytes, each stored even where
+  // constant (zlib's header and checksum, 6 bytes, and a stored block's 5
+  // bytes a plane), and inflating to the chunk.
+  const std::vector<double> values(7, 0.125);
+  ChunkCompressor compressor(kTraceChunks);
+  std::vector<unsigned char> out;
+  compressor.Compress(values.data(), values.size(), &out);
+  EXPECT_EQ(out.size(), values.size() * sizeof(double) + 6 + 5 * 8);
+  EXPECT_LE(out.size(), CompressedChunkBound(values.size(), values.size(), kTraceChunks));
+  EXPECT_EQ(Inflated(out, values.size(), /*shuffled=*/true), values);
+  // The same 7 values as the first rows of a chunk of 64: stored, then
+  // the padding deflated apart, within the bound.
+  std::vector<double> padded(64, 0.0);
+  std::copy(values.begin(), values.end(), padded.begin());
+  compressor.Compress(padded.data(), padded.size(), values.size(), &out);
+  EXPECT_GT(out.size(), values.size() * sizeof(double) + 6 + 5 * 8);
+  EXPECT_LE(out.size(), CompressedChunkBound(padded.size(), values.size(), kTraceChunks));
+  EXPECT_EQ(Inflated(out, padded.size(), /*shuffled=*/true), padded);
 }
 
 TEST(ChunkCompressor, TraceChunksAreShuffledThenDeflated) {

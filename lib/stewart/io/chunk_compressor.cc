@@ -110,7 +110,8 @@ double PlaneEntropyBits(const unsigned char* bytes, std::size_t size) {
 
 bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
                          double stored_entropy_fraction) {
-  if (size < 256) return true;  // tiny planes: no statistics, and cheap anyway
+  if (size < kSmallestDeflatedPlane) return false;
+  if (size < 256) return true;  // small planes: no statistics, and cheap anyway
   return PlaneEntropyBits(bytes, size) < stored_entropy_fraction * 8.0;
 }
 
@@ -171,8 +172,14 @@ std::size_t CompressedChunkBound(std::size_t count, std::size_t filled,
   constexpr std::size_t kBlockHeader = 128;
   constexpr std::size_t kMeeting = 512;  // 1/8 of the data of a block of 4096 symbols
   constexpr std::size_t kSyncFlush = 6;
-  std::size_t per_plane = data + kBlockHeader * (data / symbols_per_block + 2) + kSyncFlush;
-  if (padding > 0) per_plane += padding / 64 + kMeeting + kBlockHeader;
+  std::size_t per_plane = 0;
+  if (data < kSmallestDeflatedPlane) {  // stored, its padding (if any) deflated apart
+    per_plane = StoredSize(data);
+    if (padding > 0) per_plane += padding / 64 + kBlockHeader + kSyncFlush;
+  } else {
+    per_plane = data + kBlockHeader * (data / symbols_per_block + 2) + kSyncFlush;
+    if (padding > 0) per_plane += padding / 64 + kMeeting + kBlockHeader;
+  }
   constexpr std::size_t kHeaderFinalTrailer = 2 + 2 + 4;
   return planes * per_plane + kHeaderFinalTrailer;
 }

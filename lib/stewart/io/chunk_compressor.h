@@ -76,9 +76,19 @@ inline constexpr ChunkSettings kTraceChunks{};
 /// empty plane.
 double PlaneEntropyBits(const unsigned char* bytes, std::size_t size);
 
-/// Whether a byte plane is worth deflating: its PlaneEntropyBits are below
-/// `stored_entropy_fraction` of 8 bits a byte. Planes under 256 bytes always
-/// are.
+/// Planes of fewer bytes are stored: deflating one costs a fixed part (the
+/// reset of the stream's hash heads and the three Huffman trees of its
+/// block, some 20 000 instructions, as much as deflating a few kilobytes)
+/// to save at most the plane's own few dozen bytes. A plane holds one byte
+/// of each value of a chunk (rows × columns), so only short runs have such
+/// planes (t's, one column, in a run of under 64 samples), and the last
+/// chunk of a run that fills only a few of its rows.
+inline constexpr std::size_t kSmallestDeflatedPlane = 64;
+
+/// Whether a byte plane is worth deflating: it has kSmallestDeflatedPlane
+/// bytes or more and its PlaneEntropyBits are below
+/// `stored_entropy_fraction` of 8 bits a byte. Planes from
+/// kSmallestDeflatedPlane to 255 bytes always are (no statistics).
 bool PlaneWorthDeflating(const unsigned char* bytes, std::size_t size,
                          double stored_entropy_fraction);
 
@@ -90,7 +100,9 @@ void ShuffleBytes(const double* values, std::size_t count, unsigned char* shuffl
 /// The most bytes ChunkCompressor::Compress writes for a chunk of `count`
 /// doubles of which the first `filled` are data and the rest padding
 /// (zeros), with `settings`. Each byte plane of data is stored, in blocks of
-/// at most 65535 bytes with a 5-byte header, or deflated, which costs no more
+/// at most 65535 bytes with a 5-byte header (always under
+/// kSmallestDeflatedPlane bytes of data, its padding then deflated apart),
+/// or deflated, which costs no more
 /// than storing plus a block header (zlib emits a block stored when that is
 /// smaller; a dynamic block's header is bounded by 128 bytes here) for each
 /// of zlib's blocks of at most 2^(mem_level + 6) symbols; padding is
