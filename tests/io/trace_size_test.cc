@@ -98,7 +98,8 @@ class TraceSizeTest : public Hdf5Test {
 };
 
 TEST_F(TraceSizeTest, FilesOfNoiseStayWithinTheBound) {
-  for (long rows : {1L, 5L, 1023L, 1025L, 3000L}) {
+  // 17 000 rows: 17 chunks, one more than a node of the chunk index holds.
+  for (long rows : {1L, 5L, 1023L, 1025L, 3000L, 17'000L}) {
     std::uint64_t bound = 0;
     const std::uintmax_t size =
         WriteNoise("rows" + std::to_string(rows) + ".h5", 2, rows, 300, &bound);

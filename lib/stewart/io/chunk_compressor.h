@@ -70,6 +70,15 @@ struct ChunkSettings {
 /// The settings of every trace file written.
 inline constexpr ChunkSettings kTraceChunks{};
 
+/// Half the children of a node of a trace dataset's chunk index (HDF5
+/// 1.8's version-1 B-tree, the file-creation property istore_k), whose
+/// nodes are allocated whole. HDF5's default of 32 allocates some 2.5 KiB a
+/// dataset, more than half of the file of a sweep of short runs; with 8
+/// (16 children) a node is some 700 bytes, one node indexes a run of up to
+/// 16 chunks (16 384 rows), two levels 256 chunks (262 s at 1 ms), three
+/// 4096.
+inline constexpr unsigned kChunkIndexHalfWidth = 8;
+
 /// The order-0 entropy, in bits a byte, of every byte of a plane under 4096
 /// bytes and of every 4th byte of a larger one (at least 1024 samples of
 /// 256 values: the estimate of noise stays above 97 % of 8 bits). 0 for an

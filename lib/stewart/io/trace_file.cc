@@ -61,6 +61,7 @@ std::unique_ptr<H5::H5File> CreateTraceFile(const std::string& temporary,
   LimitMetadataCache(fapl.getId());
   H5::FileCreatPropList fcpl;  // the root group tracks creation order too
   TrackCreationOrder(fcpl.getId(), "root group");
+  fcpl.setIstorek(kChunkIndexHalfWidth);
   auto file = std::make_unique<H5::H5File>(temporary, H5F_ACC_EXCL, fcpl, fapl);
   H5::Group root = file->openGroup("/");
   SetStringAttribute(root, "version", version);

@@ -24,21 +24,20 @@ namespace {
 
 // HDF5's structures (the 1.8 file format, trace_file.cc). A chunked
 // dataset's chunks are indexed by a version-1 B-tree whose nodes are
-// allocated whole: 2K = 64 children (HDF5's default K of 32 for chunk
-// indices), each key 8 bytes of chunk size and filter mask plus 8 a
-// dimension and one for the element offset, 24 bytes of node header and
-// sibling addresses. A node split leaves each at least half full.
-constexpr std::uint64_t kChunkChildren = 64;
+// allocated whole: 2K children (kChunkIndexHalfWidth), each key 8 bytes of
+// chunk size and filter mask plus 8 a dimension and one for the element
+// offset, 24 bytes of node header and sibling addresses.
+constexpr std::uint64_t kChunkChildren = 2 * std::uint64_t{kChunkIndexHalfWidth};
 std::uint64_t ChunkIndexNodeBytes(int rank) {
   const std::uint64_t key = 8 + 8 * static_cast<std::uint64_t>(rank + 1);
   return 24 + kChunkChildren * 8 + (kChunkChildren + 1) * key;
 }
-// Up to 64 chunks fit the root node. Past that, nodes split (HDF5's split
-// ratios leave a node at least a tenth full) and internal nodes appear, no
-// more of them than leaves.
+// Up to 2K chunks fit the root node. Past that, nodes split (HDF5's split
+// ratios leave a node at least a tenth full, and at least one child) and
+// internal nodes appear, no more of them than leaves.
 std::uint64_t ChunkIndexBytes(int rank, std::uint64_t chunks) {
   if (chunks <= kChunkChildren) return ChunkIndexNodeBytes(rank);
-  const std::uint64_t tenth = kChunkChildren / 10;
+  const std::uint64_t tenth = std::max<std::uint64_t>(1, kChunkChildren / 10);
   return ChunkIndexNodeBytes(rank) * (1 + 2 * ((chunks + tenth - 1) / tenth));
 }
 
