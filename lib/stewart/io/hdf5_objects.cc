@@ -87,6 +87,16 @@ H5::StrType FixedString(std::size_t bytes) {
   return type;
 }
 
+H5::DataSet CreateDataSet(const H5::H5Location& where, const std::string& name,
+                          const H5::DataType& type, const H5::DataSpace& space, hid_t dcpl) {
+  const hid_t id = H5Dcreate2(where.getId(), name.c_str(), type.getId(), space.getId(), H5P_DEFAULT,
+                              dcpl, H5P_DEFAULT);
+  if (id < 0) throw H5::DataSetIException("H5Dcreate2", "cannot create dataset " + Quote(name));
+  H5::DataSet dataset(id);  // takes a reference of its own
+  H5Idec_ref(id);
+  return dataset;
+}
+
 void SetStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
   if (object.attrExists(name)) object.removeAttr(name);
   const H5::StrType type = VariableString();
@@ -115,7 +125,7 @@ void WriteScalarAt(const H5::H5Location& where, const std::string& name,
 void WriteScalarAt(const H5::H5Location& where, const std::string& name,
                    const H5::PredType& file_type, const H5::PredType& memory_type,
                    const void* value, const std::string& units, const NewObjectTypes& types) {
-  H5::DataSet dataset = where.createDataSet(name, file_type, types.scalar, types.compact);
+  H5::DataSet dataset = CreateDataSet(where, name, file_type, types.scalar, types.compact.getId());
   dataset.write(value, memory_type);
   AddStringAttribute(dataset, "units", units, types);
 }

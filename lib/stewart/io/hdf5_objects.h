@@ -93,6 +93,15 @@ H5::DSetCreatPropList CompactLayout();
 /// A fixed-length (`bytes`), null-padded UTF-8 string type.
 H5::StrType FixedString(std::size_t bytes);
 
+/// Creates the dataset `name` of `where` (which must not exist) with the
+/// dataset-creation property list `dcpl` and HDF5's default link-creation
+/// and dataset-access lists. The C++ API's createDataSet passes its DEFAULT
+/// lists, which are lists of their own, not HDF5's defaults: H5Dcreate2
+/// then copies the access list into every dataset and frees it at its close,
+/// a third of the cost of creating a small dataset.
+H5::DataSet CreateDataSet(const H5::H5Location& where, const std::string& name,
+                          const H5::DataType& type, const H5::DataSpace& space, hid_t dcpl);
+
 /// Sets (creating or replacing) the scalar string attribute `name`.
 void SetStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value);
 

@@ -117,7 +117,7 @@ void RunWriter::State::CreateDataset(Column& c, const NewObjectTypes& types) {
   if (kTraceChunks.shuffle) dcpl.setShuffle();
   dcpl.setDeflate(kTraceChunks.deflate_level);
   c.dataset = std::make_unique<H5::DataSet>(
-      group->createDataSet(c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl));
+      CreateDataSet(*group, c.spec->name, H5::PredType::IEEE_F64LE, space, dcpl.getId()));
   AddStringAttribute(*c.dataset, "units", c.spec->units, types);
   if (!c.spec->rank1 && c.spec->columns != nullptr) {
     AddStringAttribute(*c.dataset, "columns", c.spec->columns, types);
