@@ -128,82 +128,168 @@ bool SurelyPlain(const std::string& s) {
   });
 }
 
-// Appends `node` as yaml-cpp's emitter (YAML::LowerNull) writes a value in a
-// block map or inside a flow collection: null, a surely plain scalar, a
-// flow sequence or a flow map of such values. False (out partly written)
-// for anything else.
-bool AppendFlowValue(const YAML::Node& node, std::string* out) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      *out += "null";
+// Appends `text` if yaml-cpp surely writes it plain; false otherwise.
+bool AppendPlain(const std::string& text, std::string* out) {
+  if (!SurelyPlain(text)) return false;
+  *out += text;
+  return true;
+}
+
+// A flow sequence of FormatReal's numbers, as yaml-cpp writes FlowReals'
+// node.
+bool AppendReals(const double* v, int size, std::string* out) {
+  *out += '[';
+  for (int i = 0; i < size; ++i) {
+    if (i > 0) *out += ", ";
+    if (!AppendPlain(FormatReal(v[i]), out)) return false;
+  }
+  *out += ']';
+  return true;
+}
+
+// Appends the value of `spec` in `r` as yaml-cpp's emitter (YAML::LowerNull)
+// writes SerializeValue(spec, r) in a block map: null, a surely plain
+// scalar, or a flow collection of those; false (out partly written) for
+// anything else. Without the node: making and freeing yaml-cpp's nodes was
+// most of a point's spec resolution. `design` is DesignView(r), for the
+// design.* keys.
+bool AppendValue(const KeySpec& spec, Resolved& r, Resolved& design, std::string* out) {
+  if (spec.design) return AppendValue(AsPlatformKey(spec), design, design, out);
+  switch (spec.kind) {
+    case Kind::kText:
+      return AppendPlain(*spec.text(r), out);
+    case Kind::kBool:
+      *out += *spec.flag(r) ? "true" : "false";
       return true;
-    case YAML::NodeType::Scalar:
-      if (!SurelyPlain(node.Scalar())) return false;
-      *out += node.Scalar();
-      return true;
-    case YAML::NodeType::Sequence: {
-      if (node.Style() != YAML::EmitterStyle::Flow) return false;
+    case Kind::kReal:
+      return AppendPlain(FormatReal(*spec.reals(r)), out);
+    case Kind::kRealOrNull: {
+      const double v = *spec.reals(r);
+      if (std::isnan(v) || (spec.reject_negative && v < 0)) {
+        *out += "null";
+        return true;
+      }
+      return AppendPlain(FormatReal(v), out);
+    }
+    case Kind::kPath:
+      if (spec.text(r)->empty()) {
+        *out += "null";
+        return true;
+      }
+      return AppendPlain(*spec.text(r), out);
+    case Kind::kEvents: {
       *out += '[';
       bool first = true;
-      for (const YAML::Node& item : node) {
-        if (!first) *out += ", ";
+      for (const ForceEvent& e : r.config.force.events) {
+        *out += first ? "{vector: " : ", {vector: ";
         first = false;
-        if (!AppendFlowValue(item, out)) return false;
+        if (!AppendReals(e.vector.data(), 3, out)) return false;
+        *out += ", on: ";
+        if (!AppendPlain(FormatReal(e.on), out)) return false;
+        *out += ", off: ";
+        if (!AppendPlain(FormatReal(e.off), out)) return false;
+        if (e.has_point) {
+          *out += ", point: ";
+          if (!AppendReals(e.point.data(), 3, out)) return false;
+        }
+        if (!std::isnan(e.ramp)) {
+          *out += ", ramp: ";
+          if (!AppendPlain(FormatReal(e.ramp), out)) return false;
+        }
+        *out += '}';
       }
       *out += ']';
       return true;
     }
-    case YAML::NodeType::Map: {
-      if (node.Style() != YAML::EmitterStyle::Flow) return false;
-      *out += '{';
+    case Kind::kReals: {
+      const double* v = spec.reals(r);
+      if (spec.nullable && std::all_of(v, v + spec.size, [](double x) { return std::isnan(x); })) {
+        *out += "null";
+        return true;
+      }
+      return AppendReals(v, spec.size, out);
+    }
+    case Kind::kUnsigned:
+      *out += std::to_string(*spec.unsigned_value(r));
+      return true;
+    case Kind::kInt:
+      *out += std::to_string(*spec.integer(r));
+      return true;
+    case Kind::kChoice:
+      return AppendPlain(ChoiceName(spec, r), out);
+    case Kind::kAxes: {
+      *out += '[';
       bool first = true;
-      for (const auto& entry : node) {
+      for (int a = 0; a < 3; ++a) {
+        if (!(*spec.axes(r))[static_cast<std::size_t>(a)]) continue;
         if (!first) *out += ", ";
         first = false;
-        if (entry.first.Type() != YAML::NodeType::Scalar || !SurelyPlain(entry.first.Scalar())) {
-          return false;
-        }
-        *out += entry.first.Scalar();
-        *out += ": ";
-        if (!AppendFlowValue(entry.second, out)) return false;
+        *out += static_cast<char>('x' + a);
       }
-      *out += '}';
+      *out += ']';
       return true;
     }
-    case YAML::NodeType::Undefined:
-      return false;
   }
   return false;
 }
 
+// Each key of KeyTable() split at its dots (SplitKey), by position in the
+// table, and whether every part is surely plain.
+struct KeyPath {
+  std::vector<std::string> parts;
+  bool plain = true;
+};
+
+const std::vector<KeyPath>& KeyPaths() {
+  static const std::vector<KeyPath> paths = [] {
+    std::vector<KeyPath> out;
+    for (const KeySpec& spec : KeyTable()) {
+      KeyPath path{SplitKey(spec.key)};
+      path.plain = std::all_of(path.parts.begin(), path.parts.end(), SurelyPlain);
+      out.push_back(std::move(path));
+    }
+    return out;
+  }();
+  return paths;
+}
+
 // The same text as EmitResolvedByYamlCpp, written here when every key and
-// value is within AppendFlowValue's subset (yaml-cpp's emitter checks each
-// scalar against its plain-scalar expressions, the most of a point's spec
-// resolution); false otherwise.
-bool EmitResolvedDirectly(const std::vector<std::pair<const KeySpec*, YAML::Node>>& leaves,
-                          std::string* out) {
-  std::vector<std::string> open;  // the maps open around the next leaf
-  for (const auto& [spec, node] : leaves) {
-    std::vector<std::string> parts = SplitKey(spec->key);
-    if (!std::all_of(parts.begin(), parts.end(), SurelyPlain)) return false;
-    const std::string leaf = parts.back();
-    parts.pop_back();
+// value is within AppendValue's subset (yaml-cpp's emitter checks each
+// scalar against its plain-scalar expressions); false otherwise. The keys
+// are Serialize(r, false)'s, in its order.
+bool EmitResolvedDirectly(const Resolved& resolved, std::string* out) {
+  Resolved r = resolved;
+  Resolved design = DesignView(r);
+  const PointPath path = PointPathOf(r.config);
+  const std::vector<KeySpec>& table = KeyTable();
+  const std::vector<KeyPath>& paths = KeyPaths();
+  std::size_t open = 0;  // the maps open around the next leaf: the first `open` parts of `last`
+  const std::vector<std::string>* last = nullptr;
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const KeySpec& spec = table[k];
+    if (spec.applies != PointPath::kAny && spec.applies != path) continue;
+    if (!UsedByConfig(spec.key, r.config)) continue;
+    if (!paths[k].plain) return false;
+    const std::vector<std::string>& parts = paths[k].parts;
+    const std::size_t maps = parts.size() - 1;
     std::size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
-    for (std::size_t i = common; i < parts.size(); ++i) {
-      out->append(2 * open.size(), ' ');
+    while (last != nullptr && common < open && common < maps && (*last)[common] == parts[common]) {
+      ++common;
+    }
+    for (std::size_t i = common; i < maps; ++i) {
+      out->append(2 * i, ' ');
       *out += parts[i];
       *out += ":\n";
-      open.push_back(parts[i]);
     }
-    out->append(2 * open.size(), ' ');
-    *out += leaf;
+    open = maps;
+    last = &parts;
+    out->append(2 * maps, ' ');
+    *out += parts.back();
     *out += ": ";
-    if (!AppendFlowValue(node, out)) return false;
+    if (!AppendValue(spec, r, design, out)) return false;
     *out += '\n';
   }
-  return true;
+  return !out->empty();
 }
 
 // The text of EmitResolvedByYamlCpp, of the leaves Serialize(r, false) gave.
@@ -232,10 +318,9 @@ std::string EmitLeavesByYamlCpp(const std::vector<std::pair<const KeySpec*, YAML
 }  // namespace
 
 std::string EmitResolved(const Resolved& r) {
-  const std::vector<std::pair<const KeySpec*, YAML::Node>> leaves = Serialize(r, false);
   std::string text;
-  if (!leaves.empty() && EmitResolvedDirectly(leaves, &text)) return text;
-  return EmitLeavesByYamlCpp(leaves);
+  if (EmitResolvedDirectly(r, &text)) return text;
+  return EmitLeavesByYamlCpp(Serialize(r, false));
 }
 
 std::string EmitResolvedByYamlCpp(const Resolved& r) {
