@@ -26,16 +26,9 @@
 #include <cstdint>
 #include <cstdlib>
 
-namespace {
+#include "sanitizers.h"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define STEWART_HEAP_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define STEWART_HEAP_SANITIZED 1
-#endif
-#endif
+namespace {
 
 constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
 constexpr std::uintptr_t kPage = 4096;
@@ -46,7 +39,7 @@ constexpr std::size_t kReserve = std::size_t{16} << 20;
 constexpr int kLargestFromHeap = 32 << 20;
 
 [[gnu::constructor(101)]] void BackHeapWithHugePages() {
-#ifndef STEWART_HEAP_SANITIZED
+#ifndef STEWART_SANITIZED
   void* const start = sbrk(0);
   if (start == reinterpret_cast<void*>(-1)) return;
   const auto brk = reinterpret_cast<std::uintptr_t>(start);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "exit_codes.h"
+#include "sanitizers.h"
 
 #include "estimate_command.h"
 #include "stewart/common/status.h"
@@ -313,7 +315,9 @@ std::string MistypedCommand(const std::string& word) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Main(int argc, char** argv) {
   InstallSignalHandlers();
   if (argc == 2 && std::string(argv[1]) == "keys") return PrintKeys();
   if (argc > 1 && std::string(argv[1]) == "merge") return MergeMain(argc - 1, argv + 1);
@@ -377,3 +381,22 @@ int main(int argc, char** argv) {
                    : Run(spec_path, sets, args);
   });
 }
+
+// The teardown that exit() runs after main, skipped when it has nothing to
+// do: the runtime's and HDF5's freeing of memory the process gives back
+// anyway, a tenth of the process of a short run. It runs when an HDF5 file
+// is still open (HDF5 would flush and close it) and under the sanitizers
+// (whose leak check runs at exit). Every file the command wrote is closed,
+// renamed into place and synced by now.
+int Exit(int code) {
+#ifndef STEWART_SANITIZED
+  std::cout.flush();
+  std::cerr.flush();
+  if (std::fflush(nullptr) == 0 && !stewart::TraceFile::AnyFileOpen()) std::_Exit(code);
+#endif
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return Exit(Main(argc, argv)); }

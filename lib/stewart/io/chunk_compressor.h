@@ -87,7 +87,7 @@ double PlaneEntropyBits(const unsigned char* bytes, std::size_t size);
 
 /// Planes of fewer bytes are stored: deflating one costs a fixed part (the
 /// reset of the stream's hash heads and the three Huffman trees of its
-/// block, some 20 000 instructions, as much as deflating a few kilobytes)
+/// block, as much as deflating a few kilobytes)
 /// to save at most the plane's own few dozen bytes. A plane holds one byte
 /// of each value of a chunk (rows × columns), so only short runs have such
 /// planes (t's, one column, in a run of under 64 samples), and the last

@@ -98,7 +98,7 @@ H5::StrType FixedString(std::size_t bytes);
 /// and dataset-access lists. The C++ API's createDataSet passes its DEFAULT
 /// lists, which are lists of their own, not HDF5's defaults: H5Dcreate2
 /// then copies the access list into every dataset and frees it at its close,
-/// a third of the cost of creating a small dataset.
+/// much of the cost of creating a small dataset.
 H5::DataSet CreateDataSet(const H5::H5Location& where, const std::string& name,
                           const H5::DataType& type, const H5::DataSpace& space, hid_t dcpl);
 

@@ -181,4 +181,9 @@ void TraceFile::Abort() noexcept {
 
 void TraceFile::RemoveAllTemporaries() noexcept { UnlinkRegisteredTemporaries(); }
 
+bool TraceFile::AnyFileOpen() noexcept {
+  std::lock_guard<std::mutex> lock(Hdf5Mutex());
+  return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE) != 0;
+}
+
 }  // namespace stewart

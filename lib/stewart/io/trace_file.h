@@ -131,6 +131,11 @@ class TraceFile {
   /// left alone, so the TraceFiles must not be used afterwards.
   static void RemoveAllTemporaries() noexcept;
 
+  /// Whether any HDF5 file of the process is open (a TraceFile, a
+  /// TraceReader, an analysis file, or a count HDF5 cannot give). When none
+  /// is, HDF5's exit-time teardown has nothing to write.
+  static bool AnyFileOpen() noexcept;
+
   struct Impl;  // trace_file_impl.h
 
  private:
