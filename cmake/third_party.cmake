@@ -70,6 +70,15 @@ endif()
 set(stewart_hdf5_libraries ${HDF5_CXX_LIBRARIES})
 list(REMOVE_DUPLICATES stewart_hdf5_libraries)
 list(FILTER stewart_hdf5_libraries EXCLUDE REGEX "/lib(z|curl|crypto)\\.so$")
+# Debian's szip (libsz, a front of libaec) as archives too, when installed:
+# two shared objects fewer for the dynamic loader to map and relocate at
+# every start.
+find_library(STEWART_SZ_ARCHIVE NAMES libsz.a)
+find_library(STEWART_AEC_ARCHIVE NAMES libaec.a)
+if(STEWART_SZ_ARCHIVE AND STEWART_AEC_ARCHIVE)
+  list(TRANSFORM stewart_hdf5_libraries REPLACE "^.*/libsz\\.so$" "${STEWART_SZ_ARCHIVE}")
+  list(APPEND stewart_hdf5_libraries ${STEWART_AEC_ARCHIVE})
+endif()
 target_include_directories(stewart_third_party_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(stewart_third_party_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 target_link_libraries(stewart_third_party_hdf5 INTERFACE ${stewart_hdf5_libraries} ZLIB::ZLIB)
