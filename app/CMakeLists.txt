@@ -7,7 +7,7 @@ add_custom_target(stewart_version
   BYPRODUCTS ${STEWART_VERSION_HEADER}
   COMMENT "" VERBATIM)
 
-add_executable(stewart-run stewart_run.cc estimate_command.cc huge_page_heap.cc)
+add_executable(stewart-run stewart_run.cc estimate_command.cc process_memory.cc)
 add_dependencies(stewart-run stewart_version)
 target_include_directories(stewart-run PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(stewart-run PRIVATE stewart_experiment CLI11::CLI11)

@@ -1,23 +1,32 @@
-// Backs the start of stewart-run's heap with transparent huge pages.
+// How stewart-run's memory is set up before any static initialiser runs.
 //
-// The first write to each 4 KiB page of fresh memory is a page fault. Under
-// the shadow paging of a virtual machine one costs several microseconds:
-// a short run (a 1 ms spec, a sweep point) touches a few hundred pages of
-// heap, HDF5's metadata cache alone zero-fills 516 KiB, and those faults
-// cost more than the run's instructions (doc/benchmarks.md, "The fixed
-// cost of a run"). Where the kernel gives huge pages to memory that asks
-// for them (/sys/kernel/mm/transparent_hugepage/enabled is "always" or
-// "madvise"), the first touch of each 2 MiB is one fault instead of 512.
+// The first touch of a page that is not mapped yet is a page fault, and
+// under the shadow paging of a virtual machine one costs several
+// microseconds. A short run (a 1 ms spec, a sweep point) takes a few
+// hundred of them: the program's code and read-only data, a page (or, for
+// the program's code, 16 pages) at a time, and every fresh 4 KiB page of
+// heap (HDF5's metadata cache alone zero-fills 516 KiB). Those faults cost
+// more than the run's own instructions (doc/benchmarks.md, "The fixed cost
+// of a run"), so:
 //
-// Before any other static initialiser runs, the heap is made to start on a
-// 2 MiB boundary, grown by kReserve and marked MADV_HUGEPAGE, then handed
-// back to malloc, which keeps it (no trimming below kReserve); blocks up to
-// kLargestFromHeap come from this heap instead of a fresh mapping each, so
-// that a freed and reallocated large buffer does not fault again. Beyond
-// kReserve the heap grows as usual, in small pages. Where any step does not
-// hold (no huge pages, another allocator, the break not movable), the
-// process runs as it would have without it; the numbers never depend on
-// it. Under the sanitizers, whose allocators replace malloc, it is off.
+// - Every read-only segment of the program and of its shared libraries (the
+//   code, the constants) is mapped in one call each (MADV_POPULATE_READ,
+//   Linux 5.14): its pages are in the page cache already, and mapping them
+//   all costs less than the faults of the parts a run touches.
+// - The heap is made to start on a 2 MiB boundary, grown by kReserve,
+//   marked MADV_HUGEPAGE and handed back to malloc, which keeps it (no
+//   trimming below kReserve); blocks up to kLargestFromHeap come from this
+//   heap instead of a fresh mapping each, so that a freed and reallocated
+//   large buffer does not fault again. Where the kernel gives huge pages to
+//   memory that asks for them (/sys/kernel/mm/transparent_hugepage/enabled
+//   is "always" or "madvise"), the first touch of each 2 MiB is then one
+//   fault instead of 512. Beyond kReserve the heap grows as usual.
+//
+// Where a step does not hold (an older kernel, no huge pages, another
+// allocator, a break that cannot move), the process runs as it would have
+// without it; the numbers never depend on it. Under the sanitizers, whose
+// allocators replace malloc, none of it is done.
+#include <link.h>
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -37,9 +46,22 @@ constexpr std::uintptr_t kPage = 4096;
 constexpr std::size_t kReserve = std::size_t{16} << 20;
 // glibc's ceiling for M_MMAP_THRESHOLD on 64-bit (half its heap size).
 constexpr int kLargestFromHeap = 32 << 20;
+// <sys/mman.h> of glibc 2.36 does not name it yet.
+constexpr int kPopulateRead = 22;  // MADV_POPULATE_READ
 
-[[gnu::constructor(101)]] void BackHeapWithHugePages() {
-#ifndef STEWART_SANITIZED
+// Maps the read-only loaded segments of one object (dl_iterate_phdr).
+int MapReadOnlySegments(dl_phdr_info* object, std::size_t, void*) {
+  for (int i = 0; i < object->dlpi_phnum; ++i) {
+    const ElfW(Phdr)& segment = object->dlpi_phdr[i];
+    if (segment.p_type != PT_LOAD || (segment.p_flags & PF_W) != 0) continue;
+    const std::uintptr_t start = object->dlpi_addr + segment.p_vaddr;
+    const std::uintptr_t first = start & ~(kPage - 1);
+    madvise(reinterpret_cast<void*>(first), start + segment.p_memsz - first, kPopulateRead);
+  }
+  return 0;
+}
+
+void BackHeapWithHugePages() {
   void* const start = sbrk(0);
   if (start == reinterpret_cast<void*>(-1)) return;
   const auto brk = reinterpret_cast<std::uintptr_t>(start);
@@ -64,6 +86,12 @@ constexpr int kLargestFromHeap = 32 << 20;
     madvise(reinterpret_cast<void*>(boundary), end - boundary, MADV_HUGEPAGE);
   }
   std::free(block);
+}
+
+[[gnu::constructor(101)]] void SetUpProcessMemory() {
+#ifndef STEWART_SANITIZED
+  dl_iterate_phdr(MapReadOnlySegments, nullptr);
+  BackHeapWithHugePages();
 #endif
 }
 

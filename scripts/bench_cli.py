@@ -3,8 +3,8 @@
 memory; the fixed cost of a run (a sweep point's, and a whole 1 ms process');
 the CPU time of one whole 8 s step run with its full trace; the throughput
 of a sweep on --jobs 1 against --jobs 2; and checks that the peak memory of
-a 600 s simulated run is within 10% of a 60 s one (samples are streamed, so
-memory must not grow).
+a 600 s simulated run is within 10% of a 60 s one, in small pages (samples
+are streamed, so memory must not grow).
 
 Usage: scripts/bench_cli.py [--binary build/app/stewart-run] [--skip-long]
                             [--repeat 5] [--fixed-cost-only]
@@ -12,6 +12,7 @@ Prints a Markdown table. A benchmark, not a test: figures are only
 comparable within one run on one machine.
 """
 import argparse
+import ctypes
 import os
 import subprocess
 import sys
@@ -30,10 +31,19 @@ def cvode_line(binary):
                 "CVODE: unknown (%s --version does not say)" % binary)
 
 
-def timed_run(binary, args):
-    """Runs binary with args; returns (wall s, user+sys CPU s, peak RSS MiB)."""
+def without_huge_pages():
+    """In the child before its exec: no transparent huge pages (inherited
+    across exec), whose 2 MiB steps would make a peak RSS no measure of
+    the program's memory (scripts/long_run.py says why)."""
+    ctypes.CDLL(None, use_errno=True).prctl(41, 1, 0, 0, 0)  # PR_SET_THP_DISABLE
+
+
+def timed_run(binary, args, small_pages=False):
+    """Runs binary with args (without huge pages when small_pages); returns
+    (wall s, user+sys CPU s, peak RSS MiB)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen([binary] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen([binary] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            preexec_fn=without_huge_pages if small_pages else None)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     err = proc.stderr.read().decode()
@@ -189,12 +199,12 @@ def main():
             out = os.path.join(out_dir, "long%d.h5" % duration)
             wall, cpu, rss[duration] = timed_run(
                 a.binary, [os.path.join(ROOT, "experiments", "step.yaml"), "-o", out, "--force",
-                           "--quiet", "--set", "duration=%d" % duration])
+                           "--quiet", "--set", "duration=%d" % duration], small_pages=True)
             print("| step, %d s simulated | %d | %.1f | %.1f | %.0f | %.1f | %.1f |" %
                   (duration, samples_in(out), wall, cpu, samples_in(out) / cpu,
                    os.path.getsize(out) / 2**20, rss[duration]))
         ratio = rss[600] / rss[60]
-        print("\npeak memory 600 s / 60 s: %.3f (%s: must be within 10%%)" %
+        print("\npeak memory 600 s / 60 s, small pages: %.3f (%s: must be within 10%%)" %
               (ratio, "ok" if abs(ratio - 1) <= 0.10 else "FAIL"))
         if abs(ratio - 1) > 0.10:
             sys.exit(1)

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Long-run check: a simulated hour (3.6 million samples at 1 ms) of the
 step scenario with feedforward, output.every as a user would set it, while
-the resident memory is sampled from /proc every second. Memory must stay
+the resident memory is sampled from /proc every second (the run in small
+pages: without_huge_pages). Memory must stay
 flat: after the first 10% of the run, the peak may not exceed the level at
 10% by more than 10% (samples stream to disk; nothing grows with time).
 
@@ -11,6 +12,7 @@ LongRun.SimulatedHourMemoryIsFlat runs it (about a minute; not in the
 sanitizer build).
 """
 import argparse
+import ctypes
 import os
 import subprocess
 import sys
@@ -18,6 +20,19 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+PR_SET_THP_DISABLE = 41
+
+
+def without_huge_pages():
+    """In the child before its exec: no transparent huge pages for it (the
+    flag is inherited across exec). stewart-run backs the start of its heap
+    with huge pages (app/process_memory.cc), which round the resident memory
+    up to 2 MiB steps: the first touch of a page of a new huge page, at
+    whatever point of the run it comes, would read as 2 MiB of growth. In
+    small pages the resident memory is what the program uses."""
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_THP_DISABLE, 1, 0, 0, 0)
 
 
 def rss_mib(pid):
@@ -41,7 +56,8 @@ def main():
             f.write("name: long\nduration: %g\nforce: {on: 2.0, off: 4.0}\n"
                     "output: {every: %d}\n" % (a.duration, a.every))
         t0 = time.time()
-        proc = subprocess.Popen([a.binary, spec, "-o", out, "--quiet"])
+        proc = subprocess.Popen([a.binary, spec, "-o", out, "--quiet"],
+                                preexec_fn=without_huge_pages)
         profile = []
         while proc.poll() is None:
             try:
