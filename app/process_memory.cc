@@ -37,6 +37,7 @@
 
 #include "sanitizers.h"
 
+#ifndef STEWART_SANITIZED
 namespace {
 
 constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
@@ -89,10 +90,9 @@ void BackHeapWithHugePages() {
 }
 
 [[gnu::constructor(101)]] void SetUpProcessMemory() {
-#ifndef STEWART_SANITIZED
   dl_iterate_phdr(MapReadOnlySegments, nullptr);
   BackHeapWithHugePages();
-#endif
 }
 
 }  // namespace
+#endif
