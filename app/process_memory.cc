@@ -17,10 +17,16 @@
 //   marked MADV_HUGEPAGE and handed back to malloc, which keeps it (no
 //   trimming below kReserve); blocks up to kLargestFromHeap come from this
 //   heap instead of a fresh mapping each, so that a freed and reallocated
-//   large buffer does not fault again. Where the kernel gives huge pages to
-//   memory that asks for them (/sys/kernel/mm/transparent_hugepage/enabled
-//   is "always" or "madvise"), the first touch of each 2 MiB is then one
-//   fault instead of 512. Beyond kReserve the heap grows as usual.
+//   large buffer does not fault again; and the worker threads allocate from
+//   it too (one malloc arena), instead of each from an arena of its own in
+//   small pages, which glibc hands back to the system and faults in again
+//   point after point of a sweep. A run's samples allocate nothing (its
+//   allocations are its set-up's and HDF5's, which runs under one lock
+//   anyway), so the threads do not wait on the arena's lock. Where the
+//   kernel gives huge pages to memory that asks for them
+//   (/sys/kernel/mm/transparent_hugepage/enabled is "always" or
+//   "madvise"), the first touch of each 2 MiB is then one fault instead of
+//   512. Beyond kReserve the heap grows as usual.
 //
 // Where a step does not hold (an older kernel, no huge pages, another
 // allocator, a break that cannot move), the process runs as it would have
@@ -75,7 +81,8 @@ void BackHeapWithHugePages() {
     return;
   }
   if (mallopt(M_MMAP_THRESHOLD, kLargestFromHeap) == 0 ||
-      mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kReserve)) == 0) {
+      mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kReserve)) == 0 ||
+      mallopt(M_ARENA_MAX, 1) == 0) {
     return;
   }
   void* const block = std::malloc(kReserve);
