@@ -12,7 +12,6 @@ Prints a Markdown table. A benchmark, not a test: figures are only
 comparable within one run on one machine.
 """
 import argparse
-import ctypes
 import os
 import subprocess
 import sys
@@ -20,6 +19,8 @@ import tempfile
 import time
 
 import h5py
+
+from long_run import without_huge_pages
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -29,13 +30,6 @@ def cvode_line(binary):
     out = subprocess.run([binary, "--version"], capture_output=True, text=True, check=True).stdout
     return next((line for line in out.splitlines() if line.startswith("CVODE:")),
                 "CVODE: unknown (%s --version does not say)" % binary)
-
-
-def without_huge_pages():
-    """In the child before its exec: no transparent huge pages (inherited
-    across exec), whose 2 MiB steps would make a peak RSS no measure of
-    the program's memory (scripts/long_run.py says why)."""
-    ctypes.CDLL(None, use_errno=True).prctl(41, 1, 0, 0, 0)  # PR_SET_THP_DISABLE
 
 
 def timed_run(binary, args, small_pages=False):

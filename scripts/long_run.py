@@ -2,9 +2,9 @@
 """Long-run check: a simulated hour (3.6 million samples at 1 ms) of the
 step scenario with feedforward, output.every as a user would set it, while
 the resident memory is sampled from /proc every second (the run in small
-pages: without_huge_pages). Memory must stay
-flat: after the first 10% of the run, the peak may not exceed the level at
-10% by more than 10% (samples stream to disk; nothing grows with time).
+pages: without_huge_pages). Memory must stay flat: after the first 10% of
+the run, the peak may not exceed the level at 10% by more than 10%
+(samples stream to disk; nothing grows with time).
 
 Usage: scripts/long_run.py [--binary build/app/stewart-run] [--duration 3600] [--every 100]
 Prints the memory profile and exits 1 when it is not flat. The ctest

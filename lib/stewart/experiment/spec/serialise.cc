@@ -102,12 +102,21 @@ bool UsedByConfig(const std::string& key, const ScenarioConfig& c) {
   return true;
 }
 
+namespace {
+
+// Whether the resolved YAML of `c`, whose force point follows `path`,
+// holds `spec`.
+bool Written(const KeySpec& spec, PointPath path, const ScenarioConfig& c) {
+  return (spec.applies == PointPath::kAny || spec.applies == path) && UsedByConfig(spec.key, c);
+}
+
+}  // namespace
+
 std::vector<std::pair<const KeySpec*, YAML::Node>> Serialize(Resolved r, bool all_keys) {
   const PointPath path = PointPathOf(r.config);
   std::vector<std::pair<const KeySpec*, YAML::Node>> out;
   for (const KeySpec& spec : KeyTable()) {
-    if (!all_keys && spec.applies != PointPath::kAny && spec.applies != path) continue;
-    if (!all_keys && !UsedByConfig(spec.key, r.config)) continue;
+    if (!all_keys && !Written(spec, path, r.config)) continue;
     out.emplace_back(&spec, SerializeValue(spec, r));
   }
   return out;
@@ -267,15 +276,12 @@ bool EmitResolvedDirectly(const Resolved& resolved, std::string* out) {
   const std::vector<std::string>* last = nullptr;
   for (std::size_t k = 0; k < table.size(); ++k) {
     const KeySpec& spec = table[k];
-    if (spec.applies != PointPath::kAny && spec.applies != path) continue;
-    if (!UsedByConfig(spec.key, r.config)) continue;
+    if (!Written(spec, path, r.config)) continue;
     if (!paths[k].plain) return false;
     const std::vector<std::string>& parts = paths[k].parts;
     const std::size_t maps = parts.size() - 1;
     std::size_t common = 0;
-    while (last != nullptr && common < open && common < maps && (*last)[common] == parts[common]) {
-      ++common;
-    }
+    while (common < open && common < maps && (*last)[common] == parts[common]) ++common;
     for (std::size_t i = common; i < maps; ++i) {
       out->append(2 * i, ' ');
       *out += parts[i];
@@ -292,12 +298,19 @@ bool EmitResolvedDirectly(const Resolved& resolved, std::string* out) {
   return !out->empty();
 }
 
-// The text of EmitResolvedByYamlCpp, of the leaves Serialize(r, false) gave.
-std::string EmitLeavesByYamlCpp(const std::vector<std::pair<const KeySpec*, YAML::Node>>& leaves) {
+}  // namespace
+
+std::string EmitResolved(const Resolved& r) {
+  std::string text;
+  if (EmitResolvedDirectly(r, &text)) return text;
+  return EmitResolvedByYamlCpp(r);
+}
+
+std::string EmitResolvedByYamlCpp(const Resolved& r) {
   YAML::Emitter em;
   em << YAML::LowerNull << YAML::BeginMap;
   std::vector<std::string> open;  // the maps open around the next leaf
-  for (const auto& [spec, node] : leaves) {
+  for (const auto& [spec, node] : Serialize(r, false)) {
     std::vector<std::string> parts = SplitKey(spec->key);
     const std::string leaf = parts.back();
     parts.pop_back();
@@ -313,18 +326,6 @@ std::string EmitLeavesByYamlCpp(const std::vector<std::pair<const KeySpec*, YAML
   for (; !open.empty(); open.pop_back()) em << YAML::EndMap;
   em << YAML::EndMap;
   return std::string(em.c_str()) + "\n";
-}
-
-}  // namespace
-
-std::string EmitResolved(const Resolved& r) {
-  std::string text;
-  if (EmitResolvedDirectly(r, &text)) return text;
-  return EmitLeavesByYamlCpp(Serialize(r, false));
-}
-
-std::string EmitResolvedByYamlCpp(const Resolved& r) {
-  return EmitLeavesByYamlCpp(Serialize(r, false));
 }
 
 std::string EmitFlow(const YAML::Node& node) {
